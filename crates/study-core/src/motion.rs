@@ -1,0 +1,659 @@
+//! The motion-interpolation procedure (MIP) of section 4: poses in, a rational spline motion
+//! out, and its evaluation.
+//!
+//! 1. Map the poses onto the kinematic image: Study's quadric `M6` (eqs. (4), (5)) for
+//!    general data, the sphere `S^3` for poses turning about one point, the cylinder `Z^3`
+//!    for planar poses ([`crate::image`]).
+//! 2. Build the spline curve by Algorithm 1 ([`crate::spline`]).
+//! 3. The motion is `y* = c̄(t) · y · c(t)_e` (eq. (18), with the bar restored, ERRATA E2),
+//!    evaluated as matrices by eq. (7).
+//!
+//! (RM) every segment is a rational motion (of degree 8 in the point paths); (CTI) the motion
+//! of the poses `F T_i G` is `F γ(t) G`: only the projective structure of the quadric is used.
+
+use crate::image::{CanonicalFrame, detect, fit_plane, fit_sphere, length_scale, study_frame};
+use crate::quadric::{Cylinder, KinematicImage, Sphere, StudyQuadric};
+use crate::quartic::Quartic;
+use crate::spline::{SplineOptions, algorithm1, check_parameters, default_condition_tolerance};
+use crate::{
+    Biquaternion, Continuity, Displacement, Error, FrameChange, ImageKind, Point, QbCurve, Real,
+    Relation, Result, Segment, Twist,
+};
+use core::cell::Cell;
+
+/// Which kinematic image to build the motion on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ImageChoice {
+    /// The sphere if the poses turn about a common point, the cylinder if they are planar,
+    /// Study's quadric otherwise (the default).
+    #[default]
+    Auto,
+    /// Study's quadric `M6`; fails with [`Error::Conjugate`] on spherical or planar data.
+    Study,
+    /// The sphere `S^3`; fails with [`Error::ImageMismatch`] unless the poses turn about a
+    /// common point.
+    Sphere,
+    /// The cylinder `Z^3`; fails with [`Error::ImageMismatch`] unless the poses are planar.
+    Cylinder,
+}
+
+/// Everything that shapes a motion besides the poses and parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotionOptions<'a, T> {
+    /// Continuity of the default design parameters (C¹ by default).
+    pub continuity: Continuity,
+    /// Per joint `i`, `[s_{i,3}, s_{i+1,1}]`; `None` for the defaults.
+    pub design_parameters: Option<&'a [[T; 2]]>,
+    /// The poses of the end control points `A_{0,1}` and `A_{n/2-1,3}`; `None` for the
+    /// defaults (on the first and last conic at the middle of the end intervals).
+    pub end_poses: Option<[Displacement<T>; 2]>,
+    /// The kinematic image.
+    pub image: ImageChoice,
+    /// Relative tolerance of the conditions (17).
+    pub tolerance: T,
+    /// Relative tolerance of the recognition of spherical and planar data.
+    pub image_tolerance: T,
+}
+
+impl<T: Real> Default for MotionOptions<'_, T> {
+    fn default() -> Self {
+        Self {
+            continuity: Continuity::C1,
+            design_parameters: None,
+            end_poses: None,
+            image: ImageChoice::Auto,
+            tolerance: default_condition_tolerance(),
+            image_tolerance: T::from_f64(1e-9).max(T::EPSILON * T::from_f64(1000.0)),
+        }
+    }
+}
+
+/// Evaluation of a spline motion: implemented by the owning [`crate::MotionSpline`] and by
+/// the borrowed [`Motion`]. Nothing here allocates.
+pub trait MotionCurve<T: Real> {
+    /// The segments, in order of their parameter intervals.
+    fn segments(&self) -> &[Segment<T>];
+
+    /// The kinematic image the motion was built on.
+    fn image(&self) -> ImageKind;
+
+    /// `(t_0, t_n)`.
+    fn parameter_range(&self) -> (T, T) {
+        let s = self.segments();
+        match (s.first(), s.last()) {
+            (Some(a), Some(b)) => (a.knots[0], b.knots[2]),
+            _ => (T::ZERO, T::ZERO),
+        }
+    }
+
+    /// The index of the segment whose interval contains `t`.
+    ///
+    /// Parameters outside `[t_0, t_n]` are an error (no extrapolation), except for a slack
+    /// of a few ulps at the ends.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`].
+    fn segment_index(&self, t: T) -> Result<usize> {
+        let s = self.segments();
+        let (t0, tn) = self.parameter_range();
+        let slack = T::EPSILON * T::from_f64(8.0) * (t0.abs().max(tn.abs()) + (tn - t0));
+        if !(t >= t0 - slack && t <= tn + slack) || s.is_empty() {
+            return Err(Error::ParameterOutOfRange { value: t.to_f64() });
+        }
+        let i = s.partition_point(|seg| seg.knots[2] < t);
+        Ok(i.min(s.len() - 1))
+    }
+
+    /// The homogeneous Study point `c(t)` (any scale).
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`].
+    fn study(&self, t: T) -> Result<[T; 8]> {
+        let i = self.segment_index(t)?;
+        Ok(self.segments()[i].study(t))
+    }
+
+    /// The Study point `c(t)` normalised (`|p| = 1`, pivot positive).
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
+    fn study_point(&self, t: T) -> Result<Biquaternion<T>> {
+        Biquaternion::from_array(self.study(t)?).normalized()
+    }
+
+    /// The pose `γ(t)`.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
+    fn displacement(&self, t: T) -> Result<Displacement<T>> {
+        Biquaternion::from_array(self.study(t)?).to_displacement()
+    }
+
+    /// The pose `γ(t)` as the usual matrix `[[R, p], [0, 0, 0, 1]]`.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
+    fn matrix(&self, t: T) -> Result<[[T; 4]; 4]> {
+        matrix_of(&self.study(t)?)
+    }
+
+    /// The spatial twist at `t` from the exact derivative of `c`.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
+    fn twist(&self, t: T) -> Result<Twist<T>> {
+        let i = self.segment_index(t)?;
+        let (c, dc) = self.segments()[i].curve.eval_with_derivative(t);
+        spatial_twist(&c, &dc)
+    }
+
+    /// The body twist at `t` (velocities in the moving frame).
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
+    fn body_twist(&self, t: T) -> Result<Twist<T>> {
+        let i = self.segment_index(t)?;
+        let (c, dc) = self.segments()[i].curve.eval_with_derivative(t);
+        let xi = spatial_twist(&c, &dc)?;
+        let pose = Biquaternion::from_array(c).to_displacement()?;
+        Ok(to_body(&pose, &xi))
+    }
+
+    /// The position at `t` of the body point `x`.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
+    fn point(&self, t: T, x: [T; 3]) -> Result<[T; 3]> {
+        Biquaternion::from_array(self.study(t)?).transform_point(x)
+    }
+
+    /// Evaluate the poses at every `ts[k]` into `out[k]` (sorted or not; sorted input skips
+    /// the segment search).
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`], and the first error of [`MotionCurve::matrix`]; `out` is
+    /// then partly written.
+    fn matrices_into(&self, ts: &[T], out: &mut [[[T; 4]; 4]]) -> Result<()> {
+        if ts.len() != out.len() {
+            return Err(Error::LengthMismatch {
+                expected: ts.len(),
+                got: out.len(),
+            });
+        }
+        let mut cursor = Cursor::new(self);
+        for (t, o) in ts.iter().zip(out.iter_mut()) {
+            *o = matrix_of(&cursor.segment(*t)?.study(*t))?;
+        }
+        Ok(())
+    }
+
+    /// Evaluate the homogeneous Study points at every `ts[k]` into `out[k]`.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`], [`Error::ParameterOutOfRange`].
+    fn study_into(&self, ts: &[T], out: &mut [[T; 8]]) -> Result<()> {
+        if ts.len() != out.len() {
+            return Err(Error::LengthMismatch {
+                expected: ts.len(),
+                got: out.len(),
+            });
+        }
+        let mut cursor = Cursor::new(self);
+        for (t, o) in ts.iter().zip(out.iter_mut()) {
+            *o = cursor.segment(*t)?.study(*t);
+        }
+        Ok(())
+    }
+
+    /// Evaluate the twists (`body = false`: spatial) at every `ts[k]` into `out[k]`.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`], [`Error::ParameterOutOfRange`],
+    /// [`Error::OnExceptionalSpace`].
+    fn twists_into(&self, ts: &[T], body: bool, out: &mut [Twist<T>]) -> Result<()> {
+        if ts.len() != out.len() {
+            return Err(Error::LengthMismatch {
+                expected: ts.len(),
+                got: out.len(),
+            });
+        }
+        let mut cursor = Cursor::new(self);
+        for (t, o) in ts.iter().zip(out.iter_mut()) {
+            let (c, dc) = cursor.segment(*t)?.curve.eval_with_derivative(*t);
+            let xi = spatial_twist(&c, &dc)?;
+            *o = if body {
+                to_body(&Biquaternion::from_array(c).to_displacement()?, &xi)
+            } else {
+                xi
+            };
+        }
+        Ok(())
+    }
+
+    /// The paths of the body points `xs` at the parameters `ts`: `out[k * xs.len() + j]` is
+    /// point `j` at `ts[k]`.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`], [`Error::ParameterOutOfRange`],
+    /// [`Error::OnExceptionalSpace`].
+    fn points_into(&self, ts: &[T], xs: &[[T; 3]], out: &mut [[T; 3]]) -> Result<()> {
+        if ts.len() * xs.len() != out.len() {
+            return Err(Error::LengthMismatch {
+                expected: ts.len() * xs.len(),
+                got: out.len(),
+            });
+        }
+        if xs.is_empty() {
+            return Ok(());
+        }
+        let mut cursor = Cursor::new(self);
+        for (t, row) in ts.iter().zip(out.chunks_exact_mut(xs.len())) {
+            let m = matrix_of(&cursor.segment(*t)?.study(*t))?;
+            for (x, o) in xs.iter().zip(row.iter_mut()) {
+                *o = [
+                    m[0][0] * x[0] + m[0][1] * x[1] + m[0][2] * x[2] + m[0][3],
+                    m[1][0] * x[0] + m[1][1] * x[1] + m[1][2] * x[2] + m[1][3],
+                    m[2][0] * x[0] + m[2][1] * x[1] + m[2][2] * x[2] + m[2][3],
+                ];
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Segment lookup that remembers the last segment: O(1) for sorted parameters, a binary
+/// search otherwise.
+struct Cursor<'a, T> {
+    segments: &'a [Segment<T>],
+    current: usize,
+    range: (T, T),
+    slack: T,
+}
+
+impl<'a, T: Real> Cursor<'a, T> {
+    fn new<M: MotionCurve<T> + ?Sized>(m: &'a M) -> Self {
+        let range = m.parameter_range();
+        Self {
+            segments: m.segments(),
+            current: 0,
+            range,
+            slack: T::EPSILON
+                * T::from_f64(8.0)
+                * (range.0.abs().max(range.1.abs()) + (range.1 - range.0)),
+        }
+    }
+
+    #[inline]
+    fn segment(&mut self, t: T) -> Result<&'a Segment<T>> {
+        if let Some(s) = self.segments.get(self.current) {
+            let inside_left = self.current == 0 || t >= s.knots[0];
+            let inside_right = self.current + 1 == self.segments.len() || t <= s.knots[2];
+            if inside_left
+                && inside_right
+                && t >= self.range.0 - self.slack
+                && t <= self.range.1 + self.slack
+            {
+                return Ok(s);
+            }
+        }
+        if !(t >= self.range.0 - self.slack && t <= self.range.1 + self.slack)
+            || self.segments.is_empty()
+        {
+            return Err(Error::ParameterOutOfRange { value: t.to_f64() });
+        }
+        let i = self
+            .segments
+            .partition_point(|seg| seg.knots[2] < t)
+            .min(self.segments.len() - 1);
+        self.current = i;
+        Ok(&self.segments[i])
+    }
+}
+
+/// The pose matrix of a homogeneous Study point (eq. (7)), without the checks of
+/// [`Biquaternion::to_displacement`] beyond `G^u`.
+#[inline]
+pub(crate) fn matrix_of<T: Real>(c: &[T; 8]) -> Result<[[T; 4]; 4]> {
+    let [a0, a1, a2, a3, a4, a5, a6, a7] = *c;
+    let m00 = a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3;
+    let dd = a4 * a4 + a5 * a5 + a6 * a6 + a7 * a7;
+    let tiny = T::EPSILON * T::from_f64(64.0);
+    if !(m00 > tiny * tiny * (m00 + dd)) || !m00.is_finite() {
+        return Err(Error::OnExceptionalSpace);
+    }
+    let s = T::ONE / m00;
+    let t = s + s;
+    let (o, z) = (T::ONE, T::ZERO);
+    // eq. (7) with m31 corrected, divided by m00 and rearranged to [[R, p], [0, 1]].
+    Ok([
+        [
+            (a0 * a0 + a1 * a1 - a2 * a2 - a3 * a3) * s,
+            t * (a1 * a2 + a0 * a3),
+            t * (a3 * a1 - a0 * a2),
+            t * (a2 * a7 - a3 * a6 - a0 * a5 + a1 * a4),
+        ],
+        [
+            t * (a1 * a2 - a0 * a3),
+            (a0 * a0 - a1 * a1 + a2 * a2 - a3 * a3) * s,
+            t * (a2 * a3 + a0 * a1),
+            t * (a3 * a5 - a1 * a7 - a0 * a6 + a2 * a4),
+        ],
+        [
+            t * (a3 * a1 + a0 * a2),
+            t * (a2 * a3 - a0 * a1),
+            (a0 * a0 - a1 * a1 - a2 * a2 + a3 * a3) * s,
+            t * (a1 * a6 - a2 * a5 - a0 * a7 + a3 * a4),
+        ],
+        [z, z, z, o],
+    ])
+}
+
+/// `vec(2 c̄' c) / |c_p|²`: the spatial twist of the curve `c` with derivative `dc`.
+pub(crate) fn spatial_twist<T: Real>(c: &[T; 8], dc: &[T; 8]) -> Result<Twist<T>> {
+    let a = Biquaternion::from_array(*c);
+    let da = Biquaternion::from_array(*dc);
+    let n = a.primal.norm_squared();
+    let tiny = T::EPSILON * T::from_f64(64.0);
+    if !(n > tiny * tiny * a.euclidean_norm() * a.euclidean_norm()) {
+        return Err(Error::OnExceptionalSpace);
+    }
+    let x = da.conjugate() * a;
+    let s = T::TWO / n;
+    Ok(Twist {
+        angular: x.primal.vector().map(|v| v * s),
+        linear: x.dual.vector().map(|v| v * s),
+    })
+}
+
+fn to_body<T: Real>(pose: &Displacement<T>, xi: &Twist<T>) -> Twist<T> {
+    // body ω = Rᵀ ω, body v = Rᵀ ṗ with ṗ = v + ω × p.
+    let p = pose.translation();
+    let w = xi.angular;
+    let pdot = [
+        xi.linear[0] + w[1] * p[2] - w[2] * p[1],
+        xi.linear[1] + w[2] * p[0] - w[0] * p[2],
+        xi.linear[2] + w[0] * p[1] - w[1] * p[0],
+    ];
+    let inv = Displacement::from_parts_unchecked(pose.inverse().rotation(), [T::ZERO; 3]);
+    Twist {
+        angular: inv.transform_vector(w),
+        linear: inv.transform_vector(pdot),
+    }
+}
+
+/// A spline motion in borrowed storage: the result of [`build_motion_into`] (no allocation).
+#[derive(Clone, Copy, Debug)]
+pub struct Motion<'a, T> {
+    segments: &'a [Segment<T>],
+    image: ImageKind,
+}
+
+impl<'a, T: Real> Motion<'a, T> {
+    /// A view of already built segments.
+    #[must_use]
+    pub fn from_segments(segments: &'a [Segment<T>], image: ImageKind) -> Self {
+        Self { segments, image }
+    }
+}
+
+impl<T: Real> MotionCurve<T> for Motion<'_, T> {
+    fn segments(&self) -> &[Segment<T>] {
+        self.segments
+    }
+    fn image(&self) -> ImageKind {
+        self.image
+    }
+}
+
+/// The image points of the poses, computed on demand, with antipodal representatives
+/// aligned along the sequence (`p_i · p_{i+1} ≥ 0`). Accesses are nearly monotone, so the
+/// running sign is cached.
+struct ImagePoints<'a, T, I, const D: usize> {
+    poses: &'a [Displacement<T>],
+    frame: CanonicalFrame<T>,
+    cache: Cell<(usize, bool)>,
+    _image: core::marker::PhantomData<I>,
+}
+
+impl<T: Real, I: KinematicImage<T, D>, const D: usize> ImagePoints<'_, T, I, D> {
+    fn raw(&self, k: usize) -> [T; D] {
+        I::from_study(&Biquaternion::from_displacement(
+            &self.frame.canonical(&self.poses[k]),
+        ))
+    }
+    fn flip_between(&self, k: usize) -> bool {
+        // true if raw(k) must be flipped relative to raw(k - 1)
+        I::primal(&self.raw(k - 1)).dot(I::primal(&self.raw(k))) < T::ZERO
+    }
+    fn sign(&self, k: usize) -> bool {
+        let (mut at, mut neg) = self.cache.get();
+        while at < k {
+            at += 1;
+            neg ^= self.flip_between(at);
+        }
+        while at > k {
+            neg ^= self.flip_between(at);
+            at -= 1;
+        }
+        self.cache.set((at, neg));
+        neg
+    }
+}
+
+impl<T: Real, I: KinematicImage<T, D>, const D: usize> crate::spline::PointSequence<T, D>
+    for ImagePoints<'_, T, I, D>
+{
+    fn len(&self) -> usize {
+        self.poses.len()
+    }
+    fn point(&self, k: usize) -> [T; D] {
+        let mut p = self.raw(k);
+        if self.sign(k) {
+            let w = p[D - 1];
+            p = p.map(|v| -v);
+            if I::KIND != ImageKind::Study {
+                p[D - 1] = w; // the homogenising coordinate w stays positive
+            }
+        }
+        p
+    }
+}
+
+/// Build the motion through `poses` at `params`, handing each segment to `emit`: the core of
+/// [`crate::MotionSpline::new`] and [`build_motion_into`]. Returns the kinematic image used
+/// and the number of segments.
+///
+/// # Errors
+/// Everything [`crate::spline::algorithm1`] reports, with [`Relation`] filled in from the poses,
+/// and [`Error::ImageMismatch`], [`Error::PureTranslations`] from the choice of image.
+pub fn build_motion<T: Real>(
+    poses: &[Displacement<T>],
+    params: &[T],
+    options: &MotionOptions<'_, T>,
+    mut emit: impl FnMut(usize, Segment<T>) -> Result<()>,
+) -> Result<(ImageKind, usize)> {
+    if poses.len() < 3 {
+        return Err(Error::TooFewPoses {
+            got: poses.len(),
+            need: 3,
+        });
+    }
+    check_parameters(params, poses.len())?;
+    let tol = options.image_tolerance;
+    let frame = match options.image {
+        ImageChoice::Auto => detect(poses, tol)?,
+        ImageChoice::Study => study_frame(),
+        ImageChoice::Sphere => fit_sphere(poses, tol)?,
+        ImageChoice::Cylinder => fit_plane(poses, tol)?,
+    };
+    let spline = SplineOptions {
+        continuity: options.continuity,
+        design_parameters: options.design_parameters,
+        tolerance: options.tolerance,
+    };
+    let back = FrameChange::new(&frame.fixed.inverse(), &frame.moving.inverse());
+    let result = match frame.kind {
+        ImageKind::Sphere => {
+            run::<T, Sphere, 5>(poses, params, frame, &spline, options, &back, &mut emit)
+        }
+        ImageKind::Cylinder => {
+            run::<T, Cylinder, 5>(poses, params, frame, &spline, options, &back, &mut emit)
+        }
+        _ => run::<T, StudyQuadric, 8>(poses, params, frame, &spline, options, &back, &mut emit),
+    };
+    let segments = result.map_err(|e| classify(e, poses, frame.kind))?;
+    Ok((frame.kind, segments))
+}
+
+fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
+    poses: &[Displacement<T>],
+    params: &[T],
+    frame: CanonicalFrame<T>,
+    spline: &SplineOptions<'_, T>,
+    options: &MotionOptions<'_, T>,
+    back: &FrameChange<T>,
+    emit: &mut impl FnMut(usize, Segment<T>) -> Result<()>,
+) -> Result<usize> {
+    let points = ImagePoints::<T, I, D> {
+        poses,
+        frame,
+        cache: Cell::new((0, false)),
+        _image: core::marker::PhantomData,
+    };
+    let ends = options.end_poses.map(|e| {
+        let lift = |t: &Displacement<T>| {
+            I::from_study(&Biquaternion::from_displacement(&frame.canonical(t)))
+        };
+        let (mut a, mut b) = (lift(&e[0]), lift(&e[1]));
+        // Align with the neighbouring poses.
+        use crate::spline::PointSequence;
+        let (p0, pn) = (points.point(0), points.point(poses.len() - 1));
+        let flip = |x: &mut [T; D], r: &[T; D]| {
+            if I::primal(x).dot(I::primal(r)) < T::ZERO {
+                let w = x[D - 1];
+                *x = x.map(|v| -v);
+                if I::KIND != ImageKind::Study {
+                    x[D - 1] = w;
+                }
+            }
+        };
+        flip(&mut a, &p0);
+        flip(&mut b, &pn);
+        [a, b]
+    });
+    let identity = frame.kind == ImageKind::Study;
+    let to_study = |x: &[T; D]| -> [T; 8] {
+        let s = I::to_study(x);
+        if identity { s } else { back.apply_array(&s) }
+    };
+    algorithm1(
+        &I::default(),
+        &points,
+        params,
+        spline,
+        ends,
+        |i, qb: QbCurve<T, D>| {
+            let knots = qb.knots();
+            let curve: Quartic<T, 8> = qb.quartic().map(to_study);
+            let cp = qb.control_points();
+            let control_points = [
+                to_study(&cp[0]),
+                to_study(&cp[1]),
+                to_study(&cp[2]),
+                to_study(&cp[3]),
+                to_study(&cp[4]),
+            ];
+            emit(
+                i,
+                Segment {
+                    knots,
+                    curve,
+                    control_points,
+                },
+            )
+        },
+    )
+}
+
+/// Fill in what two conjugate poses are to each other (Theorem 2 (a)).
+fn classify<T: Real>(e: Error, poses: &[Displacement<T>], kind: ImageKind) -> Error {
+    match e {
+        Error::Conjugate {
+            first: Point::Pose(i),
+            second: Point::Pose(j),
+            ..
+        } if i < poses.len() && j < poses.len() => {
+            let rel = (poses[j].inverse() * poses[i]).screw();
+            let scale = length_scale(poses).max(T::EPSILON);
+            let small_angle = rel.angle <= T::from_f64(1e-6);
+            let small_shift = rel.translation.abs() <= T::from_f64(1e-6) * scale;
+            let relation = match kind {
+                ImageKind::Sphere => Relation::Coincident,
+                _ if small_angle && small_shift => Relation::Coincident,
+                _ if small_angle => Relation::PureTranslation,
+                _ => Relation::PureRotation,
+            };
+            Error::Conjugate {
+                first: Point::Pose(i),
+                second: Point::Pose(j),
+                relation,
+            }
+        }
+        other => other,
+    }
+}
+
+/// Build the motion into the caller's storage, without allocating: `out` needs
+/// [`crate::spline::segment_count`]`(poses.len())` segments. The motion borrows them.
+///
+/// # Errors
+/// [`Error::CapacityExceeded`] if `out` is too small, and everything [`build_motion`] reports.
+///
+/// ```
+/// use study_core::{build_motion_into, Displacement, MotionCurve, MotionOptions, Segment};
+/// let poses: [Displacement<f32>; 5] = core::array::from_fn(|i| {
+///     let s = i as f32;
+///     Displacement::from_axis_angle([1.0, 0.5, 0.25], 0.4 * s, [s, 0.3 * s * s, 0.1 * s]).unwrap()
+/// });
+/// let params = [0.0, 1.0, 2.0, 3.0, 4.0];
+/// let mut storage = [Segment::<f32>::placeholder(); 2];
+/// let motion = build_motion_into(&poses, &params, &MotionOptions::default(), &mut storage).unwrap();
+/// let m = motion.matrix(2.0).unwrap();
+/// assert!((m[0][3] - 2.0).abs() < 1e-4);
+/// ```
+pub fn build_motion_into<'s, T: Real>(
+    poses: &[Displacement<T>],
+    params: &[T],
+    options: &MotionOptions<'_, T>,
+    out: &'s mut [Segment<T>],
+) -> Result<Motion<'s, T>> {
+    let capacity = out.len();
+    let needed = crate::spline::segment_count(poses.len());
+    if needed > capacity {
+        return Err(Error::CapacityExceeded { needed, capacity });
+    }
+    let (image, count) = build_motion(poses, params, options, |i, s| {
+        out[i] = s;
+        Ok(())
+    })?;
+    Ok(Motion {
+        segments: &out[..count],
+        image,
+    })
+}
+
+impl<T: Real> Segment<T> {
+    /// An all-zero segment to fill storage for [`build_motion_into`] (not a valid segment).
+    #[must_use]
+    pub fn placeholder() -> Self {
+        Self {
+            knots: [T::ZERO; 3],
+            curve: Quartic {
+                mid: T::ZERO,
+                inv_half: T::ZERO,
+                coeffs: [[T::ZERO; 8]; 5],
+            },
+            control_points: [[T::ZERO; 8]; 5],
+        }
+    }
+}

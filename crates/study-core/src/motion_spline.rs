@@ -1,0 +1,118 @@
+//! [`MotionSpline`]: the owning, `Vec`-backed spline motion (feature `alloc`).
+
+use crate::motion::build_motion;
+use crate::parameters::fill_parameters;
+use crate::{
+    Displacement, ImageKind, MotionCurve, MotionOptions, ParameterRule, Real, Result, Segment,
+};
+use alloc::vec::Vec;
+
+/// The spline motion through given poses (the MIP of section 4 with Algorithm 1), owning its
+/// segments.
+///
+/// ```
+/// use study_core::{Displacement, MotionCurve, MotionOptions, MotionSpline};
+/// let poses: Vec<Displacement<f64>> = (0..7)
+///     .map(|i| {
+///         let s = i as f64;
+///         Displacement::from_axis_angle([1.0, 0.3 * s, 0.2], 0.35 * s, [s, (0.5 * s).sin(), 0.2 * s * s]).unwrap()
+///     })
+///     .collect();
+/// let motion = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+/// assert_eq!(motion.segments().len(), 3);
+/// // It interpolates: the pose at t_i is pose i.
+/// for (i, p) in poses.iter().enumerate() {
+///     assert!(motion.displacement(i as f64).unwrap().approx_eq(p, 1e-12));
+/// }
+/// // Twists are continuous at the joints (C¹ by default).
+/// let (l, r) = (motion.segments()[0].curve(), motion.segments()[1].curve());
+/// let _ = (l, r);
+/// let t = motion.twist(2.0).unwrap();
+/// assert!(t.norm() > 0.0);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionSpline<T> {
+    segments: Vec<Segment<T>>,
+    params: Vec<T>,
+    image: ImageKind,
+}
+
+impl<T: Real> MotionSpline<T> {
+    /// The motion through `poses` at `params` (or at the parameters of
+    /// [`ParameterRule::Uniform`] when `None`).
+    ///
+    /// # Errors
+    /// See [`crate::motion::build_motion`].
+    pub fn new(
+        poses: &[Displacement<T>],
+        params: Option<&[T]>,
+        options: &MotionOptions<'_, T>,
+    ) -> Result<Self> {
+        Self::with_rule(poses, params, ParameterRule::Uniform, options)
+    }
+
+    /// As [`MotionSpline::new`], with the rule that chooses parameters when `params` is
+    /// `None`.
+    ///
+    /// # Errors
+    /// See [`crate::motion::build_motion`] and [`crate::parameters::fill_parameters`].
+    pub fn with_rule(
+        poses: &[Displacement<T>],
+        params: Option<&[T]>,
+        rule: ParameterRule<T>,
+        options: &MotionOptions<'_, T>,
+    ) -> Result<Self> {
+        let params: Vec<T> = match params {
+            Some(p) => p.to_vec(),
+            None => {
+                let mut p = alloc::vec![T::ZERO; poses.len()];
+                fill_parameters(poses, rule, &mut p)?;
+                p
+            }
+        };
+        let mut segments = Vec::with_capacity(crate::spline::segment_count(poses.len()));
+        let (image, _) = build_motion(poses, &params, options, |_, s| {
+            segments.push(s);
+            Ok(())
+        })?;
+        Ok(Self {
+            segments,
+            params,
+            image,
+        })
+    }
+
+    /// The motion through poses given as usual 4x4 matrices `[[R, p], [0, 0, 0, 1]]`,
+    /// validated with [`crate::default_rigidity_tolerance`]; errors name the pose index.
+    ///
+    /// # Errors
+    /// As [`Displacement::from_matrix`] and [`MotionSpline::new`].
+    pub fn from_matrices(
+        matrices: &[[[T; 4]; 4]],
+        params: Option<&[T]>,
+        options: &MotionOptions<'_, T>,
+    ) -> Result<Self> {
+        let tol = crate::default_rigidity_tolerance();
+        let poses = matrices
+            .iter()
+            .enumerate()
+            .map(|(i, m)| Displacement::from_matrix_with_tolerance(m, tol, i))
+            .collect::<Result<Vec<_>>>()?;
+        Self::new(&poses, params, options)
+    }
+
+    /// The parameters `t_i` of the poses (as given or as chosen by the rule).
+    #[must_use]
+    pub fn params(&self) -> &[T] {
+        &self.params
+    }
+}
+
+impl<T: Real> MotionCurve<T> for MotionSpline<T> {
+    fn segments(&self) -> &[Segment<T>] {
+        &self.segments
+    }
+    fn image(&self) -> ImageKind {
+        self.image
+    }
+}

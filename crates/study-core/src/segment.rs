@@ -1,0 +1,102 @@
+//! One piece of a spline motion: a quartic QB-curve in Study coordinates, with its exact
+//! rational forms for CAGD export.
+
+use crate::quartic::Quartic;
+use crate::{Biquaternion, Real};
+
+/// One segment of a spline motion: the QB-curve `C_i` over `[t_{2i}, t_{2i+2}]`, carried to
+/// Study coordinates (`P^7`) whatever kinematic image it was built on.
+///
+/// Memory: 85 scalars, 680 bytes in f64, 340 in f32 (`knots`, the power form and the
+/// paper's five control points).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment<T> {
+    pub(crate) knots: [T; 3],
+    pub(crate) curve: Quartic<T, 8>,
+    pub(crate) control_points: [[T; 8]; 5],
+}
+
+/// `C(8, k)`.
+const BINOM8: [f64; 9] = [1.0, 8.0, 28.0, 56.0, 70.0, 56.0, 28.0, 8.0, 1.0];
+/// `C(4, k)`.
+const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
+
+impl<T: Real> Segment<T> {
+    /// `(t_{2i}, t_{2i+1}, t_{2i+2})`: start, interpolated middle, end.
+    #[inline]
+    #[must_use]
+    pub fn knots(&self) -> [T; 3] {
+        self.knots
+    }
+
+    /// The paper's control points `A_{i,0} … A_{i,4}` of the QB-curve, in Study coordinates
+    /// (homogeneous; any scale).
+    #[must_use]
+    pub fn control_points(&self) -> &[[T; 8]; 5] {
+        &self.control_points
+    }
+
+    /// The curve in its evaluation form (centred power basis).
+    #[must_use]
+    pub fn curve(&self) -> &Quartic<T, 8> {
+        &self.curve
+    }
+
+    /// The homogeneous Study point `c(t)`.
+    #[inline]
+    #[must_use]
+    pub fn study(&self, t: T) -> [T; 8] {
+        self.curve.eval(t)
+    }
+
+    /// The Bézier control points of the quartic `c(t)` in `P^7` over the segment's interval:
+    /// the segment as an exact rational curve, ready for export.
+    #[must_use]
+    pub fn bezier_points(&self) -> [[T; 8]; 5] {
+        self.curve.bezier_points()
+    }
+
+    /// The path of the body point `x` during this segment as an exact rational Bézier curve
+    /// of degree 8 in `P^3`: homogeneous control points `(w, w x, w y, w z)` over the
+    /// segment's interval (eq. (8) is quadratic in `c`, and `c` is quartic).
+    ///
+    /// ```
+    /// use study_core::{Displacement, MotionSpline, MotionOptions, MotionCurve};
+    /// let poses: Vec<_> = (0..5)
+    ///     .map(|i| Displacement::from_axis_angle([1.0, 0.5, 0.2], 0.3 * i as f64, [i as f64, 0.1 * (i * i) as f64, 0.0]).unwrap())
+    ///     .collect();
+    /// let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+    /// let s = &m.segments()[0];
+    /// let b = s.point_path_bezier([0.5, 0.0, 0.0]);
+    /// // The first control point is the point in pose 0.
+    /// let p = poses[0].transform_point([0.5, 0.0, 0.0]);
+    /// assert!((0..3).all(|k| (b[0][k + 1] / b[0][0] - p[k]).abs() < 1e-12));
+    /// ```
+    #[must_use]
+    pub fn point_path_bezier(&self, x: [T; 3]) -> [[T; 4]; 9] {
+        let b = self.bezier_points();
+        let hx = [T::ONE, x[0], x[1], x[2]];
+        let quad = |a: &[T; 8]| Biquaternion::from_array(*a).act_homogeneous(hx);
+        let mut out = [[T::ZERO; 4]; 9];
+        for i in 0..5 {
+            for j in 0..5 {
+                // Polarised quadratic form: h(b_i, b_j) = (Q(b_i + b_j) - Q(b_i) - Q(b_j)) / 2.
+                let h = if i == j {
+                    quad(&b[i])
+                } else {
+                    let mut s = [T::ZERO; 8];
+                    for k in 0..8 {
+                        s[k] = b[i][k] + b[j][k];
+                    }
+                    let (qs, qi, qj) = (quad(&s), quad(&b[i]), quad(&b[j]));
+                    [0, 1, 2, 3].map(|k| (qs[k] - qi[k] - qj[k]) * T::HALF)
+                };
+                let w = T::from_f64(BINOM4[i] * BINOM4[j] / BINOM8[i + j]);
+                for k in 0..4 {
+                    out[i + j][k] += w * h[k];
+                }
+            }
+        }
+        out
+    }
+}
