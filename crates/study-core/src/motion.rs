@@ -86,7 +86,9 @@ pub trait MotionCurve<T: Real> {
         }
     }
 
-    /// The index of the segment whose interval contains `t`.
+    /// The index of the segment whose interval contains `t`: segment `i` covers
+    /// `[t_{2i}, t_{2i+2})`, the last one also its end (at a joint the right-hand segment
+    /// is used, which matters for twists of a GC¹ motion).
     ///
     /// Parameters outside `[t_0, t_n]` are an error (no extrapolation), except for a slack
     /// of a few ulps at the ends.
@@ -100,7 +102,7 @@ pub trait MotionCurve<T: Real> {
         if !(t >= t0 - slack && t <= tn + slack) || s.is_empty() {
             return Err(Error::ParameterOutOfRange { value: t.to_f64() });
         }
-        let i = s.partition_point(|seg| seg.knots[2] < t);
+        let i = s.partition_point(|seg| seg.knots[2] <= t);
         Ok(i.min(s.len() - 1))
     }
 
@@ -287,7 +289,7 @@ impl<'a, T: Real> Cursor<'a, T> {
     fn segment(&mut self, t: T) -> Result<&'a Segment<T>> {
         if let Some(s) = self.segments.get(self.current) {
             let inside_left = self.current == 0 || t >= s.knots[0];
-            let inside_right = self.current + 1 == self.segments.len() || t <= s.knots[2];
+            let inside_right = self.current + 1 == self.segments.len() || t < s.knots[2];
             if inside_left
                 && inside_right
                 && t >= self.range.0 - self.slack
@@ -303,7 +305,7 @@ impl<'a, T: Real> Cursor<'a, T> {
         }
         let i = self
             .segments
-            .partition_point(|seg| seg.knots[2] < t)
+            .partition_point(|seg| seg.knots[2] <= t)
             .min(self.segments.len() - 1);
         self.current = i;
         Ok(&self.segments[i])
