@@ -645,6 +645,25 @@ pub fn build_motion_into<'s, T: Real>(
 }
 
 impl<T: Real> Segment<T> {
+    /// The pose matrix of this segment's curve at `t` (also just outside its interval:
+    /// the one-sided limits at a joint are `segments[i].matrix(t)` and
+    /// `segments[i + 1].matrix(t)`).
+    ///
+    /// # Errors
+    /// [`Error::OnExceptionalSpace`].
+    pub fn matrix(&self, t: T) -> Result<[[T; 4]; 4]> {
+        matrix_of(&self.study(t))
+    }
+
+    /// The spatial twist of this segment's motion at `t` (one-sided at the joints).
+    ///
+    /// # Errors
+    /// [`Error::OnExceptionalSpace`].
+    pub fn twist(&self, t: T) -> Result<Twist<T>> {
+        let (c, dc) = self.curve.eval_with_derivative(t);
+        spatial_twist(&c, &dc)
+    }
+
     /// An all-zero segment to fill storage for [`build_motion_into`] (not a valid segment).
     #[must_use]
     pub fn placeholder() -> Self {

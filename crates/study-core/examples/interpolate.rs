@@ -1,0 +1,116 @@
+//! The main job: interpolate the shipped UR5e pick-and-place poses with a C¹ rational motion
+//! and report what was checked.
+//!
+//! Run with `cargo run --release -p study-core --example interpolate [-- poses.json]`.
+
+use serde_json::Value;
+use std::time::Instant;
+use study_core::{Continuity, Displacement, MotionCurve, MotionOptions, MotionSpline};
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
+    let path = std::env::args().nth(1).unwrap_or_else(|| {
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/poses.json").to_string()
+    });
+    let data: Value = serde_json::from_str(&std::fs::read_to_string(&path)?)?;
+    let num = |v: &Value| v.as_f64().ok_or("expected a number");
+    let mut poses = Vec::new();
+    for (i, p) in data["poses"]
+        .as_array()
+        .ok_or("no poses")?
+        .iter()
+        .enumerate()
+    {
+        let mut m = [[0.0; 4]; 4];
+        for r in 0..4 {
+            for c in 0..4 {
+                m[r][c] = num(&p[r][c])?;
+            }
+        }
+        poses.push(Displacement::from_matrix_with_tolerance(&m, 1e-6, i)?);
+    }
+    let params: Vec<f64> = data["params"]
+        .as_array()
+        .ok_or("no params")?
+        .iter()
+        .map(num)
+        .collect::<Result<_, _>>()?;
+    println!("{}", data["description"].as_str().unwrap_or(""));
+    println!("{} poses, parameters {:?}", poses.len(), params);
+
+    for continuity in [Continuity::C1, Continuity::Gc1] {
+        let options = MotionOptions {
+            continuity,
+            ..MotionOptions::default()
+        };
+        let start = Instant::now();
+        let motion = MotionSpline::new(&poses, Some(&params), &options)?;
+        let built = start.elapsed();
+        println!(
+            "\n{continuity:?} motion on {} ({} quartic segments) built in {:.1} µs",
+            motion.image(),
+            motion.segments().len(),
+            built.as_secs_f64() * 1e6
+        );
+        // Interpolation: the pose at t_i is pose i.
+        let mut worst = 0.0f64;
+        for (t, pose) in params.iter().zip(&poses) {
+            let (a, b) = (motion.matrix(*t)?, pose.to_matrix());
+            for r in 0..3 {
+                for c in 0..4 {
+                    worst = worst.max((a[r][c] - b[r][c]).abs());
+                }
+            }
+        }
+        println!("  interpolation error at the knots (max |ΔT|): {worst:.2e}");
+        // Continuity at the joints t_{2i+2}: left and right limits of pose and twist.
+        let segs = motion.segments();
+        for i in 0..segs.len() - 1 {
+            let t = segs[i].knots()[2];
+            let (l, r) = (segs[i].twist(t)?, segs[i + 1].twist(t)?);
+            let (ml, mr) = (segs[i].matrix(t)?, segs[i + 1].matrix(t)?);
+            let dpose = (0..3)
+                .flat_map(|r| (0..4).map(move |c| (r, c)))
+                .map(|(r, c)| (ml[r][c] - mr[r][c]).abs())
+                .fold(0.0, f64::max);
+            let (lv, rv) = (l.to_array(), r.to_array());
+            let jump = (0..6).map(|k| (lv[k] - rv[k]).powi(2)).sum::<f64>().sqrt()
+                / l.norm().max(r.norm());
+            let cos = (0..6).map(|k| lv[k] * rv[k]).sum::<f64>() / (l.norm() * r.norm());
+            println!(
+                "  joint at t = {t:.2}: pose jump {dpose:.1e}, twist jump {jump:.1e} (relative), twists parallel: 1 - cos = {:.1e}",
+                1.0 - cos
+            );
+        }
+        // Evaluate densely, without allocation per pose.
+        let (t0, tn) = motion.parameter_range();
+        let ts: Vec<f64> = (0..100_000)
+            .map(|k| t0 + (tn - t0) * k as f64 / 99_999.0)
+            .collect();
+        let mut out = vec![[[0.0; 4]; 4]; ts.len()];
+        let start = Instant::now();
+        motion.matrices_into(&ts, &mut out)?;
+        let dt = start.elapsed().as_secs_f64();
+        println!(
+            "  evaluated {} poses in {:.2} ms ({:.1} ns per pose)",
+            ts.len(),
+            dt * 1e3,
+            dt * 1e9 / ts.len() as f64
+        );
+        let mid = motion.matrix(0.5 * (t0 + tn))?;
+        println!(
+            "  flange position at t = {:.2} s: ({:.4}, {:.4}, {:.4}) m",
+            0.5 * (t0 + tn),
+            mid[0][3],
+            mid[1][3],
+            mid[2][3]
+        );
+    }
+    Ok(())
+}
