@@ -1,7 +1,7 @@
 //! Definition 1: the conic through three points of a hyperquadric, eqs. (13), (14).
 
 use crate::quadric::norm;
-use crate::quartic::{Poly4, quadratic};
+use crate::quartic::{Bern2, quadratic};
 use crate::{Error, Quadric, Real, Result, error::Point, error::Relation};
 
 /// The rational quadratic parametrisation (13) of the conic `C_{i0,i1,i2}` through three
@@ -79,7 +79,13 @@ impl<T: Real, const D: usize> Conic<T, D> {
             _ => (0, 1),
         };
         let tk = self.knots;
-        (tk[j] - tk[k]) * (tk[j] - tk[l]) * (t - tk[k]) * (t - tk[l])
+        // In units of the span, so that f32 does not overflow for long parameter ranges.
+        let span = tk[0].max(tk[1]).max(tk[2]) - tk[0].min(tk[1]).min(tk[2]);
+        let inv = T::ONE / span;
+        ((tk[j] - tk[k]) * inv)
+            * ((tk[j] - tk[l]) * inv)
+            * ((t - tk[k]) * inv)
+            * ((t - tk[l]) * inv)
     }
 
     /// The point `c(t)` of eq. (13) (a homogeneous coordinate vector).
@@ -112,13 +118,17 @@ impl<T: Real, const D: usize> Conic<T, D> {
     }
 }
 
-/// `f_j` of eq. (14) in the local parameter `u`, without the common factor `h^4`:
-/// `(u_j - u_k)(u_j - u_l)(u - u_k)(u - u_l)`.
-pub(crate) fn basis_local<T: Real>(u: [T; 3], j: usize) -> Poly4<T> {
+/// `f_j` of eq. (14) in Bernstein form over the interval `[a, b]`, in units of
+/// `Δ = t_{i4} - t_{i0}` (the common factor `Δ^4` is dropped); `knots` are the nodes
+/// `t_{i0}, t_{i2}, t_{i4}`.
+pub(crate) fn basis_bernstein<T: Real>(knots: [T; 3], j: usize, a: T, b: T) -> Bern2<T> {
     let (k, l) = match j {
         0 => (1, 2),
         1 => (0, 2),
         _ => (0, 1),
     };
-    quadratic((u[j] - u[k]) * (u[j] - u[l]), u[k], u[l])
+    let inv = T::ONE / (knots[2] - knots[0]);
+    let lin = |r: T| [(a - r) * inv, (b - r) * inv];
+    let lead = (knots[j] - knots[k]) * inv * ((knots[j] - knots[l]) * inv);
+    quadratic(lead, lin(knots[k]), lin(knots[l]))
 }

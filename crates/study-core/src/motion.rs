@@ -145,7 +145,7 @@ pub trait MotionCurve<T: Real> {
     /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
     fn twist(&self, t: T) -> Result<Twist<T>> {
         let i = self.segment_index(t)?;
-        let (c, dc) = self.segments()[i].curve.eval_with_derivative(t);
+        let (c, dc) = self.segments()[i].study_with_derivative(t);
         spatial_twist(&c, &dc)
     }
 
@@ -155,7 +155,7 @@ pub trait MotionCurve<T: Real> {
     /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
     fn body_twist(&self, t: T) -> Result<Twist<T>> {
         let i = self.segment_index(t)?;
-        let (c, dc) = self.segments()[i].curve.eval_with_derivative(t);
+        let (c, dc) = self.segments()[i].study_with_derivative(t);
         let xi = spatial_twist(&c, &dc)?;
         let pose = Biquaternion::from_array(c).to_displacement()?;
         Ok(to_body(&pose, &xi))
@@ -221,7 +221,7 @@ pub trait MotionCurve<T: Real> {
         }
         let mut cursor = Cursor::new(self);
         for (t, o) in ts.iter().zip(out.iter_mut()) {
-            let (c, dc) = cursor.segment(*t)?.curve.eval_with_derivative(*t);
+            let (c, dc) = cursor.segment(*t)?.study_with_derivative(*t);
             let xi = spatial_twist(&c, &dc)?;
             *o = if body {
                 to_body(&Biquaternion::from_array(c).to_displacement()?, &xi)
@@ -556,7 +556,8 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
         ends,
         |i, qb: QbCurve<T, D>| {
             let knots = qb.knots();
-            let curve: Quartic<T, 8> = qb.quartic().map(to_study);
+            let [p0, p1] = qb.pieces();
+            let pieces: [Quartic<T, 8>; 2] = [p0.map(to_study), p1.map(to_study)];
             let cp = qb.control_points();
             let control_points = [
                 to_study(&cp[0]),
@@ -569,7 +570,7 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
                 i,
                 Segment {
                     knots,
-                    curve,
+                    pieces,
                     control_points,
                 },
             )
@@ -660,7 +661,7 @@ impl<T: Real> Segment<T> {
     /// # Errors
     /// [`Error::OnExceptionalSpace`].
     pub fn twist(&self, t: T) -> Result<Twist<T>> {
-        let (c, dc) = self.curve.eval_with_derivative(t);
+        let (c, dc) = self.study_with_derivative(t);
         spatial_twist(&c, &dc)
     }
 
@@ -669,11 +670,12 @@ impl<T: Real> Segment<T> {
     pub fn placeholder() -> Self {
         Self {
             knots: [T::ZERO; 3],
-            curve: Quartic {
-                mid: T::ZERO,
-                inv_half: T::ZERO,
-                coeffs: [[T::ZERO; 8]; 5],
-            },
+            pieces: [Quartic {
+                start: T::ZERO,
+                end: T::ZERO,
+                inv_span: T::ZERO,
+                weighted: [[T::ZERO; 8]; 5],
+            }; 2],
             control_points: [[T::ZERO; 8]; 5],
         }
     }

@@ -25,10 +25,9 @@ use alloc::vec::Vec;
 ///     assert!(motion.displacement(i as f64).unwrap().approx_eq(p, 1e-12));
 /// }
 /// // Twists are continuous at the joints (C¹ by default).
-/// let (l, r) = (motion.segments()[0].curve(), motion.segments()[1].curve());
-/// let _ = (l, r);
-/// let t = motion.twist(2.0).unwrap();
-/// assert!(t.norm() > 0.0);
+/// let (s0, s1) = (&motion.segments()[0], &motion.segments()[1]);
+/// let (l, r) = (s0.twist(2.0).unwrap(), s1.twist(2.0).unwrap());
+/// assert!((0..6).all(|k| (l.to_array()[k] - r.to_array()[k]).abs() < 1e-12));
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct MotionSpline<T> {

@@ -1,9 +1,9 @@
 //! Definition 2 and Theorem 3: the quartic QB-curve of five control points on a hyperquadric,
 //! eqs. (15), (16).
 
-use crate::conic::basis_local;
+use crate::conic::basis_bernstein;
 use crate::quadric::norm;
-use crate::quartic::{Quartic, lincomb, mul2};
+use crate::quartic::{Quartic, lincomb, mul22};
 use crate::{Error, Quadric, Real, Result, error::Point, error::Relation};
 
 /// The quartic QB-curve `C_I` of Definition 2: control points `A_{i0} … A_{i4}` on a
@@ -36,7 +36,7 @@ use crate::{Error, Quadric, Real, Result, error::Point, error::Relation};
 pub struct QbCurve<T, const D: usize> {
     points: [[T; D]; 5],
     knots: [T; 3],
-    curve: Quartic<T, D>,
+    pieces: [Quartic<T, D>; 2],
 }
 
 /// The index pairs of condition (17) (ii) (ERRATA E5), in the order checked.
@@ -86,41 +86,67 @@ impl<T: Real, const D: usize> QbCurve<T, D> {
                 });
             }
         }
-        // Local parameter u in [-1, 1]; the nodes t0, t2, t4 become -1, u2, 1.
-        let mid = (knots[0] + knots[2]) * T::HALF;
-        let inv = T::TWO / (knots[2] - knots[0]);
-        let u = [-T::ONE, (knots[1] - mid) * inv, T::ONE];
-        let f0 = basis_local(u, 0);
-        let f2 = basis_local(u, 1);
-        let f4 = basis_local(u, 2);
+        // Unit representatives: the weights are then bounded by 1 (projectively nothing
+        // changes), which keeps f32 in range.
+        let unit: [[T; D]; 5] = core::array::from_fn(|j| {
+            let n = T::ONE / norm(&points[j]);
+            points[j].map(|v| v * n)
+        });
+        let w = |j: usize, k: usize| quadric.form(&unit[j], &unit[k]);
         let (a01, a02, a03, a04) = (w(0, 1), w(0, 2), w(0, 3), w(0, 4));
         let (a12, a13, a14) = (w(1, 2), w(1, 3), w(1, 4));
         let (a23, a24, a34) = (w(2, 3), w(2, 4), w(3, 4));
-        // eq. (16)
-        let q0 = mul2(
-            &f0,
-            &lincomb([a14 * a23, a13 * a24, a12 * a34], [&f0, &f2, &f4]),
-        );
-        let q1 = mul2(&f0, &f2).map(|c| c * (a04 * a23));
-        let q2 = mul2(&f2, &f2).map(|c| c * (a04 * a13));
-        let q3 = mul2(&f2, &f4).map(|c| c * (a04 * a12));
-        let q4 = mul2(
-            &f4,
-            &lincomb([a01 * a23, a02 * a13, a03 * a12], [&f0, &f2, &f4]),
-        );
-        let curve = Quartic::from_combination(knots[0], knots[2], &[q0, q1, q2, q3, q4], &points);
+        // eq. (16) in Bernstein form over [a, b]. The curve is stored as two pieces split at
+        // the middle node t_{i2}, so that all three interpolated points are end points of a
+        // piece, where the Bernstein form is exact (no cancellation of the vanishing terms).
+        let piece = |a: T, b: T| {
+            let f0 = basis_bernstein(knots, 0, a, b);
+            let f2 = basis_bernstein(knots, 1, a, b);
+            let f4 = basis_bernstein(knots, 2, a, b);
+            let q0 = mul22(
+                &f0,
+                &lincomb([a14 * a23, a13 * a24, a12 * a34], [&f0, &f2, &f4]),
+            );
+            let q1 = mul22(&f0, &f2).map(|c| c * (a04 * a23));
+            let q2 = mul22(&f2, &f2).map(|c| c * (a04 * a13));
+            let q3 = mul22(&f2, &f4).map(|c| c * (a04 * a12));
+            let q4 = mul22(
+                &f4,
+                &lincomb([a01 * a23, a02 * a13, a03 * a12], [&f0, &f2, &f4]),
+            );
+            Quartic::from_combination(a, b, &[q0, q1, q2, q3, q4], &unit)
+        };
+        let pieces = [piece(knots[0], knots[1]), piece(knots[1], knots[2])];
         Ok(Self {
             points,
             knots,
-            curve,
+            pieces,
         })
     }
 
-    /// `c_I(t)` (eq. (15)), from the stored power form.
+    /// `c_I(t)` (eq. (15)) up to a positive factor, from the stored Bernstein form.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: T) -> [T; D] {
-        self.curve.eval(t)
+        self.piece(t).eval_projective(t)
+    }
+
+    /// `c_I(t)` and its derivative, both up to the same positive factor `w(t)` (the tangent
+    /// line and the twist do not depend on it).
+    #[inline]
+    #[must_use]
+    pub fn eval_with_derivative(&self, t: T) -> ([T; D], [T; D]) {
+        self.piece(t).eval_projective_with_derivative(t)
+    }
+
+    /// The piece of the curve that covers `t`: `[t_{i0}, t_{i2})` or `[t_{i2}, t_{i4}]`.
+    #[inline]
+    fn piece(&self, t: T) -> &Quartic<T, D> {
+        if t < self.knots[1] {
+            &self.pieces[0]
+        } else {
+            &self.pieces[1]
+        }
     }
 
     /// The control points `A_{i0} … A_{i4}`.
@@ -135,9 +161,10 @@ impl<T: Real, const D: usize> QbCurve<T, D> {
         self.knots
     }
 
-    /// The curve in the centred power basis (the evaluation form).
+    /// The curve in Bernstein form (the evaluation form): two quartic pieces over
+    /// `[t_{i0}, t_{i2}]` and `[t_{i2}, t_{i4}]`, each up to its own positive factor.
     #[must_use]
-    pub fn quartic(&self) -> &Quartic<T, D> {
-        &self.curve
+    pub fn pieces(&self) -> &[Quartic<T, D>; 2] {
+        &self.pieces
     }
 }

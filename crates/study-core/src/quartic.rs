@@ -1,196 +1,230 @@
-//! Quartic polynomial curves in `R^D` in a local, centred power basis: the representation in
-//! which segments are stored and evaluated.
+//! Quartic polynomial curves in `R^D` in Bernstein form: the representation in which segments
+//! are stored and evaluated.
 //!
-//! A segment over `[t_0, t_4]` is stored as `c(t) = Σ_k p_k u^k` with the local parameter
-//! `u = (t - m) / h ∈ [-1, 1]`, `m = (t_0 + t_4)/2`, `h = (t_4 - t_0)/2`. The coefficients are
-//! computed by exact polynomial arithmetic on the factored form (14)–(16) in `u`, where all
-//! nodes lie in `[-1, 1]`, so no digits are lost to a large global parameter (the monomial
-//! basis in global `t` loses up to four digits on unlucky data). Evaluation is Horner's rule:
-//! 32 fused multiply-adds for a point in `P^7`.
+//! A segment over `[t_0, t_4]` is stored by its Bézier control points `b_0 … b_4`,
+//! `c(t) = Σ_i C(4, i) (1 - s)^{4-i} s^i b_i`, `s = (t - t_0)/(t_4 - t_0)`. They are computed
+//! by exact Bernstein arithmetic on the factored form (14)–(16), so `c(t_0) = b_0` and
+//! `c(t_4) = b_4` are free of cancellation (the monomial basis in global `t` loses up to four
+//! digits on unlucky data, and even a centred power basis loses about as many digits at the
+//! segment ends as the curve's coefficients exceed its values there).
+//!
+//! Evaluation uses the Horner form of the Bernstein basis (Volk–Schumaker): for `s ≤ ½`,
+//! `c(t) / (1 - s)^4 = Σ_i C(4, i) b_i r^i` with `r = s / (1 - s) ∈ [0, 1]`, and the mirrored
+//! form for `s > ½`. That is one division and 32 fused multiply-adds for a point of `P^7`, as
+//! cheap as the power basis, with the conditioning of the Bernstein basis. The dropped
+//! factor is a positive scalar: it changes neither the pose nor the twist (both are invariant
+//! under `c ↦ k(t) c`), so [`Quartic::eval_projective`] returns the point up to that factor.
 
 use crate::Real;
 
-/// A polynomial of degree ≤ 4 in `u`, coefficients `[c0, c1, c2, c3, c4]`.
-pub(crate) type Poly4<T> = [T; 5];
+const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
 
-/// `(u - r1)(u - r2)` times `k`, as a quartic coefficient array.
-pub(crate) fn quadratic<T: Real>(k: T, r1: T, r2: T) -> Poly4<T> {
-    [k * r1 * r2, -k * (r1 + r2), k, T::ZERO, T::ZERO]
+/// A polynomial of degree ≤ 2 in Bernstein form over the segment.
+pub(crate) type Bern2<T> = [T; 3];
+/// A polynomial of degree ≤ 4 in Bernstein form over the segment.
+pub(crate) type Bern4<T> = [T; 5];
+
+/// The Bernstein form of `k (t - r1)(t - r2)` over `[t_0, t_4]`, in units of the span
+/// (`t - r ↦ (t - r)/(t_4 - t_0)`); `lin = [(t_0 - r)/Δ, (t_4 - r)/Δ]` per root.
+pub(crate) fn quadratic<T: Real>(k: T, r1: [T; 2], r2: [T; 2]) -> Bern2<T> {
+    [
+        k * r1[0] * r2[0],
+        k * (r1[0] * r2[1] + r1[1] * r2[0]) * T::HALF,
+        k * r1[1] * r2[1],
+    ]
 }
 
-/// The product of two polynomials of degree ≤ 2 (a quartic).
-pub(crate) fn mul2<T: Real>(a: &Poly4<T>, b: &Poly4<T>) -> Poly4<T> {
-    let mut r = [T::ZERO; 5];
-    for i in 0..3 {
-        for j in 0..3 {
-            r[i + j] += a[i] * b[j];
-        }
-    }
-    r
+/// The product of two quadratics in Bernstein form (a quartic).
+pub(crate) fn mul22<T: Real>(a: &Bern2<T>, b: &Bern2<T>) -> Bern4<T> {
+    // c_k = Σ_{i+j=k} C(2,i) C(2,j) / C(4,k) a_i b_j
+    let s = T::from_f64(1.0 / 6.0);
+    let f23 = T::from_f64(2.0 / 3.0);
+    [
+        a[0] * b[0],
+        (a[0] * b[1] + a[1] * b[0]) * T::HALF,
+        (a[0] * b[2] + a[2] * b[0]) * s + (a[1] * b[1]) * f23,
+        (a[1] * b[2] + a[2] * b[1]) * T::HALF,
+        a[2] * b[2],
+    ]
 }
 
-/// `Σ s_i a_i` for quartics.
-pub(crate) fn lincomb<T: Real, const N: usize>(s: [T; N], a: [&Poly4<T>; N]) -> Poly4<T> {
-    let mut r = [T::ZERO; 5];
-    for (si, ai) in s.iter().zip(a.iter()) {
-        for k in 0..5 {
-            r[k] += *si * ai[k];
-        }
-    }
-    r
+/// `Σ s_i a_i` for quadratics.
+pub(crate) fn lincomb<T: Real>(s: [T; 3], a: [&Bern2<T>; 3]) -> Bern2<T> {
+    core::array::from_fn(|k| s[0] * a[0][k] + s[1] * a[1][k] + s[2] * a[2][k])
 }
 
-/// A quartic curve `[t_start, t_end] → R^D` stored in the centred power basis.
+/// A quartic curve `[t_start, t_end] → R^D` in Bernstein form.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Quartic<T, const D: usize> {
-    /// `m = (t_start + t_end) / 2`.
-    pub(crate) mid: T,
-    /// `1 / h` with `h = (t_end - t_start) / 2`.
-    pub(crate) inv_half: T,
-    /// `p_k`, the coefficient vectors of `u^k`.
-    pub(crate) coeffs: [[T; D]; 5],
+    pub(crate) start: T,
+    pub(crate) end: T,
+    pub(crate) inv_span: T,
+    /// `C(4, i) b_i`.
+    pub(crate) weighted: [[T; D]; 5],
 }
 
 impl<T: Real, const D: usize> Quartic<T, D> {
-    /// The curve `Σ_k Σ_j polys[j][k] points[j] u^k` over `[t_start, t_end]`, rescaled so
-    /// that the largest coefficient has magnitude 1 (a projective curve: the scale is free).
+    /// The curve `Σ_j polys[j] points[j]` (quartics in Bernstein form) over
+    /// `[t_start, t_end]`, rescaled so that the largest control coordinate has magnitude 1
+    /// (a projective curve: the scale is free).
     pub(crate) fn from_combination<const N: usize>(
         t_start: T,
         t_end: T,
-        polys: &[Poly4<T>; N],
+        polys: &[Bern4<T>; N],
         points: &[[T; D]; N],
     ) -> Self {
-        let mut coeffs = [[T::ZERO; D]; 5];
+        let mut b = [[T::ZERO; D]; 5];
         for (poly, point) in polys.iter().zip(points.iter()) {
-            for (k, c) in coeffs.iter_mut().enumerate() {
+            for (k, c) in b.iter_mut().enumerate() {
                 for (ci, pi) in c.iter_mut().zip(point.iter()) {
                     *ci += poly[k] * *pi;
                 }
             }
         }
         let mut big = T::ZERO;
-        for v in coeffs.iter().flatten() {
+        for v in b.iter().flatten() {
             big = big.max(v.abs());
         }
-        if big > T::ZERO && big.is_finite() {
-            let s = T::ONE / big;
-            for v in coeffs.iter_mut().flatten() {
-                *v *= s;
+        let s = if big > T::ZERO && big.is_finite() {
+            T::ONE / big
+        } else {
+            T::ONE
+        };
+        for (k, c) in b.iter_mut().enumerate() {
+            let w = s * T::from_f64(BINOM4[k]);
+            for v in c.iter_mut() {
+                *v *= w;
             }
         }
         Self {
-            mid: (t_start + t_end) * T::HALF,
-            inv_half: T::TWO / (t_end - t_start),
-            coeffs,
+            start: t_start,
+            end: t_end,
+            inv_span: T::ONE / (t_end - t_start),
+            weighted: b,
         }
     }
 
-    /// The same curve under a linear map of `R^D → R^E` applied to every coefficient.
+    /// The same curve under a linear map of `R^D → R^E` applied to every control point.
     pub(crate) fn map<const E: usize>(&self, f: impl Fn(&[T; D]) -> [T; E]) -> Quartic<T, E> {
         Quartic {
-            mid: self.mid,
-            inv_half: self.inv_half,
-            coeffs: [
-                f(&self.coeffs[0]),
-                f(&self.coeffs[1]),
-                f(&self.coeffs[2]),
-                f(&self.coeffs[3]),
-                f(&self.coeffs[4]),
-            ],
+            start: self.start,
+            end: self.end,
+            inv_span: self.inv_span,
+            weighted: core::array::from_fn(|k| f(&self.weighted[k])),
         }
     }
 
-    /// The local parameter `u` of `t`.
+    /// `c(t) / w(t)` for a positive scalar `w(t)` (`(1 - s)^4` or `s^4`): the point of
+    /// `P^{D-1}` at `t`, the cheap way.
     #[inline]
     #[must_use]
-    pub fn local(&self, t: T) -> T {
-        (t - self.mid) * self.inv_half
+    pub fn eval_projective(&self, t: T) -> [T; D] {
+        let s = (t - self.start) * self.inv_span;
+        let b = &self.weighted;
+        if s <= T::HALF {
+            let r = s / (T::ONE - s);
+            let mut acc = b[4];
+            for k in (0..4).rev() {
+                for i in 0..D {
+                    acc[i] = acc[i] * r + b[k][i];
+                }
+            }
+            acc
+        } else {
+            let r = (T::ONE - s) / s;
+            let mut acc = b[0];
+            for k in 1..5 {
+                for i in 0..D {
+                    acc[i] = acc[i] * r + b[k][i];
+                }
+            }
+            acc
+        }
     }
 
-    /// `c(t)` by Horner's rule.
-    #[inline]
+    /// `c(t)` itself (the Bernstein sum with its factor).
     #[must_use]
     pub fn eval(&self, t: T) -> [T; D] {
-        let u = self.local(t);
-        let c = &self.coeffs;
-        let mut r = c[4];
-        for k in (0..4).rev() {
-            for i in 0..D {
-                r[i] = r[i] * u + c[k][i];
-            }
+        let s = (t - self.start) * self.inv_span;
+        let mut p = self.eval_projective(t);
+        let w = if s <= T::HALF { T::ONE - s } else { s };
+        let w2 = w * w;
+        for v in p.iter_mut() {
+            *v *= w2 * w2;
         }
-        r
+        p
     }
 
-    /// `c(t)` and `dc/dt`.
+    /// `(g(t), g'(t))` for `g = c / w` with the positive scalar `w` of
+    /// [`Quartic::eval_projective`]: enough for poses and twists, which do not see `w`.
     #[inline]
     #[must_use]
-    pub fn eval_with_derivative(&self, t: T) -> ([T; D], [T; D]) {
-        let u = self.local(t);
-        let c = &self.coeffs;
-        let mut r = c[4];
+    pub fn eval_projective_with_derivative(&self, t: T) -> ([T; D], [T; D]) {
+        let s = (t - self.start) * self.inv_span;
+        let b = &self.weighted;
+        let (r, drdt, order) = if s <= T::HALF {
+            let q = T::ONE / (T::ONE - s);
+            (s * q, q * q * self.inv_span, false)
+        } else {
+            let q = T::ONE / s;
+            ((T::ONE - s) * q, -q * q * self.inv_span, true)
+        };
+        let at = |k: usize| if order { &b[4 - k] } else { &b[k] };
+        let mut acc = *at(4);
         let mut d = [T::ZERO; D];
         for k in (0..4).rev() {
+            let bk = at(k);
             for i in 0..D {
-                d[i] = d[i] * u + r[i];
-                r[i] = r[i] * u + c[k][i];
+                d[i] = d[i] * r + acc[i];
+                acc[i] = acc[i] * r + bk[i];
             }
         }
         for v in d.iter_mut() {
-            *v *= self.inv_half;
+            *v *= drdt;
         }
-        (r, d)
+        (acc, d)
     }
 
     /// The parameter interval `[t_start, t_end]`.
     #[must_use]
     pub fn interval(&self) -> (T, T) {
-        let h = T::ONE / self.inv_half;
-        (self.mid - h, self.mid + h)
+        (self.start, self.end)
     }
 
-    /// The coefficients `p_k` of `u^k`, `u = (t - m)/h`.
+    /// The Bézier control points of the same polynomial over another interval `[a, b]`
+    /// (by blossoming: `B_k = blossom(a^{4-k}, b^k)`); exact in exact arithmetic, and well
+    /// conditioned while `[a, b]` is not much longer than the curve's own interval.
     #[must_use]
-    pub fn power_coefficients(&self) -> &[[T; D]; 5] {
-        &self.coeffs
+    pub fn bezier_points_over(&self, a: T, b: T) -> [[T; D]; 5] {
+        let base = self.bezier_points();
+        let (sa, sb) = (
+            (a - self.start) * self.inv_span,
+            (b - self.start) * self.inv_span,
+        );
+        core::array::from_fn(|k| {
+            let mut p = base;
+            for level in 0..4 {
+                let u = if level < 4 - k { sa } else { sb };
+                for i in 0..4 - level {
+                    for c in 0..D {
+                        p[i][c] = p[i][c] + u * (p[i + 1][c] - p[i][c]);
+                    }
+                }
+            }
+            p[0]
+        })
     }
 
     /// The Bézier (Bernstein) control points `b_0 … b_4` of the curve over its interval:
     /// `c(t) = Σ_i C(4, i) (1 - s)^{4-i} s^i b_i`, `s = (t - t_start)/(t_end - t_start)`.
     ///
-    /// For a curve in `P^D` these are homogeneous control points of the rational curve: the
-    /// exact rational form for CAGD export.
+    /// For a curve in `P^{D-1}` these are homogeneous control points of the rational curve:
+    /// the exact rational form for CAGD export.
     #[must_use]
     pub fn bezier_points(&self) -> [[T; D]; 5] {
-        // u = 2s - 1: power coefficients in s first.
-        let binom = [
-            [1.0, 0.0, 0.0, 0.0, 0.0],
-            [1.0, 1.0, 0.0, 0.0, 0.0],
-            [1.0, 2.0, 1.0, 0.0, 0.0],
-            [1.0, 3.0, 3.0, 1.0, 0.0],
-            [1.0, 4.0, 6.0, 4.0, 1.0],
-        ];
-        let mut ps = [[T::ZERO; D]; 5];
-        for (k, ck) in self.coeffs.iter().enumerate() {
-            // (2s - 1)^k = Σ_j C(k, j) 2^j s^j (-1)^{k-j}
-            for j in 0..=k {
-                let sign = if (k - j) % 2 == 0 { 1.0 } else { -1.0 };
-                let f = T::from_f64(binom[k][j] * [1.0, 2.0, 4.0, 8.0, 16.0][j] * sign);
-                for i in 0..D {
-                    ps[j][i] += f * ck[i];
-                }
-            }
-        }
-        // power basis in s -> Bernstein: b_i = Σ_{j<=i} C(i, j)/C(4, j) P_j
-        let mut b = [[T::ZERO; D]; 5];
-        for (i, bi) in b.iter_mut().enumerate() {
-            for j in 0..=i {
-                let f = T::from_f64(binom[i][j] / binom[4][j]);
-                for k in 0..D {
-                    bi[k] += f * ps[j][k];
-                }
-            }
-        }
-        b
+        core::array::from_fn(|k| {
+            let w = T::ONE / T::from_f64(BINOM4[k]);
+            self.weighted[k].map(|v| v * w)
+        })
     }
 }

@@ -7,12 +7,14 @@ use crate::{Biquaternion, Real};
 /// One segment of a spline motion: the QB-curve `C_i` over `[t_{2i}, t_{2i+2}]`, carried to
 /// Study coordinates (`P^7`) whatever kinematic image it was built on.
 ///
-/// Memory: 85 scalars, 680 bytes in f64, 340 in f32 (`knots`, the power form and the
-/// paper's five control points).
+/// It is stored as two Bézier quartics split at the interpolated middle parameter
+/// `t_{2i+1}` (so that every input pose is the end point of a piece and is reproduced without
+/// cancellation), plus the paper's five control points. Memory: 129 scalars, 1032 bytes in
+/// f64, 516 in f32.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Segment<T> {
     pub(crate) knots: [T; 3],
-    pub(crate) curve: Quartic<T, 8>,
+    pub(crate) pieces: [Quartic<T, 8>; 2],
     pub(crate) control_points: [[T; 8]; 5],
 }
 
@@ -36,24 +38,54 @@ impl<T: Real> Segment<T> {
         &self.control_points
     }
 
-    /// The curve in its evaluation form (centred power basis).
+    /// The two Bézier pieces of the evaluation form, over `[t_{2i}, t_{2i+1}]` and
+    /// `[t_{2i+1}, t_{2i+2}]`.
     #[must_use]
-    pub fn curve(&self) -> &Quartic<T, 8> {
-        &self.curve
+    pub fn pieces(&self) -> &[Quartic<T, 8>; 2] {
+        &self.pieces
     }
 
-    /// The homogeneous Study point `c(t)`.
+    /// The piece covering `t` (`t < t_{2i+1}`: the first).
+    #[inline]
+    #[must_use]
+    pub fn piece(&self, t: T) -> &Quartic<T, 8> {
+        if t < self.knots[1] {
+            &self.pieces[0]
+        } else {
+            &self.pieces[1]
+        }
+    }
+
+    /// The homogeneous Study point at `t` (up to a positive factor, see [`Quartic`]).
     #[inline]
     #[must_use]
     pub fn study(&self, t: T) -> [T; 8] {
-        self.curve.eval(t)
+        self.piece(t).eval_projective(t)
     }
 
-    /// The Bézier control points of the quartic `c(t)` in `P^7` over the segment's interval:
-    /// the segment as an exact rational curve, ready for export.
+    /// The homogeneous Study point at `t` and its derivative, up to one positive factor.
+    #[inline]
+    #[must_use]
+    pub fn study_with_derivative(&self, t: T) -> ([T; 8], [T; 8]) {
+        self.piece(t).eval_projective_with_derivative(t)
+    }
+
+    /// The Bézier control points of the quartic `c(t)` in `P^7` over the whole segment
+    /// `[t_{2i}, t_{2i+2}]`: the segment as one exact rational curve, ready for export
+    /// (obtained from the first piece by blossoming).
     #[must_use]
     pub fn bezier_points(&self) -> [[T; 8]; 5] {
-        self.curve.bezier_points()
+        self.pieces[0].bezier_points_over(self.knots[0], self.knots[2])
+    }
+
+    /// The two pieces' Bézier control points (the accurate exact form: each piece is the
+    /// quartic of the segment restricted to half of it).
+    #[must_use]
+    pub fn bezier_pieces(&self) -> [[[T; 8]; 5]; 2] {
+        [
+            self.pieces[0].bezier_points(),
+            self.pieces[1].bezier_points(),
+        ]
     }
 
     /// The path of the body point `x` during this segment as an exact rational Bézier curve
