@@ -1,0 +1,536 @@
+//! `MotionSpline` and `Segment`: the spline motion of section 4 (Algorithm 1) as frozen
+//! Python classes, safe to share between threads.
+
+use crate::convert::{
+    Input, flat, flat2, items, matrix, read, read_optional, shape_text, to_numpy, with_core,
+};
+use crate::errors::{item_error, to_py};
+use crate::functions::{displacements, rigidity_tolerance};
+use numpy::PyArrayDyn;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyString, PyTuple};
+use study_core::{
+    Continuity, Displacement, Error, ImageChoice, ImageKind, Motion, MotionCurve, MotionOptions,
+    MotionSpline, ParameterRule, Segment, Twist,
+};
+
+fn image_name(kind: ImageKind) -> &'static str {
+    match kind {
+        ImageKind::Sphere => "sphere",
+        ImageKind::Cylinder => "cylinder",
+        _ => "study",
+    }
+}
+
+fn continuity_name(c: Continuity) -> &'static str {
+    match c {
+        Continuity::Gc1 => "GC1",
+        _ => "C1",
+    }
+}
+
+fn parse_continuity(s: &str) -> PyResult<Continuity> {
+    match s.to_ascii_uppercase().as_str() {
+        "C1" => Ok(Continuity::C1),
+        "GC1" => Ok(Continuity::Gc1),
+        _ => Err(PyValueError::new_err(format!(
+            "continuity must be \"C1\" or \"GC1\", got {s:?}"
+        ))),
+    }
+}
+
+fn parse_image(s: &str) -> PyResult<ImageChoice> {
+    match s.to_ascii_lowercase().as_str() {
+        "auto" => Ok(ImageChoice::Auto),
+        "study" => Ok(ImageChoice::Study),
+        "sphere" => Ok(ImageChoice::Sphere),
+        "cylinder" => Ok(ImageChoice::Cylinder),
+        _ => Err(PyValueError::new_err(format!(
+            "image must be \"auto\", \"study\", \"sphere\" or \"cylinder\", got {s:?}"
+        ))),
+    }
+}
+
+fn parse_frame(s: &str) -> PyResult<bool> {
+    match s {
+        "spatial" => Ok(false),
+        "body" => Ok(true),
+        _ => Err(PyValueError::new_err(format!(
+            "frame must be \"spatial\" or \"body\", got {s:?}"
+        ))),
+    }
+}
+
+fn positive_tolerance(name: &str, v: Option<f64>, default: f64) -> PyResult<f64> {
+    match v {
+        None => Ok(default),
+        Some(t) if t >= 0.0 && t.is_finite() => Ok(t),
+        Some(t) => Err(PyValueError::new_err(format!(
+            "{name} must be a finite number >= 0, got {t}"
+        ))),
+    }
+}
+
+/// Where the first failing parameter of a batch is: `probe` is the single-item evaluation.
+fn locate(ts: &[f64], probe: impl Fn(f64) -> Result<(), Error>) -> Option<(usize, Error)> {
+    ts.iter()
+        .enumerate()
+        .find_map(|(k, t)| probe(*t).err().map(|e| (k, e)))
+}
+
+/// Batch evaluation shared by `MotionSpline` and `Segment`: everything runs without the GIL.
+struct Eval<'a, M> {
+    curve: &'a M,
+}
+
+impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
+    fn fail(&self, py: Python<'_>, t: &Input, e: Error, probe: impl Fn(f64) -> Result<(), Error>) -> PyErr {
+        let batch = !t.shape.is_empty();
+        match locate(&t.data, probe) {
+            Some((k, e)) => item_error(py, &e, "t", k, batch),
+            None => to_py(py, &e, "", None),
+        }
+    }
+
+    fn matrices<'py>(&self, py: Python<'py>, t: &Input) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let ts = &t.data;
+        let res = py.detach(|| {
+            let mut out = vec![[[0.0; 4]; 4]; ts.len()];
+            self.curve.matrices_into(ts, &mut out).map(|()| out)
+        });
+        match res {
+            Ok(v) => to_numpy(py, with_core(&t.shape, &[4, 4]), flat2(v)),
+            Err(e) => Err(self.fail(py, t, e, |x| self.curve.matrix(x).map(|_| ()))),
+        }
+    }
+
+    fn study<'py>(&self, py: Python<'py>, t: &Input) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let ts = &t.data;
+        let res = py.detach(|| {
+            let mut out = vec![[0.0; 8]; ts.len()];
+            self.curve.study_into(ts, &mut out).map(|()| out)
+        });
+        match res {
+            Ok(v) => to_numpy(py, with_core(&t.shape, &[8]), flat(v)),
+            Err(e) => Err(self.fail(py, t, e, |x| self.curve.study(x).map(|_| ()))),
+        }
+    }
+
+    fn twists<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Input,
+        body: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let ts = &t.data;
+        let res = py.detach(|| {
+            let mut out = vec![Twist::default(); ts.len()];
+            self.curve
+                .twists_into(ts, body, &mut out)
+                .map(|()| out.iter().map(Twist::to_array).collect::<Vec<_>>())
+        });
+        match res {
+            Ok(v) => to_numpy(py, with_core(&t.shape, &[6]), flat(v)),
+            Err(e) => Err(self.fail(py, t, e, |x| {
+                if body {
+                    self.curve.body_twist(x).map(|_| ())
+                } else {
+                    self.curve.twist(x).map(|_| ())
+                }
+            })),
+        }
+    }
+
+    fn points<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Input,
+        x: &Input,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let lead = crate::convert::leading_shape(x, "X", &[3])?;
+        let xs = items::<3>(&x.data);
+        let ts = &t.data;
+        let res = py.detach(|| {
+            let mut out = vec![[0.0; 3]; ts.len() * xs.len()];
+            self.curve.points_into(ts, xs, &mut out).map(|()| out)
+        });
+        let mut shape = t.shape.clone();
+        shape.extend_from_slice(&lead);
+        match res {
+            Ok(v) => to_numpy(py, with_core(&shape, &[3]), flat(v)),
+            Err(e) => Err(self.fail(py, t, e, |s| self.curve.matrix(s).map(|_| ()))),
+        }
+    }
+}
+
+/// A rational spline motion through given poses (section 4 of the paper, Algorithm 1).
+///
+/// ``poses`` has shape ``(N, 4, 4)`` (usual ``[[R, p], [0, 0, 0, 1]]`` matrices, N >= 3).
+/// ``params`` are the parameters ``t_0 < ... < t_{N-1}`` of the poses: an array of shape
+/// ``(N,)``, ``None`` or ``"uniform"`` for ``t_i = i``, or ``"chord"`` for chord length in SE(3)
+/// (rotation angle in radians plus distance divided by ``length_scale``).
+///
+/// ``continuity`` is ``"C1"`` (continuous velocity, the default) or ``"GC1"`` (the paper's
+/// common tangent); ``design_parameters`` of shape ``(N_joints, 2)`` give
+/// ``[s_{i,3}, s_{i+1,1}]`` per joint explicitly; ``end_poses`` of shape ``(2, 4, 4)`` the poses
+/// of the end control points ``A_{0,1}``, ``A_{n/2-1,3}``. ``image`` selects the kinematic
+/// image: ``"auto"`` (the sphere S^3 for poses turning about one point, the cylinder Z^3 for
+/// planar poses, Study's quadric M6 otherwise), ``"study"``, ``"sphere"`` or ``"cylinder"``.
+/// ``tolerance`` is the relative tolerance of the conditions (17), ``image_tolerance`` that of
+/// recognising spherical and planar data, ``rigidity_tolerance`` that of checking the poses.
+///
+/// The motion interpolates every pose at its parameter, is C^1 (or GC^1) at the joints and
+/// rational (degree 8 point paths) on each segment; it is invariant under changes of the
+/// fixed and moving frames (CTI). Immutable and safe to evaluate from several threads.
+#[pyclass(name = "MotionSpline", module = "study_kinematics", frozen)]
+pub struct PyMotionSpline {
+    inner: MotionSpline<f64>,
+    continuity: Continuity,
+}
+
+impl PyMotionSpline {
+    fn eval(&self) -> Eval<'_, MotionSpline<f64>> {
+        Eval { curve: &self.inner }
+    }
+}
+
+#[pymethods]
+impl PyMotionSpline {
+    #[new]
+    #[pyo3(signature = (
+        poses,
+        params = None,
+        *,
+        continuity = "C1",
+        design_parameters = None,
+        end_poses = None,
+        image = "auto",
+        length_scale = 1.0,
+        tolerance = None,
+        image_tolerance = None,
+        rigidity_tolerance = None,
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        poses: &Bound<'_, PyAny>,
+        params: Option<&Bound<'_, PyAny>>,
+        continuity: &str,
+        design_parameters: Option<&Bound<'_, PyAny>>,
+        end_poses: Option<&Bound<'_, PyAny>>,
+        image: &str,
+        length_scale: f64,
+        tolerance: Option<f64>,
+        image_tolerance: Option<f64>,
+        rigidity_tolerance: Option<f64>,
+    ) -> PyResult<Self> {
+        let continuity = parse_continuity(continuity)?;
+        let image = parse_image(image)?;
+        let defaults = MotionOptions::<f64>::default();
+        let tolerance = positive_tolerance("tolerance", tolerance, defaults.tolerance)?;
+        let image_tolerance =
+            positive_tolerance("image_tolerance", image_tolerance, defaults.image_tolerance)?;
+        let rigidity = self::rigidity_tolerance(rigidity_tolerance)?;
+
+        let poses_in = read(poses, "poses")?;
+        poses_in.check_batch("poses", &[4, 4], "(N, 4, 4)")?;
+
+        let (rule, knots) = match params {
+            None => (ParameterRule::Uniform, None),
+            Some(p) if p.is_none() => (ParameterRule::Uniform, None),
+            Some(p) if p.is_instance_of::<PyString>() => {
+                let s: String = p.extract()?;
+                match s.as_str() {
+                    "uniform" => (ParameterRule::Uniform, None),
+                    "chord" => {
+                        if !(length_scale > 0.0 && length_scale.is_finite()) {
+                            return Err(PyValueError::new_err(format!(
+                                "length_scale must be a finite number > 0, got {length_scale}"
+                            )));
+                        }
+                        (ParameterRule::ChordLength { length_scale }, None)
+                    }
+                    _ => {
+                        return Err(PyValueError::new_err(format!(
+                            "params must be an array of shape (N,), None, \"uniform\" or \"chord\", got {s:?}"
+                        )));
+                    }
+                }
+            }
+            Some(p) => {
+                let t = read(p, "params")?;
+                if t.shape.len() != 1 {
+                    return Err(PyValueError::new_err(format!(
+                        "expected params of shape (N,), got {}",
+                        shape_text(&t.shape)
+                    )));
+                }
+                (ParameterRule::Uniform, Some(t.data))
+            }
+        };
+
+        let design = match read_optional(design_parameters, "design_parameters")? {
+            Some(d) => {
+                d.check_batch("design_parameters", &[2], "(N_joints, 2)")?;
+                Some(items::<2>(&d.data).to_vec())
+            }
+            None => None,
+        };
+
+        let ends = match read_optional(end_poses, "end_poses")? {
+            Some(e) => {
+                e.check_batch("end_poses", &[4, 4], "(2, 4, 4)")?;
+                if e.shape[0] != 2 {
+                    return Err(PyValueError::new_err(format!(
+                        "expected end_poses of shape (2, 4, 4), got {}",
+                        shape_text(&e.shape)
+                    )));
+                }
+                let (_, d) = displacements(py, &e, "end_poses", rigidity, "end_poses: ")?;
+                Some([d[0], d[1]])
+            }
+            None => None,
+        };
+
+        let ms = items::<16>(&poses_in.data);
+        let built = py.detach(|| {
+            let poses = ms
+                .iter()
+                .enumerate()
+                .map(|(i, m)| Displacement::from_matrix_with_tolerance(&matrix(m), rigidity, i))
+                .collect::<Result<Vec<_>, Error>>()?;
+            let options = MotionOptions {
+                continuity,
+                design_parameters: design.as_deref(),
+                end_poses: ends,
+                image,
+                tolerance,
+                image_tolerance,
+            };
+            MotionSpline::with_rule(&poses, knots.as_deref(), rule, &options)
+        });
+        match built {
+            Ok(inner) => Ok(Self { inner, continuity }),
+            Err(e) => Err(to_py(py, &e, "", None)),
+        }
+    }
+
+    /// The parameters ``t_i`` of the poses, shape ``(N,)`` (as given, or as chosen by the
+    /// rule).
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let p = self.inner.params().to_vec();
+        to_numpy(py, vec![p.len()], p)
+    }
+
+    /// The kinematic image the motion was built on: ``"study"``, ``"sphere"`` or
+    /// ``"cylinder"``.
+    #[getter]
+    fn image(&self) -> &'static str {
+        image_name(self.inner.image())
+    }
+
+    /// The continuity of the default design parameters: ``"C1"`` or ``"GC1"``.
+    #[getter]
+    fn continuity(&self) -> &'static str {
+        continuity_name(self.continuity)
+    }
+
+    /// ``(t_0, t_n)``: the interval on which the motion is defined.
+    #[getter]
+    fn parameter_range(&self) -> (f64, f64) {
+        self.inner.parameter_range()
+    }
+
+    /// The segments (quartic QB-curves, Definition 2), in order.
+    #[getter]
+    fn segments<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let image = self.inner.image();
+        let segs: Vec<PySegment> = self
+            .inner
+            .segments()
+            .iter()
+            .enumerate()
+            .map(|(index, s)| PySegment {
+                inner: *s,
+                image,
+                index,
+            })
+            .collect();
+        PyTuple::new(py, segs)
+    }
+
+    /// The poses ``γ(t)``: a scalar gives ``(4, 4)``, an array of shape ``S`` gives
+    /// ``S + (4, 4)``. At a joint the right-hand segment is used.
+    ///
+    /// Parameters outside ``[t_0, t_n]`` raise ``ParameterError`` naming the index.
+    fn matrices<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let t = read(t, "t")?;
+        self.eval().matrices(py, &t)
+    }
+
+    /// The homogeneous Study points ``c(t)`` of the spline curve (eq. (16); any scale):
+    /// ``S + (8,)``.
+    fn study<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let t = read(t, "t")?;
+        self.eval().study(py, &t)
+    }
+
+    /// The twists ``(ω, v)`` from the exact derivative of the curve: ``S + (6,)``.
+    ///
+    /// ``frame="spatial"``: ``Ṫ T⁻¹ = [[ω^, v], [0, 0]]`` (fixed frame); ``frame="body"``:
+    /// ``T⁻¹ Ṫ`` (moving frame).
+    #[pyo3(signature = (t, frame = "spatial"))]
+    fn twists<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+        frame: &str,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let body = parse_frame(frame)?;
+        let t = read(t, "t")?;
+        self.eval().twists(py, &t, body)
+    }
+
+    /// The paths of body points ``X`` (shape ``(K, 3)`` or ``(3,)``, coordinates in the moving
+    /// frame): ``S + (K, 3)``, e.g. ``(M,), (K, 3) -> (M, K, 3)``.
+    #[allow(non_snake_case)]
+    fn points<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+        X: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let t = read(t, "t")?;
+        let x = read(X, "X")?;
+        self.eval().points(py, &t, &x)
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.segments().len()
+    }
+
+    fn __repr__(&self) -> String {
+        let (a, b) = self.inner.parameter_range();
+        format!(
+            "MotionSpline({} poses, {} segments, image={:?}, continuity={:?}, t in [{a}, {b}])",
+            self.inner.params().len(),
+            self.inner.segments().len(),
+            image_name(self.inner.image()),
+            continuity_name(self.continuity),
+        )
+    }
+}
+
+/// One segment of a ``MotionSpline``: the quartic QB-curve ``C_i`` over
+/// ``[t_{2i}, t_{2i+2}]`` (Definition 2), in Study coordinates.
+///
+/// Its evaluation methods use this segment alone, also at its end ``t_{2i+2}``, where the
+/// spline itself switches to the next segment: comparing two neighbours there checks the
+/// continuity at a joint.
+#[pyclass(name = "Segment", module = "study_kinematics", frozen)]
+pub struct PySegment {
+    inner: Segment<f64>,
+    image: ImageKind,
+    index: usize,
+}
+
+impl PySegment {
+    fn with_eval<R>(&self, f: impl FnOnce(&Eval<'_, Motion<'_, f64>>) -> R) -> R {
+        let motion = Motion::from_segments(core::slice::from_ref(&self.inner), self.image);
+        f(&Eval { curve: &motion })
+    }
+}
+
+#[pymethods]
+impl PySegment {
+    /// The segment's number ``i``.
+    #[getter]
+    fn index(&self) -> usize {
+        self.index
+    }
+
+    /// ``(t_{2i}, t_{2i+1}, t_{2i+2})``: start, interpolated middle, end.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        to_numpy(py, vec![3], self.inner.knots().to_vec())
+    }
+
+    /// The paper's control points ``A_{i,0} ... A_{i,4}`` in Study coordinates, shape ``(5, 8)``
+    /// (homogeneous: any scale).
+    #[getter]
+    fn control_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        to_numpy(py, vec![5, 8], flat(self.inner.control_points().to_vec()))
+    }
+
+    /// The Bézier control points of the quartic ``c(t)`` over the segment's interval, shape
+    /// ``(5, 8)``: the segment as an exact rational curve.
+    #[getter]
+    fn bezier_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        to_numpy(py, vec![5, 8], flat(self.inner.bezier_points().to_vec()))
+    }
+
+    /// The path of each body point ``X`` (``(3,)`` or ``(..., 3)``) during this segment as an
+    /// exact rational Bézier curve of degree 8: homogeneous control points ``(w, w x, w y, w z)``,
+    /// shape ``(9, 4)`` or ``(..., 9, 4)``.
+    #[allow(non_snake_case)]
+    fn point_path_bezier<'py>(
+        &self,
+        py: Python<'py>,
+        X: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let x = read(X, "X")?;
+        crate::functions::unary::<3, 36>(py, &x, "X", &[3], &[9, 4], |_, p| {
+            let b = self.inner.point_path_bezier(*p);
+            Ok(core::array::from_fn(|k| b[k / 4][k % 4]))
+        })
+    }
+
+    /// The poses of this segment at ``t`` in ``[t_{2i}, t_{2i+2}]``: ``S + (4, 4)``.
+    fn matrices<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let t = read(t, "t")?;
+        self.with_eval(|e| e.matrices(py, &t))
+    }
+
+    /// The homogeneous Study points of this segment: ``S + (8,)``.
+    fn study<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let t = read(t, "t")?;
+        self.with_eval(|e| e.study(py, &t))
+    }
+
+    /// The twists ``(ω, v)`` of this segment: ``S + (6,)``; ``frame`` as for
+    /// ``MotionSpline.twists``.
+    #[pyo3(signature = (t, frame = "spatial"))]
+    fn twists<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+        frame: &str,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let body = parse_frame(frame)?;
+        let t = read(t, "t")?;
+        self.with_eval(|e| e.twists(py, &t, body))
+    }
+
+    fn __repr__(&self) -> String {
+        let [a, m, b] = self.inner.knots();
+        format!("Segment(index={}, params=({a}, {m}, {b}))", self.index)
+    }
+}
