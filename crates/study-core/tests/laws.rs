@@ -747,3 +747,74 @@ mod degenerate_images {
         );
     }
 }
+
+/// ERRATA E2/E3: without the bar, `c · y · c_e` (eqs. (12), (18)) and `b · y · b_e` (eq. (9))
+/// are not point maps (the primal part of the image of a point is not real); with the bar
+/// they are, and they equal matrix (7).
+#[test]
+fn printed_eq_12_without_the_bar_is_not_a_point_map() {
+    let t = Displacement::from_axis_angle([1.0, -2.0, 0.5], 0.9, [1.0, 2.0, -3.0]).unwrap();
+    let c = Biquaternion::from_displacement(&t);
+    let y = Biquaternion::from_homogeneous_point([1.0, 0.5, -0.25, 2.0]);
+    let printed = c * y * c.e_conjugate();
+    let corrected = c.conjugate() * y * c.e_conjugate();
+    assert!(
+        printed.primal.vector().iter().any(|v| v.abs() > 1e-3),
+        "printed form maps a point to a non-point"
+    );
+    assert!(corrected.primal.vector().iter().all(|v| v.abs() < 1e-15));
+    assert!(corrected.dual.w.abs() < 1e-15);
+    let x = corrected.dual.vector();
+    let want = t.transform_point([0.5, -0.25, 2.0]);
+    assert!((0..3).all(|k| (x[k] / corrected.primal.w - want[k]).abs() < 1e-14));
+}
+
+/// ERRATA E5: each of the six pairs of (17)(ii) is needed; a conjugate pair outside the list
+/// (`<a_0, a_2>`) does no harm.
+#[test]
+fn reconstructed_condition_list_17_is_checked_pair_by_pair() {
+    let pose = |ax: [f64; 3], ang: f64, p: [f64; 3]| {
+        Biquaternion::from_displacement(&Displacement::from_axis_angle(ax, ang, p).unwrap())
+            .to_array()
+    };
+    let base = [
+        pose([1.0, 0.0, 0.2], 0.1, [0.0, 0.0, 0.0]),
+        pose([0.0, 1.0, 0.3], 0.5, [1.0, 0.2, 0.3]),
+        pose([0.2, 0.0, 1.0], 0.9, [2.0, 0.5, 0.1]),
+        pose([1.0, 1.0, 0.0], 1.2, [3.0, 1.0, 0.7]),
+        pose([1.0, 0.0, 1.0], 1.6, [4.0, 0.0, 1.2]),
+    ];
+    let knots = [0.0, 1.0, 2.0];
+    assert!(QbCurve::new(&StudyQuadric, base, knots, 1e-12).is_ok());
+    // Make point k a pure rotation of point j (so <a_j, a_k> = 0): about an axis through the
+    // position of pose j.
+    let conjugate_to = |j: usize| {
+        let d = Biquaternion::from_array(base[j]).to_displacement().unwrap();
+        let p = d.translation();
+        let rot = Displacement::from_translation(p)
+            * Displacement::from_axis_angle([0.3, 0.2, 1.0], 0.7, [0.0; 3]).unwrap()
+            * Displacement::from_translation(p.map(|v| -v));
+        Biquaternion::from_displacement(&(rot * d)).to_array()
+    };
+    for (j, k) in [(1usize, 4usize), (2, 3), (0, 4), (1, 3), (0, 3), (1, 2)] {
+        let mut pts = base;
+        pts[k] = conjugate_to(j);
+        assert!(study::bilinear(&pts[j], &pts[k]).abs() < 1e-12);
+        let e = QbCurve::new(&StudyQuadric, pts, knots, 1e-9).unwrap_err();
+        assert!(
+            matches!(e, Error::Conjugate { .. }),
+            "pair ({j},{k}) must be rejected"
+        );
+    }
+    // <a0, a2> = 0 is allowed: the curve still interpolates A0, A2, A4.
+    let mut pts = base;
+    pts[2] = conjugate_to(0);
+    let qb = QbCurve::new(&StudyQuadric, pts, knots, 1e-9).unwrap();
+    for (j, t) in [(0usize, 0.0), (2, 1.0), (4, 2.0)] {
+        let got = Biquaternion::from_array(qb.eval(t))
+            .to_displacement()
+            .unwrap();
+        let want = Biquaternion::from_array(pts[j]).to_displacement().unwrap();
+        assert!(got.approx_eq(&want, 1e-10), "A{j}");
+    }
+}

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Every test of the project, Rust and Python, as CI runs it (.ci/run calls this script).
+# Works on a fresh machine with rustup and python3: it installs what it needs itself.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+step() { printf '\n==> %s\n' "$*"; }
+
+step "toolchain components and the bare-metal target"
+rustup component add rustfmt clippy >/dev/null 2>&1 || true
+rustup target add thumbv7em-none-eabihf >/dev/null
+
+step "cargo fmt --check"
+cargo fmt --all --check
+(cd examples/bare-metal && cargo fmt --check)
+
+step "cargo clippy (all targets, warnings are errors)"
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "cargo doc (warnings are errors)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p study-core --quiet
+
+step "cargo test: unit tests, proptest laws, test vectors, doc-tests, benchmarks once"
+cargo test --workspace --exclude study-py
+cargo test -p study-benches --benches
+
+step "no_std: the core for thumbv7em-none-eabihf (no std; with and without alloc)"
+cargo build -p study-core --no-default-features --features libm --target thumbv7em-none-eabihf --quiet
+cargo build -p study-core --no-default-features --features libm,alloc --target thumbv7em-none-eabihf --quiet
+
+step "bare metal: a no_main binary with no global allocator links"
+(cd examples/bare-metal && CARGO_TARGET_DIR=../../target/bare-metal cargo build --release --target thumbv7em-none-eabihf --quiet)
+(cd examples/bare-metal && CARGO_TARGET_DIR=../../target/bare-metal cargo clippy --release --target thumbv7em-none-eabihf --quiet -- -D warnings)
+
+if [ -f scripts/test-python.sh ]; then
+    step "Python: build the wheel, pytest, stubtest"
+    bash scripts/test-python.sh
+fi
