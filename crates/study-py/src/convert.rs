@@ -79,12 +79,12 @@ pub fn read(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Input> {
     }
     let py = obj.py();
     let np = py.import("numpy")?;
-    let arr = np.call_method1("asarray", (obj,)).map_err(|e| {
-        PyValueError::new_err(format!("could not read {name} as an array: {e}"))
-    })?;
-    let untyped = arr.cast::<PyUntypedArray>().map_err(|_| {
-        PyTypeError::new_err(format!("could not read {name} as an array"))
-    })?;
+    let arr = np
+        .call_method1("asarray", (obj,))
+        .map_err(|e| PyValueError::new_err(format!("could not read {name} as an array: {e}")))?;
+    let untyped = arr
+        .cast::<PyUntypedArray>()
+        .map_err(|_| PyTypeError::new_err(format!("could not read {name} as an array")))?;
     let dtype = untyped.dtype();
     let kind = dtype.kind();
     if !matches!(kind, b'f' | b'i' | b'u') {
@@ -307,9 +307,15 @@ mod tests {
     #[test]
     fn broadcasting_maps_items() {
         let b = Broadcast::new(&[3, 1], &[3, 2]);
-        assert_eq!((0..6).map(|i| b.index(i)).collect::<Vec<_>>(), [0, 0, 1, 1, 2, 2]);
+        assert_eq!(
+            (0..6).map(|i| b.index(i)).collect::<Vec<_>>(),
+            [0, 0, 1, 1, 2, 2]
+        );
         let b = Broadcast::new(&[2], &[3, 2]);
-        assert_eq!((0..6).map(|i| b.index(i)).collect::<Vec<_>>(), [0, 1, 0, 1, 0, 1]);
+        assert_eq!(
+            (0..6).map(|i| b.index(i)).collect::<Vec<_>>(),
+            [0, 1, 0, 1, 0, 1]
+        );
         let b = Broadcast::new(&[], &[3]);
         assert_eq!((0..3).map(|i| b.index(i)).collect::<Vec<_>>(), [0, 0, 0]);
     }

@@ -97,9 +97,11 @@ pub fn classify(e: &Error) -> (Class, &'static str, Option<usize>) {
         Error::ParameterOutOfRange { .. } => (Class::Parameter, "ParameterOutOfRange", None),
         Error::Conjugate { .. } => (Class::Degenerate, "Conjugate", None),
         Error::PureTranslations => (Class::Degenerate, "PureTranslations", None),
-        Error::CurveMeetsExceptionalSpace { segment } => {
-            (Class::Degenerate, "CurveMeetsExceptionalSpace", Some(segment))
-        }
+        Error::CurveMeetsExceptionalSpace { segment } => (
+            Class::Degenerate,
+            "CurveMeetsExceptionalSpace",
+            Some(segment),
+        ),
         Error::ImageMismatch { pose, .. } => (Class::Image, "ImageMismatch", Some(pose)),
         Error::CapacityExceeded { .. } => (Class::Base, "CapacityExceeded", None),
         // The core's enum is non-exhaustive: a new variant is still a StudyError.
@@ -170,19 +172,44 @@ mod tests {
     fn every_variant_has_a_class() {
         let cases = [
             (Error::NonFinitePose { pose: 2 }, Class::Pose),
-            (Error::NotAffine { pose: 1, deviation: 0.5 }, Class::Pose),
-            (Error::NotOrthonormal { pose: 1, deviation: 0.5 }, Class::Pose),
+            (
+                Error::NotAffine {
+                    pose: 1,
+                    deviation: 0.5,
+                },
+                Class::Pose,
+            ),
+            (
+                Error::NotOrthonormal {
+                    pose: 1,
+                    deviation: 0.5,
+                },
+                Class::Pose,
+            ),
             (Error::Mirrored { pose: 3 }, Class::Pose),
             (Error::InvalidRotation, Class::Pose),
             (Error::TooFewPoses { got: 2, need: 3 }, Class::Pose),
             (Error::OnExceptionalSpace, Class::StudyPoint),
             (Error::InvalidStudyPoint, Class::StudyPoint),
             (Error::NotOnQuadric { residual: 0.1 }, Class::StudyPoint),
-            (Error::LengthMismatch { expected: 1, got: 2 }, Class::Parameter),
-            (Error::NonFiniteParameter { index: 1 }, Class::Parameter),
-            (Error::ParametersNotIncreasing { index: 1 }, Class::Parameter),
             (
-                Error::DesignParameterOutOfRange { joint: 0, which: 3, value: 9.0 },
+                Error::LengthMismatch {
+                    expected: 1,
+                    got: 2,
+                },
+                Class::Parameter,
+            ),
+            (Error::NonFiniteParameter { index: 1 }, Class::Parameter),
+            (
+                Error::ParametersNotIncreasing { index: 1 },
+                Class::Parameter,
+            ),
+            (
+                Error::DesignParameterOutOfRange {
+                    joint: 0,
+                    which: 3,
+                    value: 9.0,
+                },
                 Class::Parameter,
             ),
             (Error::ParameterOutOfRange { value: 9.0 }, Class::Parameter),
@@ -195,12 +222,24 @@ mod tests {
                 Class::Degenerate,
             ),
             (Error::PureTranslations, Class::Degenerate),
-            (Error::CurveMeetsExceptionalSpace { segment: 1 }, Class::Degenerate),
             (
-                Error::ImageMismatch { image: study_core::ImageKind::Sphere, pose: 4 },
+                Error::CurveMeetsExceptionalSpace { segment: 1 },
+                Class::Degenerate,
+            ),
+            (
+                Error::ImageMismatch {
+                    image: study_core::ImageKind::Sphere,
+                    pose: 4,
+                },
                 Class::Image,
             ),
-            (Error::CapacityExceeded { needed: 2, capacity: 1 }, Class::Base),
+            (
+                Error::CapacityExceeded {
+                    needed: 2,
+                    capacity: 1,
+                },
+                Class::Base,
+            ),
         ];
         for (e, class) in cases {
             let (c, kind, _) = classify(&e);

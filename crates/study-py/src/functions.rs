@@ -6,16 +6,15 @@
 //! [`crate::errors`] exceptions.
 
 use crate::convert::{
-    Broadcast, Input, broadcast_shapes, flat, items, leading_shape, matrix, read,
-    read_optional, to_numpy, to_numpy_bool, to_numpy_or_float, with_core,
+    Broadcast, Input, broadcast_shapes, flat, items, leading_shape, matrix, read, read_optional,
+    to_numpy, to_numpy_bool, to_numpy_or_float, with_core,
 };
 use crate::errors::{item_error, to_py};
 use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use study_core::{
-    Biquaternion, Displacement, Error, FrameChange, Quaternion, default_rigidity_tolerance,
-    study,
+    Biquaternion, Displacement, Error, FrameChange, Quaternion, default_rigidity_tolerance, study,
 };
 
 /// A float64 numpy array.
@@ -312,8 +311,7 @@ pub fn change_frames<'py>(
     let v: Vec<[f64; 8]> = py.detach(|| {
         (0..n)
             .map(|i| {
-                FrameChange::new(&fs[mf.index(i)], &gs[mg.index(i)])
-                    .apply_array(&xs[ma.index(i)])
+                FrameChange::new(&fs[mf.index(i)], &gs[mg.index(i)]).apply_array(&xs[ma.index(i)])
             })
             .collect()
     });
@@ -335,7 +333,9 @@ pub fn is_conjugate<'py>(
     tol: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
     if !(tol >= 0.0) {
-        return Err(PyValueError::new_err(format!("tol must be >= 0, got {tol}")));
+        return Err(PyValueError::new_err(format!(
+            "tol must be >= 0, got {tol}"
+        )));
     }
     let (a, b) = (read(a, "a")?, read(b, "b")?);
     let (shape, v) = binary::<bool, 8, 8>(py, &a, "a", &[8], &b, "b", &[8], |x, y| {
@@ -418,7 +418,10 @@ pub fn study_from_dual_quaternion<'py>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let input = read(dq, "dq")?;
     unary::<8, 8>(py, &input, "dq", &[8], &[8], |_, x| {
-        Ok(Biquaternion::from_array(*x).conjugate().normalized()?.to_array())
+        Ok(Biquaternion::from_array(*x)
+            .conjugate()
+            .normalized()?
+            .to_array())
     })
 }
 

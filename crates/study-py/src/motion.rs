@@ -85,7 +85,13 @@ struct Eval<'a, M> {
 }
 
 impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
-    fn fail(&self, py: Python<'_>, t: &Input, e: Error, probe: impl Fn(f64) -> Result<(), Error>) -> PyErr {
+    fn fail(
+        &self,
+        py: Python<'_>,
+        t: &Input,
+        e: Error,
+        probe: impl Fn(f64) -> Result<(), Error>,
+    ) -> PyErr {
         let batch = !t.shape.is_empty();
         match locate(&t.data, probe) {
             Some((k, e)) => item_error(py, &e, "t", k, batch),
@@ -300,6 +306,10 @@ impl PyMotionSpline {
                 .enumerate()
                 .map(|(i, m)| Displacement::from_matrix_with_tolerance(&matrix(m), rigidity, i))
                 .collect::<Result<Vec<_>, Error>>()?;
+            #[allow(
+                clippy::needless_update,
+                reason = "the core's options may gain fields with defaults"
+            )]
             let options = MotionOptions {
                 continuity,
                 design_parameters: design.as_deref(),
@@ -307,6 +317,7 @@ impl PyMotionSpline {
                 image,
                 tolerance,
                 image_tolerance,
+                ..MotionOptions::default()
             };
             MotionSpline::with_rule(&poses, knots.as_deref(), rule, &options)
         });
