@@ -1,0 +1,123 @@
+"""Rational motion design with Study's kinematic mapping.
+
+After A. Gfrerrer, *Study's kinematic mapping – a tool for motion design*: rigid-body poses
+become points of Study's quadric ``M6`` in ``P^7``, and a motion through given poses becomes a
+rational curve on the quadric, built from conics and quartic QB-curves (Algorithm 1). The
+computations are done by the Rust crate ``study-core``; this package converts numpy arrays.
+
+Conventions
+-----------
+* Poses are the usual robotics matrices ``T = [[R, p], [0, 0, 0, 1]]`` acting on column
+  vectors, shape ``(4, 4)`` or ``(N, 4, 4)``.
+* Study points are in the paper's order ``a = (a0, ..., a7)``, scalar first: the
+  biquaternion ``p + d e`` with ``p = (a0, a1, a2, a3)`` and ``d = (a4, a5, a6, a7)``, shape
+  ``(8,)`` or ``(N, 8)``. They are projective: any nonzero multiple is the same point.
+* ``p`` is the *conjugate* of the usual rotation quaternion ``q`` (``R v = q v q̄``), and
+  ``a`` is the conjugate of the usual unit dual quaternion ``q + ½ ε t q`` (pytransform3d's
+  ``(pw, px, py, pz, qw, qx, qy, qz)``).
+* Composition reverses: the pose ``T_b @ T_a`` ("first a, then b") has the Study point
+  ``multiply(a, b)``.
+* Results are float64; inputs may be float32 or float64 arrays of any strides, or lists.
+
+Example
+-------
+>>> import numpy as np, study_kinematics as sk
+>>> poses = np.array([np.eye(4)] * 5)
+>>> for i in range(5):
+...     c, s = np.cos(0.4 * i), np.sin(0.4 * i)
+...     poses[i, :3, :3] = [[c, -s, 0], [s, c, 0], [0, 0, 1]]
+...     poses[i, :3, 3] = [i, 0.2 * i * i, 0.3 * i]
+>>> m = sk.MotionSpline(poses)
+>>> bool(np.allclose(m.matrices(m.params), poses))
+True
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ._core import (
+    DegenerateError,
+    ImageError,
+    MotionSpline,
+    ParameterError,
+    PoseError,
+    Segment,
+    StudyError,
+    StudyPointError,
+    __version__,
+    bilinear,
+    change_frames,
+    conjugate,
+    dual_quaternion_from_study,
+    e_conjugate,
+    is_conjugate,
+    matrix_from_study,
+    multiply,
+    normalize,
+    quadric_residual,
+    quaternion_from_study,
+    study_from_dual_quaternion,
+    study_from_matrix,
+    study_from_quaternion,
+    transform_points,
+)
+
+if TYPE_CHECKING:
+    from scipy.spatial.transform import Rotation
+
+__all__ = [
+    "DegenerateError",
+    "ImageError",
+    "MotionSpline",
+    "ParameterError",
+    "PoseError",
+    "Segment",
+    "StudyError",
+    "StudyPointError",
+    "__version__",
+    "bilinear",
+    "change_frames",
+    "conjugate",
+    "dual_quaternion_from_study",
+    "e_conjugate",
+    "is_conjugate",
+    "matrix_from_study",
+    "multiply",
+    "normalize",
+    "quadric_residual",
+    "quaternion_from_study",
+    "rotation_from_study",
+    "study_from_dual_quaternion",
+    "study_from_matrix",
+    "study_from_quaternion",
+    "study_from_rotation",
+    "transform_points",
+]
+
+
+def study_from_rotation(rotation: Rotation, translation: ArrayLike | None = None) -> NDArray[np.float64]:
+    """The Study points of a scipy ``Rotation`` (single or stacked) and translations.
+
+    ``translation`` has shape ``(3,)`` or ``(N, 3)`` (default zero); the result ``(8,)`` or
+    ``(N, 8)``, normalised like ``study_from_matrix``. Only reorders scipy's scalar-last
+    quaternion ``(x, y, z, w)`` to scalar first and calls ``study_from_quaternion``.
+    """
+    q = np.asarray(rotation.as_quat(), dtype=np.float64)
+    return study_from_quaternion(q[..., [3, 0, 1, 2]], translation)
+
+
+def rotation_from_study(a: ArrayLike) -> tuple[Rotation, NDArray[np.float64]]:
+    """The scipy ``Rotation`` and the translation of each Study point.
+
+    ``a`` has shape ``(8,)`` or ``(N, 8)`` (any nonzero representative); returns a single or
+    stacked ``Rotation`` and translations of shape ``(3,)`` or ``(N, 3)``. Only reorders the
+    quaternion of ``quaternion_from_study`` to scipy's scalar-last order. Needs scipy.
+    """
+    from scipy.spatial.transform import Rotation
+
+    q, p = quaternion_from_study(a)
+    return Rotation.from_quat(q[..., [1, 2, 3, 0]]), p
