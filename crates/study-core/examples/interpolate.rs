@@ -58,6 +58,11 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             motion.segments().len(),
             built.as_secs_f64() * 1e6
         );
+        let q = motion.quality(64)?;
+        println!(
+            "  quality: speed at most {:.2} x the chord (1.5 for a constant screw), closest approach to G^u {:.2} (1 = none)",
+            q.speed_ratio, q.exceptional_margin
+        );
         // Interpolation: the pose at t_i is pose i.
         let mut worst = 0.0f64;
         for (t, pose) in params.iter().zip(&poses) {
@@ -111,6 +116,40 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             mid[1][3],
             mid[2][3]
         );
+    }
+    // Data on which the paper's construction loops: reported, not returned.
+    let other = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/pick_and_place.json"
+    );
+    if path.ends_with("poses.json") && std::path::Path::new(other).exists() {
+        let data: Value = serde_json::from_str(&std::fs::read_to_string(other)?)?;
+        let mut poses = Vec::new();
+        for (i, p) in data["poses"]
+            .as_array()
+            .ok_or("no poses")?
+            .iter()
+            .enumerate()
+        {
+            let mut m = [[0.0; 4]; 4];
+            for r in 0..4 {
+                for c in 0..4 {
+                    m[r][c] = num(&p[r][c])?;
+                }
+            }
+            poses.push(Displacement::from_matrix_with_tolerance(&m, 1e-6, i)?);
+        }
+        let params: Vec<f64> = data["params"]
+            .as_array()
+            .ok_or("no params")?
+            .iter()
+            .map(num)
+            .collect::<Result<_, _>>()?;
+        println!("\nThe pick-and-place cycle (tests/data/pick_and_place.json):");
+        match MotionSpline::new(&poses, Some(&params), &MotionOptions::default()) {
+            Ok(m) => println!("  built, quality {:?}", m.quality(64)?),
+            Err(e) => println!("  rejected: {e}"),
+        }
     }
     Ok(())
 }

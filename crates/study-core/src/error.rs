@@ -178,6 +178,18 @@ pub enum Error {
         /// How many fit.
         capacity: usize,
     },
+    /// The motion swings away between the poses: in segment `segment` its speed reaches
+    /// `ratio` times the chord (see [`crate::Quality`] and
+    /// [`crate::MotionOptions::max_speed_ratio`]).
+    MotionSwings {
+        /// The segment concerned.
+        segment: usize,
+        /// Its speed ratio.
+        ratio: f64,
+        /// `true` if the relative screws of the segment's three poses change handedness
+        /// (the weights `<a_i, a_j>` have mixed signs), the usual cause.
+        handedness_changes: bool,
+    },
     /// The built curve passes through (or numerically too close to) the exceptional 3-space
     /// `G^u` inside a segment: the motion would escape to infinity there.
     CurveMeetsExceptionalSpace {
@@ -273,6 +285,18 @@ impl fmt::Display for Error {
                 f,
                 "storage too small: {needed} segments needed, room for {capacity}"
             ),
+            Error::MotionSwings { segment, ratio, handedness_changes } => {
+                write!(
+                    f,
+                    "segment {segment} of the motion swings away between the poses: its speed reaches {ratio:.1} times the chord"
+                )?;
+                if handedness_changes {
+                    f.write_str(
+                        "; the relative screws of its poses change handedness (the weights <a_i, a_j> of Study's quadric change sign), where Algorithm 1 builds a loop",
+                    )?;
+                }
+                f.write_str("; add poses there, change the parameters, or raise max_speed_ratio to accept it")
+            }
             Error::CurveMeetsExceptionalSpace { segment } => write!(
                 f,
                 "segment {segment} passes through the exceptional 3-space G^u: the motion escapes to infinity"

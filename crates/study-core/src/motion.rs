@@ -53,6 +53,15 @@ pub struct MotionOptions<'a, T> {
     pub tolerance: T,
     /// Relative tolerance of the recognition of spherical and planar data.
     pub image_tolerance: T,
+    /// Reject a motion whose [`Quality::speed_ratio`](crate::Quality) exceeds this limit in
+    /// any segment ([`Error::MotionSwings`]); `None` accepts every motion that Algorithm 1
+    /// builds. Default: `Some(25)`.
+    ///
+    /// Algorithm 1 on Study's quadric builds a loop (a fast extra turn of the moving body)
+    /// where the relative screws of consecutive poses change handedness, because the
+    /// weights `<a_i, a_j>` change sign there; the conditions (17) only exclude their
+    /// vanishing. This limit catches it.
+    pub max_speed_ratio: Option<T>,
 }
 
 impl<T: Real> Default for MotionOptions<'_, T> {
@@ -64,6 +73,7 @@ impl<T: Real> Default for MotionOptions<'_, T> {
             image: ImageChoice::Auto,
             tolerance: default_condition_tolerance(),
             image_tolerance: T::from_f64(1e-9).max(T::EPSILON * T::from_f64(1000.0)),
+            max_speed_ratio: Some(T::from_f64(crate::quality::DEFAULT_MAX_SPEED_RATIO)),
         }
     }
 }
@@ -544,6 +554,11 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
         [a, b]
     });
     let identity = frame.kind == ImageKind::Study;
+    let length = {
+        let l = length_scale(poses);
+        if l > T::ZERO { l } else { T::ONE }
+    };
+    let quadric = I::default();
     let to_study = |x: &[T; D]| -> [T; 8] {
         let s = I::to_study(x);
         if identity { s } else { back.apply_array(&s) }
@@ -566,16 +581,50 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
                 to_study(&cp[3]),
                 to_study(&cp[4]),
             ];
-            emit(
-                i,
-                Segment {
-                    knots,
-                    pieces,
-                    control_points,
-                },
-            )
+            let segment = Segment {
+                knots,
+                pieces,
+                control_points,
+            };
+            if let Some(limit) = options.max_speed_ratio {
+                let q = segment
+                    .quality(QUALITY_SAMPLES, length)
+                    .map_err(|_| Error::CurveMeetsExceptionalSpace { segment: i })?;
+                if !(q.speed_ratio <= limit) {
+                    return Err(Error::MotionSwings {
+                        segment: i,
+                        ratio: q.speed_ratio.to_f64(),
+                        handedness_changes: handedness_changes(&quadric, cp),
+                    });
+                }
+            }
+            emit(i, segment)
         },
     )
+}
+
+/// Samples per knot interval of the quality check in [`build_motion`].
+const QUALITY_SAMPLES: usize = 16;
+
+/// `true` if the weights `<a_j, a_k>` among the three interpolated points of a QB-curve
+/// (representatives aligned by their primal parts) do not all have one sign: the relative
+/// screws change handedness, and the QB-curve loops.
+fn handedness_changes<T: Real, I: KinematicImage<T, D>, const D: usize>(
+    quadric: &I,
+    cp: &[[T; D]; 5],
+) -> bool {
+    let mut a = [cp[0], cp[2], cp[4]];
+    for j in 1..3 {
+        if I::primal(&a[j]).dot(I::primal(&a[0])) < T::ZERO {
+            a[j] = a[j].map(|v| -v);
+        }
+    }
+    let w = [
+        quadric.form(&a[0], &a[1]),
+        quadric.form(&a[0], &a[2]),
+        quadric.form(&a[1], &a[2]),
+    ];
+    !(w.iter().all(|x| *x > T::ZERO) || w.iter().all(|x| *x < T::ZERO))
 }
 
 /// Fill in what two conjugate poses are to each other (Theorem 2 (a)).

@@ -3,7 +3,8 @@
 use crate::motion::build_motion;
 use crate::parameters::fill_parameters;
 use crate::{
-    Displacement, ImageKind, MotionCurve, MotionOptions, ParameterRule, Real, Result, Segment,
+    Displacement, ImageKind, MotionCurve, MotionOptions, ParameterRule, Quality, Real, Result,
+    Segment,
 };
 use alloc::vec::Vec;
 
@@ -34,6 +35,7 @@ pub struct MotionSpline<T> {
     segments: Vec<Segment<T>>,
     params: Vec<T>,
     image: ImageKind,
+    length: T,
 }
 
 impl<T: Real> MotionSpline<T> {
@@ -74,10 +76,12 @@ impl<T: Real> MotionSpline<T> {
             segments.push(s);
             Ok(())
         })?;
+        let l = crate::image::length_scale(poses);
         Ok(Self {
             segments,
             params,
             image,
+            length: if l > T::ZERO { l } else { T::ONE },
         })
     }
 
@@ -104,6 +108,22 @@ impl<T: Real> MotionSpline<T> {
     #[must_use]
     pub fn params(&self) -> &[T] {
         &self.params
+    }
+
+    /// The length scale of the poses (largest distance of a position from their mean; 1 if
+    /// they all coincide), which weighs translation against rotation in [`Quality`].
+    #[must_use]
+    pub fn length_scale(&self) -> T {
+        self.length
+    }
+
+    /// The motion's [`Quality`] from `samples` samples per knot interval: how close it comes
+    /// to `G^u` and its largest speed relative to the chord.
+    ///
+    /// # Errors
+    /// [`crate::Error::CurveMeetsExceptionalSpace`].
+    pub fn quality(&self, samples: usize) -> Result<Quality<T>> {
+        crate::quality::motion_quality(&self.segments, samples, self.length)
     }
 }
 

@@ -175,7 +175,12 @@ fn identical_consecutive_poses_still_interpolate_or_fail_cleanly() {
                 assert!(m.displacement(i as f64).unwrap().approx_eq(q, 1e-9));
             }
         }
-        Err(e) => assert!(matches!(e, Error::Conjugate { .. }), "{e:?}"),
+        // The chord of the interval is zero, so any motion of the body in between is an
+        // infinite speed ratio: the quality check reports it.
+        Err(e) => assert!(
+            matches!(e, Error::Conjugate { .. } | Error::MotionSwings { .. }),
+            "{e:?}"
+        ),
     }
 }
 

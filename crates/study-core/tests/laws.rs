@@ -282,7 +282,8 @@ macro_rules! spline_laws {
             type T = $t;
 
             fn build(poses: &[Displacement<T>], params: &[T], continuity: Continuity) -> Result<MotionSpline<T>, Error> {
-                let options = MotionOptions { continuity, image: ImageChoice::Study, ..MotionOptions::default() };
+                // The laws are about the construction itself, loops included.
+                let options = MotionOptions { continuity, image: ImageChoice::Study, max_speed_ratio: None, ..MotionOptions::default() };
                 MotionSpline::new(poses, Some(params), &options)
             }
 
@@ -392,8 +393,8 @@ macro_rules! spline_laws {
                     let mut changed = base.clone();
                     changed[0][0] = k(1) + (k(2) - k(1)) * T::from_f64(w); // s_{0,3}: segment 0 only
                     let (oa, ob) = (
-                        MotionOptions { design_parameters: Some(&base[..]), image: ImageChoice::Study, ..MotionOptions::default() },
-                        MotionOptions { design_parameters: Some(&changed[..]), image: ImageChoice::Study, ..MotionOptions::default() },
+                        MotionOptions { design_parameters: Some(&base[..]), image: ImageChoice::Study, max_speed_ratio: None, ..MotionOptions::default() },
+                        MotionOptions { design_parameters: Some(&changed[..]), image: ImageChoice::Study, max_speed_ratio: None, ..MotionOptions::default() },
                     );
                     let (a, b) = (MotionSpline::new(&poses, Some(&params), &oa), MotionSpline::new(&poses, Some(&params), &ob));
                     prop_assume!(a.is_ok() && b.is_ok());

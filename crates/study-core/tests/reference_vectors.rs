@@ -86,8 +86,12 @@ fn splines_match_matrices_twists_and_control_points() {
             "C1" => Continuity::C1,
             _ => Continuity::Gc1,
         };
+        // The vectors reproduce the paper's construction whatever its quality; the seven-pose
+        // splines loop (speed ratio about 170-270, the relative screws change handedness),
+        // which the default quality check rejects: see `seven_pose_reference_motion_loops`.
         let options = MotionOptions {
             continuity,
+            max_speed_ratio: None,
             ..MotionOptions::default()
         };
         // The defaults choose the same image automatically...
@@ -136,5 +140,41 @@ fn splines_match_matrices_twists_and_control_points() {
                 );
             }
         }
+    }
+}
+
+#[test]
+fn seven_pose_reference_motion_loops_and_the_default_check_says_so() {
+    let v = vectors();
+    let case = &v["splines"][1];
+    let poses: Vec<Displacement<f64>> = case["poses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| Displacement::from_matrix(&matrix(p)).unwrap())
+        .collect();
+    let params: Vec<f64> = case["params"].as_array().unwrap().iter().map(f).collect();
+    match MotionSpline::new(&poses, Some(&params), &MotionOptions::default()) {
+        Err(study_core::Error::MotionSwings {
+            handedness_changes: true,
+            ratio,
+            ..
+        }) => assert!(ratio > 100.0),
+        other => panic!("expected MotionSwings, got {other:?}"),
+    }
+    // The five-pose, sphere and cylinder vectors pass the default check.
+    for k in [0usize, 3, 4] {
+        let case = &v["splines"][k];
+        let poses: Vec<Displacement<f64>> = case["poses"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| Displacement::from_matrix(&matrix(p)).unwrap())
+            .collect();
+        let params: Vec<f64> = case["params"].as_array().unwrap().iter().map(f).collect();
+        assert!(
+            MotionSpline::new(&poses, Some(&params), &MotionOptions::default()).is_ok(),
+            "case {k}"
+        );
     }
 }
