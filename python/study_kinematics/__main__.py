@@ -37,6 +37,11 @@ def load_poses(path: str | None) -> dict[str, Any]:
     return data
 
 
+def _first_sentence(text: str) -> str | None:
+    first = text.split(". ")[0].split("; ")[0].strip().rstrip(".")
+    return first if 0 < len(first) <= 90 else (first[:87] + "..." if first else None)
+
+
 def demo(poses_path: str | None, out: str | None, speed: bool) -> int:
     data = load_poses(poses_path)
     poses = np.asarray(data["poses"], dtype=np.float64)
@@ -111,7 +116,7 @@ def demo(poses_path: str | None, out: str | None, speed: bool) -> int:
             print(f"no picture: {e} (pip install 'study-kinematics[plot]')", file=sys.stderr)
             return 0 if ok else 1
         start = time.perf_counter()
-        fig = plot_motion(motion, poses=poses, speed=speed, title=str(data.get("description", "")).split(";")[0][:80] or None)
+        fig = plot_motion(motion, poses=poses, speed=speed, title=_first_sentence(str(data.get("description", ""))))
         fig.savefig(out, dpi=120)
         print(f"\npicture written to {out} ({time.perf_counter() - start:.1f} s)")
     if not ok:

@@ -1,0 +1,44 @@
+"""The stubs describe the built module (mypy's stubtest), and the package type-checks."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import study_kinematics
+
+PACKAGE = Path(study_kinematics.__file__).parent
+
+
+def run(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", *args], capture_output=True, text=True, timeout=300)
+
+
+def test_stubtest() -> None:
+    r = run("mypy.stubtest", "study_kinematics._core")
+    assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_stub_names_the_public_api() -> None:
+    import study_kinematics._core as core
+
+    stub = (PACKAGE / "_core.pyi").read_text(encoding="utf-8")
+    for name in core.__all__:
+        assert name in stub
+    assert (PACKAGE / "py.typed").exists()
+
+
+@pytest.mark.skipif(not (PACKAGE.parent.parent / "pyproject.toml").exists(), reason="needs the checkout's mypy config")
+def test_package_passes_mypy_strict() -> None:
+    root = PACKAGE.parent.parent
+    r = subprocess.run(
+        [sys.executable, "-m", "mypy", "--config-file", str(root / "pyproject.toml"), str(PACKAGE)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=root,
+    )
+    assert r.returncode == 0, r.stdout + r.stderr
