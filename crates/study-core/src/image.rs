@@ -24,14 +24,20 @@ pub struct CanonicalFrame<T> {
     pub residual: T,
     /// The pose with the largest residual.
     pub worst_pose: usize,
+    /// The unit of length of the canonical frame: canonical translations are divided by
+    /// it, so that the construction runs on data of size about 1 (Algorithm 1 is invariant
+    /// under similarities, ERRATA E4; the Study point of the scaled pose is `(p, d / scale)`).
+    pub scale: T,
 }
 
 impl<T: Real> CanonicalFrame<T> {
-    /// The canonical pose `F T G`, projected exactly onto the subgroup (SO(3) or planar
-    /// SE(2)); for [`ImageKind::Study`] the pose itself.
+    /// The canonical pose `F T G` with its translation divided by [`CanonicalFrame::scale`],
+    /// projected exactly onto the subgroup (SO(3) or planar SE(2)).
     #[must_use]
     pub fn canonical(&self, t: &Displacement<T>) -> Displacement<T> {
         let p = self.fixed * *t * self.moving;
+        let inv = T::ONE / self.scale;
+        let p = Displacement::from_parts_unchecked(p.rotation(), p.translation().map(|v| v * inv));
         match self.kind {
             ImageKind::Sphere => Displacement::from_parts_unchecked(p.rotation(), [T::ZERO; 3]),
             ImageKind::Cylinder => {
@@ -232,6 +238,7 @@ pub fn fit_sphere<T: Real>(poses: &[Displacement<T>], tol: T) -> Result<Canonica
         });
     }
     Ok(CanonicalFrame {
+        scale: T::ONE,
         kind: ImageKind::Sphere,
         fixed: Displacement::from_translation(y.map(|v| -v)),
         moving: Displacement::from_translation(x),
@@ -318,6 +325,7 @@ pub fn fit_plane<T: Real>(poses: &[Displacement<T>], tol: T) -> Result<Canonical
     // F = (Q_sᵀ, -Q_sᵀ h n_s): P_i = F T_i G, G = (Q_b, 0).
     let fixed = qs.inverse() * Displacement::from_translation(ns.map(|x| -x * h));
     Ok(CanonicalFrame {
+        scale: unit_of_length(poses),
         kind: ImageKind::Cylinder,
         fixed,
         moving: qb,
@@ -326,15 +334,29 @@ pub fn fit_plane<T: Real>(poses: &[Displacement<T>], tol: T) -> Result<Canonical
     })
 }
 
-/// The identity frame for general data on Study's quadric.
+/// The frame for general data on Study's quadric: the fixed frame moved to the mean
+/// position and lengths divided by the [`length_scale`], so that conditioning and
+/// tolerances do not depend on where the data lie or on their unit of length.
 #[must_use]
-pub fn study_frame<T: Real>() -> CanonicalFrame<T> {
+pub fn study_frame<T: Real>(poses: &[Displacement<T>]) -> CanonicalFrame<T> {
+    let mean = mean_translation(poses);
     CanonicalFrame {
         kind: ImageKind::Study,
-        fixed: Displacement::identity(),
+        fixed: Displacement::from_translation(mean.map(|v| -v)),
         moving: Displacement::identity(),
         residual: T::ZERO,
         worst_pose: 0,
+        scale: unit_of_length(poses),
+    }
+}
+
+/// The [`length_scale`], or 1 if the positions coincide.
+fn unit_of_length<T: Real>(poses: &[Displacement<T>]) -> T {
+    let l = length_scale(poses);
+    if l > T::ZERO && l.is_finite() {
+        l
+    } else {
+        T::ONE
     }
 }
 
@@ -351,7 +373,7 @@ pub fn detect<T: Real>(poses: &[Displacement<T>], tol: T) -> Result<CanonicalFra
     }
     match fit_plane(poses, tol) {
         Ok(f) => Ok(f),
-        Err(_) => Ok(study_frame()),
+        Err(_) => Ok(study_frame(poses)),
     }
 }
 

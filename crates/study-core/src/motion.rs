@@ -494,7 +494,7 @@ pub fn build_motion<T: Real>(
     let tol = options.image_tolerance;
     let frame = match options.image {
         ImageChoice::Auto => detect(poses, tol)?,
-        ImageChoice::Study => study_frame(),
+        ImageChoice::Study => study_frame(poses),
         ImageChoice::Sphere => fit_sphere(poses, tol)?,
         ImageChoice::Cylinder => fit_plane(poses, tol)?,
     };
@@ -553,15 +553,19 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
         flip(&mut b, &pn);
         [a, b]
     });
-    let identity = frame.kind == ImageKind::Study;
+    let scale = frame.scale;
     let length = {
         let l = length_scale(poses);
         if l > T::ZERO { l } else { T::ONE }
     };
     let quadric = I::default();
     let to_study = |x: &[T; D]| -> [T; 8] {
-        let s = I::to_study(x);
-        if identity { s } else { back.apply_array(&s) }
+        let mut s = I::to_study(x);
+        // Undo the unit of length (a dilation of the dual part), then the frame change.
+        for v in s[4..].iter_mut() {
+            *v *= scale;
+        }
+        back.apply_array(&s)
     };
     algorithm1(
         &I::default(),
