@@ -14,18 +14,19 @@ cargo fmt --all --check
 (cd examples/bare-metal && cargo fmt --check)
 
 step "cargo clippy (all targets, warnings are errors)"
-cargo clippy --workspace --all-targets -- -D warnings
+cargo clippy --workspace --all-targets --features study-core/serde -- -D warnings
 
 step "cargo doc (warnings are errors)"
-RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p study-core --quiet
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p study-core --features serde --quiet
 
 step "cargo test: unit tests, proptest laws, test vectors, doc-tests, benchmarks once"
-cargo test --workspace --exclude study-py
+cargo test --workspace --exclude study-py --features study-core/serde
 cargo test -p study-benches --benches
 
 step "no_std: the core for thumbv7em-none-eabihf (no std; with and without alloc)"
 cargo build -p study-core --no-default-features --features libm --target thumbv7em-none-eabihf --quiet
 cargo build -p study-core --no-default-features --features libm,alloc --target thumbv7em-none-eabihf --quiet
+cargo build -p study-core --no-default-features --features libm,serde --target thumbv7em-none-eabihf --quiet
 
 step "bare metal: a no_main binary with no global allocator links"
 (cd examples/bare-metal && CARGO_TARGET_DIR=../../target/bare-metal cargo build --release --target thumbv7em-none-eabihf --quiet)

@@ -18,6 +18,7 @@ use core::ops::{Add, Mul, Neg, Sub};
 /// assert_eq!((a * b).conjugate(), b.conjugate() * a.conjugate());
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Biquaternion<T> {
     /// The primal part `p = (a0, a1, a2, a3)`.
     pub primal: Quaternion<T>,

@@ -32,6 +32,15 @@ pub fn default_rigidity_tolerance<T: Real>() -> T {
 /// assert!(Displacement::from_matrix(&mirrored).is_err());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "crate::serde_forms::PoseForm<T>",
+        into = "crate::serde_forms::PoseForm<T>",
+        bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned"
+    )
+)]
 pub struct Displacement<T> {
     rotation: [[T; 3]; 3],
     translation: [T; 3],
@@ -40,6 +49,7 @@ pub struct Displacement<T> {
 /// The screw of a displacement: rotation angle `θ ∈ [0, π]` about an axis of direction
 /// `axis`, and translation `d` along it.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Screw<T> {
     /// Rotation angle in `[0, π]`.
     pub angle: T,
@@ -125,8 +135,9 @@ impl<T: Real> Displacement<T> {
         if det3(&r) < T::ZERO {
             return Err(Error::Mirrored { pose });
         }
-        // Exactly orthonormal input is kept as it is; anything else is projected onto SO(3).
-        let rotation = if dev <= T::EPSILON * T::from_f64(4.0) {
+        // Orthonormal input (to round-off) is kept bit for bit, so that saving and loading a
+        // pose is exact; anything else is projected onto SO(3).
+        let rotation = if dev <= T::EPSILON * T::from_f64(64.0) {
             r
         } else {
             let q = quaternion_from_rotation(&r);

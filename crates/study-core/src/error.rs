@@ -49,6 +49,11 @@ pub enum Relation {
 /// Which kinematic image was asked for or rejected.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
 pub enum ImageKind {
     /// Study's quadric `M6` in `P^7` (general spatial data).
     Study,
@@ -190,6 +195,12 @@ pub enum Error {
         /// (the weights `<a_i, a_j>` have mixed signs), the usual cause.
         handedness_changes: bool,
     },
+    /// Saved data are malformed, of an unknown format or version, or do not match the motion
+    /// they claim to describe (a tampered or truncated file).
+    InvalidData {
+        /// What is wrong.
+        reason: &'static str,
+    },
     /// The built curve passes through (or numerically too close to) the exceptional 3-space
     /// `G^u` inside a segment: the motion would escape to infinity there.
     CurveMeetsExceptionalSpace {
@@ -297,6 +308,7 @@ impl fmt::Display for Error {
                 }
                 f.write_str("; add poses there, change the parameters, or raise max_speed_ratio to accept it")
             }
+            Error::InvalidData { reason } => write!(f, "invalid saved motion: {reason}"),
             Error::CurveMeetsExceptionalSpace { segment } => write!(
                 f,
                 "segment {segment} passes through the exceptional 3-space G^u: the motion escapes to infinity"

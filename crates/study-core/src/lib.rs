@@ -52,6 +52,9 @@
 //! # Features
 //! - `std` (default): float functions from `std`; implies `alloc`.
 //! - `alloc`: [`MotionSpline`], which owns its segments.
+//! - `serde`: `Serialize`/`Deserialize` for the value types (no_std compatible); with
+//!   `alloc`, a [`MotionSpline`] saves with everything it was built from and is rebuilt and
+//!   checked on loading ([`serde_forms`]).
 //! - `libm`: float functions from the `libm` crate, for bare metal (`--no-default-features
 //!   --features libm`). Without `alloc`, build motions into your own storage with
 //!   [`build_motion_into`].
@@ -78,6 +81,8 @@ mod quartic;
 mod quaternion;
 mod scalar;
 mod segment;
+#[cfg(feature = "serde")]
+pub mod serde_forms;
 pub mod spline;
 pub mod study;
 mod twist;

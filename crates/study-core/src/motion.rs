@@ -23,6 +23,11 @@ use core::cell::Cell;
 
 /// Which kinematic image to build the motion on.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
 pub enum ImageChoice {
     /// The sphere if the poses turn about a common point, the cylinder if they are planar,
     /// Study's quadric otherwise (the default).
@@ -192,9 +197,12 @@ pub trait MotionCurve<T: Real> {
                 got: out.len(),
             });
         }
-        let mut cursor = Cursor::new(self);
+        let Some(mut cursor) = Cursor::new(self) else {
+            return no_segments(ts);
+        };
         for (t, o) in ts.iter().zip(out.iter_mut()) {
-            *o = matrix_of(&cursor.segment(*t)?.study(*t))?;
+            let t = *t;
+            matrix_into(&cursor.piece(t)?.eval_projective(t), o)?;
         }
         Ok(())
     }
@@ -210,9 +218,12 @@ pub trait MotionCurve<T: Real> {
                 got: out.len(),
             });
         }
-        let mut cursor = Cursor::new(self);
+        let Some(mut cursor) = Cursor::new(self) else {
+            return no_segments(ts);
+        };
         for (t, o) in ts.iter().zip(out.iter_mut()) {
-            *o = cursor.segment(*t)?.study(*t);
+            let t = *t;
+            *o = cursor.piece(t)?.eval_projective(t);
         }
         Ok(())
     }
@@ -229,9 +240,12 @@ pub trait MotionCurve<T: Real> {
                 got: out.len(),
             });
         }
-        let mut cursor = Cursor::new(self);
+        let Some(mut cursor) = Cursor::new(self) else {
+            return no_segments(ts);
+        };
         for (t, o) in ts.iter().zip(out.iter_mut()) {
-            let (c, dc) = cursor.segment(*t)?.study_with_derivative(*t);
+            let t = *t;
+            let (c, dc) = cursor.piece(t)?.eval_projective_with_derivative(t);
             let xi = spatial_twist(&c, &dc)?;
             *o = if body {
                 to_body(&Biquaternion::from_array(c).to_displacement()?, &xi)
@@ -249,18 +263,23 @@ pub trait MotionCurve<T: Real> {
     /// [`Error::LengthMismatch`], [`Error::ParameterOutOfRange`],
     /// [`Error::OnExceptionalSpace`].
     fn points_into(&self, ts: &[T], xs: &[[T; 3]], out: &mut [[T; 3]]) -> Result<()> {
-        if ts.len() * xs.len() != out.len() {
+        let expected = ts.len().saturating_mul(xs.len());
+        if ts.len().checked_mul(xs.len()) != Some(out.len()) {
             return Err(Error::LengthMismatch {
-                expected: ts.len() * xs.len(),
+                expected,
                 got: out.len(),
             });
         }
         if xs.is_empty() {
             return Ok(());
         }
-        let mut cursor = Cursor::new(self);
+        let Some(mut cursor) = Cursor::new(self) else {
+            return no_segments(ts);
+        };
+        let mut m = [[T::ZERO; 4]; 4];
         for (t, row) in ts.iter().zip(out.chunks_exact_mut(xs.len())) {
-            let m = matrix_of(&cursor.segment(*t)?.study(*t))?;
+            let t = *t;
+            matrix_into(&cursor.piece(t)?.eval_projective(t), &mut m)?;
             for (x, o) in xs.iter().zip(row.iter_mut()) {
                 *o = [
                     m[0][0] * x[0] + m[0][1] * x[1] + m[0][2] * x[2] + m[0][3],
@@ -273,52 +292,177 @@ pub trait MotionCurve<T: Real> {
     }
 }
 
-/// Segment lookup that remembers the last segment: O(1) for sorted parameters, a binary
-/// search otherwise.
+/// What the batch functions return for a motion without segments: every parameter is out of
+/// range.
+fn no_segments<T: Real>(ts: &[T]) -> Result<()> {
+    match ts.first() {
+        Some(t) => Err(Error::ParameterOutOfRange { value: t.to_f64() }),
+        None => Ok(()),
+    }
+}
+
+/// Piece lookup for the batch functions: remembers the Bézier piece of the last parameter
+/// and the half-open interval of parameters it serves, so that sorted parameters cost three
+/// comparisons each. A miss guesses the segment from the parameter's place in the range
+/// (right at once for uniform knots, sorted or not), then tries its neighbours and the piece
+/// after the last one (sorted input), then falls back to a binary search.
+///
+/// It selects exactly what [`MotionCurve::segment_index`] and [`Segment::piece`] select:
+/// segment `i` serves `[t_{2i}, t_{2i+2})` (the first one from `t_0 - slack`, the last one up to
+/// `t_n + slack` inclusive), its first piece the part below the middle knot.
 struct Cursor<'a, T> {
     segments: &'a [Segment<T>],
-    current: usize,
-    range: (T, T),
-    slack: T,
+    /// The current piece, of segment `seg`, `which` of its two.
+    piece: &'a Quartic<T, 8>,
+    seg: usize,
+    which: usize,
+    /// `[lo, hi)`: the parameters the current piece serves (the first piece's `lo` is the
+    /// lower end of the range; the last piece's `hi` is infinite).
+    lo: T,
+    hi: T,
+    /// The upper end of the accepted range, `t_n + slack` (inclusive).
+    range_hi: T,
+    /// The lower end, `t_0 - slack`.
+    range_lo: T,
+    /// `t_0` and `segments / (t_n - t_0)`: the guess of the segment index (0 if degenerate).
+    t0: T,
+    scale: T,
 }
 
 impl<'a, T: Real> Cursor<'a, T> {
-    fn new<M: MotionCurve<T> + ?Sized>(m: &'a M) -> Self {
+    /// `None` for a motion without segments.
+    fn new<M: MotionCurve<T> + ?Sized>(m: &'a M) -> Option<Self> {
+        let segments = m.segments();
+        let first = segments.first()?;
         let range = m.parameter_range();
-        Self {
-            segments: m.segments(),
-            current: 0,
-            range,
-            slack: T::EPSILON
-                * T::from_f64(8.0)
-                * (range.0.abs().max(range.1.abs()) + (range.1 - range.0)),
+        let slack = T::EPSILON
+            * T::from_f64(8.0)
+            * (range.0.abs().max(range.1.abs()) + (range.1 - range.0));
+        let scale = T::from_usize(segments.len()) / (range.1 - range.0);
+        let mut c = Self {
+            segments,
+            piece: &first.pieces[0],
+            seg: 0,
+            which: 0,
+            lo: T::ZERO,
+            hi: T::ZERO,
+            range_hi: range.1 + slack,
+            range_lo: range.0 - slack,
+            t0: range.0,
+            scale: if scale.is_finite() { scale } else { T::ZERO },
+        };
+        c.select(0, 0);
+        Some(c)
+    }
+
+    /// Make piece `which` of segment `seg` current (`seg` must be a valid index; otherwise
+    /// nothing changes).
+    #[inline]
+    fn select(&mut self, seg: usize, which: usize) {
+        let Some(s) = self.segments.get(seg) else {
+            return;
+        };
+        let inf = T::from_f64(f64::INFINITY);
+        // The segment's own interval, as `segment_index` assigns parameters to segments.
+        let seg_lo = match seg.checked_sub(1).and_then(|p| self.segments.get(p)) {
+            Some(prev) => prev.knots[2],
+            None => self.range_lo,
+        };
+        let seg_hi = if seg + 1 == self.segments.len() {
+            inf
+        } else {
+            s.knots[2]
+        };
+        let mid = s.knots[1];
+        // Selects rather than branches: `which` is random for unsorted input.
+        let which = which & 1;
+        let first = which == 0;
+        let lo = if first || !(mid > seg_lo) {
+            seg_lo
+        } else {
+            mid
+        };
+        let hi = if !first || !(mid < seg_hi) {
+            seg_hi
+        } else {
+            mid
+        };
+        self.piece = &s.pieces[which];
+        self.seg = seg;
+        self.which = which;
+        self.lo = lo;
+        self.hi = hi;
+    }
+
+    /// Make the piece of segment `seg` that `Segment::piece` picks for `t` current; `true`
+    /// if that segment serves `t`.
+    #[inline(always)]
+    fn try_segment(&mut self, seg: usize, t: T) -> bool {
+        let which = match self.segments.get(seg) {
+            Some(s) => usize::from(!(t < s.knots[1])),
+            None => return false,
+        };
+        self.select(seg, which);
+        t >= self.lo && t < self.hi
+    }
+
+    /// The piece that evaluates `t`.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`].
+    #[inline(always)]
+    fn piece(&mut self, t: T) -> Result<&'a Quartic<T, 8>> {
+        if t >= self.lo && t < self.hi && t <= self.range_hi {
+            Ok(self.piece)
+        } else {
+            self.seek(t)
         }
     }
 
-    #[inline]
-    fn segment(&mut self, t: T) -> Result<&'a Segment<T>> {
-        if let Some(s) = self.segments.get(self.current) {
-            let inside_left = self.current == 0 || t >= s.knots[0];
-            let inside_right = self.current + 1 == self.segments.len() || t < s.knots[2];
-            if inside_left
-                && inside_right
-                && t >= self.range.0 - self.slack
-                && t <= self.range.1 + self.slack
-            {
-                return Ok(s);
-            }
-        }
-        if !(t >= self.range.0 - self.slack && t <= self.range.1 + self.slack)
-            || self.segments.is_empty()
-        {
+    #[inline(never)]
+    fn seek(&mut self, t: T) -> Result<&'a Quartic<T, 8>> {
+        if !(t >= self.range_lo && t <= self.range_hi) {
             return Err(Error::ParameterOutOfRange { value: t.to_f64() });
         }
+        let n = self.segments.len();
+        let (seg, which, hi) = (self.seg, self.which, self.hi);
+        // The segment at the parameter's place in the range (`as` saturates: no overflow),
+        // then its neighbours.
+        let guess = (((t - self.t0) * self.scale).to_f64() as usize).min(n.saturating_sub(1));
+        if self.try_segment(guess, t) {
+            return Ok(self.piece);
+        }
+        let near = if t < self.lo {
+            guess.checked_sub(1)
+        } else {
+            guess.checked_add(1)
+        };
+        if let Some(g) = near
+            && self.try_segment(g, t)
+        {
+            return Ok(self.piece);
+        }
+        // Sorted input: the piece after the last one.
+        if t >= hi {
+            let (seg, which) = if which == 0 { (seg, 1) } else { (seg + 1, 0) };
+            if seg < n {
+                self.select(seg, which);
+                if t >= self.lo && t < self.hi {
+                    return Ok(self.piece);
+                }
+            }
+        }
+        // Anything else: the binary search of `segment_index`, then `Segment::piece`.
         let i = self
             .segments
             .partition_point(|seg| seg.knots[2] <= t)
-            .min(self.segments.len() - 1);
-        self.current = i;
-        Ok(&self.segments[i])
+            .min(n.saturating_sub(1));
+        let which = match self.segments.get(i) {
+            Some(s) if t < s.knots[1] => 0,
+            _ => 1,
+        };
+        self.select(i, which);
+        Ok(self.piece)
     }
 }
 
@@ -326,6 +470,15 @@ impl<'a, T: Real> Cursor<'a, T> {
 /// [`Biquaternion::to_displacement`] beyond `G^u`.
 #[inline]
 pub(crate) fn matrix_of<T: Real>(c: &[T; 8]) -> Result<[[T; 4]; 4]> {
+    let mut m = [[T::ZERO; 4]; 4];
+    matrix_into(c, &mut m)?;
+    Ok(m)
+}
+
+/// [`matrix_of`] into the caller's matrix (the batch path: no temporary, no copy). On error
+/// `out` is left unchanged.
+#[inline(always)]
+pub(crate) fn matrix_into<T: Real>(c: &[T; 8], out: &mut [[T; 4]; 4]) -> Result<()> {
     let [a0, a1, a2, a3, a4, a5, a6, a7] = *c;
     let m00 = a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3;
     let dd = a4 * a4 + a5 * a5 + a6 * a6 + a7 * a7;
@@ -337,7 +490,7 @@ pub(crate) fn matrix_of<T: Real>(c: &[T; 8]) -> Result<[[T; 4]; 4]> {
     let t = s + s;
     let (o, z) = (T::ONE, T::ZERO);
     // eq. (7) with m31 corrected, divided by m00 and rearranged to [[R, p], [0, 1]].
-    Ok([
+    *out = [
         [
             (a0 * a0 + a1 * a1 - a2 * a2 - a3 * a3) * s,
             t * (a1 * a2 + a0 * a3),
@@ -357,7 +510,8 @@ pub(crate) fn matrix_of<T: Real>(c: &[T; 8]) -> Result<[[T; 4]; 4]> {
             t * (a1 * a6 - a2 * a5 - a0 * a7 + a3 * a4),
         ],
         [z, z, z, o],
-    ])
+    ];
+    Ok(())
 }
 
 /// `vec(2 c̄' c) / |c_p|²`: the spatial twist of the curve `c` with derivative `dc`.

@@ -3,8 +3,8 @@
 use crate::motion::build_motion;
 use crate::parameters::fill_parameters;
 use crate::{
-    Displacement, ImageKind, MotionCurve, MotionOptions, ParameterRule, Quality, Real, Result,
-    Segment,
+    Continuity, Displacement, ImageChoice, ImageKind, MotionCurve, MotionOptions, ParameterRule,
+    Quality, Real, Result, Segment,
 };
 use alloc::vec::Vec;
 
@@ -31,11 +31,34 @@ use alloc::vec::Vec;
 /// assert!((0..6).all(|k| (l.to_array()[k] - r.to_array()[k]).abs() < 1e-12));
 /// ```
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "crate::serde_forms::MotionForm<T>",
+        into = "crate::serde_forms::MotionForm<T>",
+        bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned"
+    )
+)]
 pub struct MotionSpline<T> {
     segments: Vec<Segment<T>>,
     params: Vec<T>,
     image: ImageKind,
     length: T,
+    pub(crate) spec: Spec<T>,
+}
+
+/// What a motion was built from (kept so that it can be saved and rebuilt exactly).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Spec<T> {
+    pub(crate) poses: Vec<Displacement<T>>,
+    pub(crate) continuity: Continuity,
+    pub(crate) design_parameters: Option<Vec<[T; 2]>>,
+    pub(crate) end_poses: Option<[Displacement<T>; 2]>,
+    pub(crate) image: ImageChoice,
+    pub(crate) tolerance: T,
+    pub(crate) image_tolerance: T,
+    pub(crate) max_speed_ratio: Option<T>,
 }
 
 impl<T: Real> MotionSpline<T> {
@@ -82,6 +105,16 @@ impl<T: Real> MotionSpline<T> {
             params,
             image,
             length: if l > T::ZERO { l } else { T::ONE },
+            spec: Spec {
+                poses: poses.to_vec(),
+                continuity: options.continuity,
+                design_parameters: options.design_parameters.map(<[[T; 2]]>::to_vec),
+                end_poses: options.end_poses,
+                image: options.image,
+                tolerance: options.tolerance,
+                image_tolerance: options.image_tolerance,
+                max_speed_ratio: options.max_speed_ratio,
+            },
         })
     }
 
@@ -108,6 +141,35 @@ impl<T: Real> MotionSpline<T> {
     #[must_use]
     pub fn params(&self) -> &[T] {
         &self.params
+    }
+
+    /// The poses the motion interpolates.
+    #[must_use]
+    pub fn poses(&self) -> &[Displacement<T>] {
+        &self.spec.poses
+    }
+
+    /// The options the motion was built with.
+    #[must_use]
+    pub fn options(&self) -> MotionOptions<'_, T> {
+        MotionOptions {
+            continuity: self.spec.continuity,
+            design_parameters: self.spec.design_parameters.as_deref(),
+            end_poses: self.spec.end_poses,
+            image: self.spec.image,
+            tolerance: self.spec.tolerance,
+            image_tolerance: self.spec.image_tolerance,
+            max_speed_ratio: self.spec.max_speed_ratio,
+        }
+    }
+
+    /// Rebuild the motion from its poses, parameters and options (what loading a saved
+    /// motion does).
+    ///
+    /// # Errors
+    /// As [`MotionSpline::new`].
+    pub fn rebuild(&self) -> Result<Self> {
+        Self::new(&self.spec.poses, Some(&self.params), &self.options())
     }
 
     /// The length scale of the poses (largest distance of a position from their mean; 1 if

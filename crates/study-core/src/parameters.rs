@@ -4,6 +4,11 @@ use crate::{Displacement, Error, Real, Result};
 
 /// How to choose the parameters `t_0 < … < t_n` of the poses.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum ParameterRule<T> {
     /// `t_i = i` (the default).
     #[default]

@@ -10,6 +10,7 @@ use crate::{Error, Real, Result, Segment};
 
 /// The quality of one segment (or, aggregated, of a motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Quality<T> {
     /// The smallest `|p(t)| / |c(t)|` (primal part over the whole Study point, both
     /// Euclidean norms) along the segment, divided by the smallest value at its three knots:

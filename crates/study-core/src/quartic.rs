@@ -116,30 +116,29 @@ impl<T: Real, const D: usize> Quartic<T, D> {
 
     /// `c(t) / w(t)` for a positive scalar `w(t)` (`(1 - s)^4` or `s^4`): the point of
     /// `P^{D-1}` at `t`, the cheap way.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn eval_projective(&self, t: T) -> [T; D] {
         let s = (t - self.start) * self.inv_span;
-        let b = &self.weighted;
-        if s <= T::HALF {
-            let r = s / (T::ONE - s);
-            let mut acc = b[4];
-            for k in (0..4).rev() {
-                for i in 0..D {
-                    acc[i] = acc[i] * r + b[k][i];
-                }
-            }
-            acc
+        let u = T::ONE - s;
+        // s ≤ ½: Horner in r = s/(1 - s) from b_4 down; otherwise in r = (1 - s)/s from b_0
+        // up. Both choices are selects, not branches, so that unsorted parameters cost no
+        // mispredictions; the 8 lanes of each step vectorise.
+        let low = s <= T::HALF;
+        let r = if low { s } else { u } / if low { u } else { s };
+        let [b0, b1, b2, b3, b4] = &self.weighted;
+        let (c0, c1, c2, c3, c4) = if low {
+            (b4, b3, b2, b1, b0)
         } else {
-            let r = (T::ONE - s) / s;
-            let mut acc = b[0];
-            for k in 1..5 {
-                for i in 0..D {
-                    acc[i] = acc[i] * r + b[k][i];
-                }
+            (b0, b1, b2, b3, b4)
+        };
+        let mut acc = *c0;
+        for c in [c1, c2, c3, c4] {
+            for i in 0..D {
+                acc[i] = acc[i] * r + c[i];
             }
-            acc
         }
+        acc
     }
 
     /// `c(t)` itself (the Bernstein sum with its factor).
@@ -157,7 +156,7 @@ impl<T: Real, const D: usize> Quartic<T, D> {
 
     /// `(g(t), g'(t))` for `g = c / w` with the positive scalar `w` of
     /// [`Quartic::eval_projective`]: enough for poses and twists, which do not see `w`.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn eval_projective_with_derivative(&self, t: T) -> ([T; D], [T; D]) {
         let s = (t - self.start) * self.inv_span;

@@ -16,6 +16,7 @@ use core::ops::{Add, Mul, Neg, Sub};
 /// assert_eq!(i * j, Quaternion::new(0.0, 0.0, 0.0, 1.0)); // i j = k
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Quaternion<T> {
     /// Scalar part.
     pub w: T,

@@ -12,6 +12,15 @@ use crate::{Biquaternion, Real};
 /// cancellation), plus the paper's five control points. Memory: 129 scalars, 1032 bytes in
 /// f64, 516 in f32.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "crate::serde_forms::SegmentForm<T>",
+        into = "crate::serde_forms::SegmentForm<T>",
+        bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned"
+    )
+)]
 pub struct Segment<T> {
     pub(crate) knots: [T; 3],
     pub(crate) pieces: [Quartic<T, 8>; 2],

@@ -34,12 +34,15 @@ use crate::{Conic, Error, QbCurve, Quadric, Real, Result};
 
 /// Which continuity the default design parameters give at the joints `A_{2i+2}`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Continuity {
     /// Continuous velocity: `s_{i+1,1}` is the C¹ partner of `s_{i,3}` (the default).
     #[default]
+    #[cfg_attr(feature = "serde", serde(rename = "C1"))]
     C1,
     /// The paper's plain GC¹ (common tangent): `s_{i+1,1}` is the midpoint of
     /// `(t_{2i+2}, t_{2i+3})`.
+    #[cfg_attr(feature = "serde", serde(rename = "GC1"))]
     Gc1,
 }
 

@@ -9,6 +9,7 @@ use crate::Real;
 /// `T⁻¹ Ṫ` (both in the moving frame: `Rᵀ ω`, `Rᵀ ṗ`). From a curve `c(t)` on Study's quadric
 /// the spatial twist is `vec(2 c̄' c) / |c_p|²` (primal vector part `ω`, dual vector part `v`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Twist<T> {
     /// Angular velocity `ω`.
     pub angular: [T; 3],

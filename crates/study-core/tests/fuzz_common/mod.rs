@@ -149,7 +149,7 @@ impl<'a> Bytes<'a> {
     /// A 4x4 matrix, often a pose, often not: raw, a pose with one entry replaced, a pose
     /// with a scaled or sheared rotation block, a mirrored pose, or an exact pose.
     pub fn matrix(&mut self) -> [[f64; 4]; 4] {
-        match self.u8() % 8 {
+        match self.u8() % 10 {
             0 => core::array::from_fn(|_| core::array::from_fn(|_| self.f64())),
             1 => {
                 let mut m = self.rigid().to_matrix();
@@ -176,6 +176,17 @@ impl<'a> Bytes<'a> {
                 let j = usize::from(self.u8() % 3);
                 for row in m.iter_mut().take(3) {
                     row[j] = -row[j];
+                }
+                m
+            }
+            4 => {
+                // The whole rotation block scaled by anything (huge, tiny, zero, NaN, ...).
+                let mut m = self.rigid().to_matrix();
+                let f = self.f64();
+                for row in m.iter_mut().take(3) {
+                    for v in row.iter_mut().take(3) {
+                        *v *= f;
+                    }
                 }
                 m
             }
@@ -437,7 +448,7 @@ pub fn check_study_mapping(data: &[u8]) -> Findings {
     let mut b = Bytes::new(data);
     let mut out = Findings::new();
 
-    // Arbitrary 8-vectors: raw, or a pose's point perturbed and scaled.
+    // Arbitrary 8-vectors: raw, or a pose's point perturbed, or scaled.
     let a: [f64; 8] = match b.u8() % 3 {
         0 => core::array::from_fn(|_| b.f64()),
         1 => {
@@ -448,9 +459,26 @@ pub fn check_study_mapping(data: &[u8]) -> Findings {
         }
         _ => {
             let s = b.f64();
-            Biquaternion::from_displacement(&some_pose(&mut b))
-                .scale(s)
-                .to_array()
+            let pose = some_pose(&mut b);
+            let unit = Biquaternion::from_displacement(&pose);
+            let a = unit.scale(s);
+            // "Every function accepts any nonzero representative": a nonzero finite multiple
+            // whose coordinates did not underflow is the same pose.
+            let kept = (0..8).all(|k| {
+                let (u, v) = (unit.to_array()[k], a.to_array()[k]);
+                u == 0.0 || (v.is_finite() && v.abs() >= f64::MIN_POSITIVE)
+            });
+            if kept && s != 0.0 && max_abs(pose.translation()) <= 1e6 {
+                let tag = extreme_tag(&a.to_array());
+                match a.to_displacement() {
+                    Ok(d) if pose_close(&d, &pose, 1e-9) => {}
+                    other => out.push(format!(
+                        "{tag}to_displacement of the representative {:?} (scale {s:e}): {other:?}, want {pose:?}",
+                        a.to_array()
+                    )),
+                }
+            }
+            a.to_array()
         }
     };
     let q = Biquaternion::from_array(a);
@@ -556,7 +584,28 @@ pub fn check_study_mapping(data: &[u8]) -> Findings {
     out
 }
 
+/// The tag of findings on coordinates so small or large that their squares leave the
+/// normal range (primal part below 1e-150 or a coordinate above 1e150).
+pub const EXTREME_SCALE: &str = "[extreme-scale] ";
+
+fn extreme_tag(a: &[f64; 8]) -> &'static str {
+    let pmax = max_abs(a[..4].iter().copied());
+    if pmax < 1e-150 || max_abs(*a) > 1e150 {
+        EXTREME_SCALE
+    } else {
+        ""
+    }
+}
+
 fn vector_checks(q: &Biquaternion<f64>, tol: f64, out: &mut Findings) {
+    let a = q.to_array();
+    let tag = extreme_tag(&a);
+    let mut out_local = Findings::new();
+    vector_checks_untagged(q, tol, &mut out_local);
+    out.extend(out_local.into_iter().map(|f| format!("{tag}{f}")));
+}
+
+fn vector_checks_untagged(q: &Biquaternion<f64>, tol: f64, out: &mut Findings) {
     let a = q.to_array();
     let disp = q.to_displacement();
     if let Ok(d) = &disp {

@@ -1,0 +1,116 @@
+//! Saved motions (feature `serde`): round trips are exact; tampered, truncated or foreign
+//! files are errors, never a different motion.
+#![cfg(feature = "serde")]
+
+use study_core::{Continuity, Displacement, MotionCurve, MotionOptions, MotionSpline, Segment};
+
+fn motion() -> MotionSpline<f64> {
+    let poses: Vec<Displacement<f64>> = (0..7)
+        .map(|i| {
+            let s = i as f64;
+            Displacement::from_axis_angle([0.2, 0.3, 1.0], 0.4 * s, [s, 0.5 * s * s, 0.1 * s])
+                .unwrap()
+        })
+        .collect();
+    let params = [0.0, 0.7, 1.9, 2.5, 3.9, 4.4, 6.0];
+    MotionSpline::new(
+        &poses,
+        Some(&params),
+        &MotionOptions {
+            continuity: Continuity::C1,
+            ..MotionOptions::default()
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn json_round_trip_is_bit_for_bit() {
+    let m = motion();
+    let text = serde_json::to_string(&m).unwrap();
+    let back: MotionSpline<f64> = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, m);
+    for k in 0..=600 {
+        let t = 6.0 * k as f64 / 600.0;
+        assert_eq!(back.matrix(t).unwrap(), m.matrix(t).unwrap());
+        assert_eq!(back.twist(t).unwrap(), m.twist(t).unwrap());
+    }
+    // The schema's header.
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["format"], "study-motion");
+    assert_eq!(v["version"], 1);
+    assert_eq!(v["image"], "study");
+    assert_eq!(v["continuity"], "C1");
+}
+
+#[test]
+fn tampered_truncated_and_foreign_files_are_rejected() {
+    let text = serde_json::to_string(&motion()).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    // A changed coefficient.
+    let c = v["segments"][1]["pieces"][0]["coefficients"][2][5]
+        .as_f64()
+        .unwrap();
+    v["segments"][1]["pieces"][0]["coefficients"][2][5] = serde_json::json!(c * (1.0 + 1e-12));
+    let e = serde_json::from_value::<MotionSpline<f64>>(v)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("tampered"), "{e}");
+    // A changed pose: no longer rigid.
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["poses"][3][0][0] = serde_json::json!(1.5);
+    let e = serde_json::from_value::<MotionSpline<f64>>(v)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pose 3"), "{e}");
+    // A wrong version and a foreign format.
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["version"] = serde_json::json!(2);
+    assert!(
+        serde_json::from_value::<MotionSpline<f64>>(v)
+            .unwrap_err()
+            .to_string()
+            .contains("version")
+    );
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["format"] = serde_json::json!("something-else");
+    assert!(serde_json::from_value::<MotionSpline<f64>>(v).is_err());
+    // Truncated at every tenth of its length.
+    for k in 1..10 {
+        let cut = &text[..text.len() * k / 10];
+        assert!(serde_json::from_str::<MotionSpline<f64>>(cut).is_err());
+    }
+    // A missing segment.
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["segments"].as_array_mut().unwrap().pop();
+    assert!(serde_json::from_value::<MotionSpline<f64>>(v).is_err());
+}
+
+#[test]
+fn value_types_round_trip_and_validate() {
+    let d = Displacement::from_axis_angle([1.0, 2.0, 3.0], 0.7, [1.0, -2.0, 0.5]).unwrap();
+    let back: Displacement<f64> =
+        serde_json::from_str(&serde_json::to_string(&d).unwrap()).unwrap();
+    assert_eq!(back, d);
+    let mirrored = "[[-1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]";
+    assert!(
+        serde_json::from_str::<Displacement<f64>>(mirrored)
+            .unwrap_err()
+            .to_string()
+            .contains("determinant")
+    );
+    let s = motion().segments()[0];
+    let back: Segment<f64> = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
+    assert_eq!(back, s);
+    // f32 motions save too.
+    let poses: Vec<Displacement<f32>> = (0..5)
+        .map(|i| {
+            Displacement::from_axis_angle([0.2, 0.3, 1.0], 0.4 * i as f32, [i as f32, 0.5, 0.1])
+                .unwrap()
+        })
+        .collect();
+    let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+    let back: MotionSpline<f32> =
+        serde_json::from_str(&serde_json::to_string(&m).unwrap()).unwrap();
+    assert_eq!(back, m);
+}
