@@ -28,7 +28,7 @@ pub enum ParameterRule<T> {
 /// # Errors
 /// [`Error::LengthMismatch`] if `out.len() != poses.len()`;
 /// [`Error::NonFiniteParameter`] for a non-positive or non-finite length scale;
-/// [`Error::Conjugate`](crate::Error::Conjugate) with [`Relation::Coincident`](crate::Relation::Coincident)
+/// [`Error::Conjugate`] with [`Relation::Coincident`](crate::Relation::Coincident)
 /// if two consecutive poses coincide under the chord-length rule.
 ///
 /// ```
