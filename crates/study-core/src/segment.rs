@@ -33,6 +33,67 @@ const BINOM8: [f64; 9] = [1.0, 8.0, 28.0, 56.0, 70.0, 56.0, 28.0, 8.0, 1.0];
 const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
 
 impl<T: Real> Segment<T> {
+    /// The length of [`Segment::to_flat`]: 127 scalars.
+    pub const FLAT_LEN: usize = 127;
+
+    /// The segment as a flat, `const`-friendly array: the three knots, then per piece its
+    /// start, end and the 40 coefficients `C(4, i) b_i` (row by row), then the 40 control-point
+    /// coordinates. Generate it on a desktop, include it as a `static` on a microcontroller,
+    /// and read it back with [`Segment::from_flat`] (exact).
+    #[must_use]
+    pub fn to_flat(&self) -> [T; 127] {
+        let mut out = [T::ZERO; 127];
+        let mut k = 0;
+        let mut push = |v: T| {
+            out[k] = v;
+            k += 1;
+        };
+        self.knots.iter().for_each(|v| push(*v));
+        for p in &self.pieces {
+            push(p.start);
+            push(p.end);
+            p.weighted.iter().flatten().for_each(|v| push(*v));
+        }
+        self.control_points.iter().flatten().for_each(|v| push(*v));
+        out
+    }
+
+    /// The segment of a flat array from [`Segment::to_flat`], validated (finite, increasing
+    /// knots, pieces covering them).
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidData`].
+    pub fn from_flat(a: &[T; 127]) -> crate::Result<Self> {
+        let knots = [a[0], a[1], a[2]];
+        let piece = |o: usize| Quartic {
+            start: a[o],
+            end: a[o + 1],
+            inv_span: T::ONE / (a[o + 1] - a[o]),
+            weighted: core::array::from_fn(|i| core::array::from_fn(|j| a[o + 2 + 8 * i + j])),
+        };
+        let pieces = [piece(3), piece(45)];
+        let control_points = core::array::from_fn(|i| core::array::from_fn(|j| a[87 + 8 * i + j]));
+        if !(a.iter().all(|v| v.is_finite()) && knots[0] < knots[1] && knots[1] < knots[2]) {
+            return Err(crate::Error::InvalidData {
+                reason: "segment values must be finite with increasing knots",
+            });
+        }
+        if pieces[0].start != knots[0]
+            || pieces[0].end != knots[1]
+            || pieces[1].start != knots[1]
+            || pieces[1].end != knots[2]
+        {
+            return Err(crate::Error::InvalidData {
+                reason: "segment pieces must cover its knots",
+            });
+        }
+        Ok(Self {
+            knots,
+            pieces,
+            control_points,
+        })
+    }
+
     /// `(t_{2i}, t_{2i+1}, t_{2i+2})`: start, interpolated middle, end.
     #[inline]
     #[must_use]

@@ -295,15 +295,11 @@ pub fn check_pose_validation(data: &[u8]) -> Findings {
         &mut out,
     );
     let given = Displacement::from_matrix_with_tolerance(&m, tol, pose);
-    validate(
-        &m,
-        given,
-        tol,
-        pose,
-        1e-9,
-        "f64 from_matrix_with_tolerance",
-        &mut out,
+    let what = format!(
+        "{}f64 from_matrix_with_tolerance(tol = {tol:e})",
+        tolerance_tag(tol)
     );
+    validate(&m, given, tol, pose, 1e-9, &what, &mut out);
 
     // f32: the same matrix rounded, and an f32 tolerance.
     let m32: [[f32; 4]; 4] = m.map(|r| r.map(|v| v as f32));
@@ -323,16 +319,23 @@ pub fn check_pose_validation(data: &[u8]) -> Findings {
         &mut out,
     );
     let g32 = Displacement::from_matrix_with_tolerance(&m32, tol32, pose);
-    validate(
-        &m32,
-        g32,
-        tol32,
-        pose,
-        1e-5,
-        "f32 from_matrix_with_tolerance",
-        &mut out,
+    let what = format!(
+        "{}f32 from_matrix_with_tolerance(tol = {tol32:e})",
+        tolerance_tag(f64::from(tol32))
     );
+    validate(&m32, g32, tol32, pose, 1e-5, &what, &mut out);
     out
+}
+
+/// The tag of findings of `from_matrix_with_tolerance` with an infinite tolerance.
+pub const INFINITE_TOLERANCE: &str = "[infinite-tolerance] ";
+
+fn tolerance_tag(tol: f64) -> &'static str {
+    if tol == f64::INFINITY {
+        INFINITE_TOLERANCE
+    } else {
+        ""
+    }
 }
 
 fn validate<T: Real>(
