@@ -104,6 +104,11 @@ def demo(poses_path: str | None, out: str | None, speed: bool) -> int:
     outside = float(np.max(np.linalg.norm(np.maximum(lo - path, 0) + np.maximum(path - hi, 0), axis=1)))
     size = float(np.linalg.norm(hi - lo))
     tame = outside <= 0.5 * size
+    q = motion.quality()
+    print(
+        f"  quality: speed ratio {q['speed_ratio']:.2f} (largest speed x interval / chord; about 1-2 is smooth, "
+        f"the default limit is 25), margin to G^u {q['exceptional_margin']:.2f}"
+    )
     print(
         f"  the moving origin leaves the box of the poses by at most {outside:.3g} "
         f"(box diagonal {size:.3g})  [{'ok' if tame else 'WARNING: the motion swings far away between the poses'}]"

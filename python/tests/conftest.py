@@ -83,11 +83,15 @@ def increasing_params(draw: st.DrawFn, n: int) -> np.ndarray:
 
 
 def build(poses: np.ndarray, params: Any = None, **kwargs: Any) -> Any:
-    """MotionSpline(...), rejecting (hypothesis) the rare draw that is exactly degenerate."""
+    """MotionSpline(...), rejecting (hypothesis) the rare draw that is exactly degenerate.
+
+    The laws hold for every motion Algorithm 1 builds, so the quality limit is off unless
+    asked for (random screws change handedness often, and then the motion loops)."""
     from hypothesis import reject
 
     import study_kinematics as sk
 
+    kwargs.setdefault("max_speed_ratio", None)
     try:
         return sk.MotionSpline(poses, params, **kwargs)
     except sk.DegenerateError:

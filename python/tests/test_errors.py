@@ -76,6 +76,7 @@ def test_bad_options_are_value_errors() -> None:
         ({"tolerance": -1.0}, "tolerance must be"),
         ({"image_tolerance": float("nan")}, "image_tolerance must be"),
         ({"rigidity_tolerance": -1.0}, "tol must be"),
+        ({"max_speed_ratio": 0.0}, "max_speed_ratio must be a number > 0 or None"),
     ]:
         with pytest.raises(ValueError, match=re.escape(text)) as info:
             sk.MotionSpline(P, **kwargs)  # type: ignore[arg-type]

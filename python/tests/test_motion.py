@@ -202,3 +202,24 @@ def test_shipped_poses(ur5_poses: dict[str, object]) -> None:
     for left, right in zip(m.segments[:-1], m.segments[1:]):
         tj = left.params[2]
         np.testing.assert_allclose(left.twists(tj), right.twists(tj), rtol=1e-9, atol=1e-9)
+
+
+def test_poses_quality_and_pickling(ur5_poses: dict[str, object]) -> None:
+    import pickle
+
+    P = np.asarray(ur5_poses["poses"])
+    t = np.asarray(ur5_poses["params"])
+    m = sk.MotionSpline(P, t, continuity="GC1", design_parameters=None)
+    np.testing.assert_allclose(m.poses, P, atol=1e-12)
+    q = m.quality()
+    assert set(q) == {"exceptional_margin", "speed_ratio", "worst_parameter"}
+    assert 0 < q["exceptional_margin"] <= 1.0 + 1e-12 and 0 < q["speed_ratio"] <= 25.0
+    assert t[0] <= q["worst_parameter"] <= t[-1]
+    back = pickle.loads(pickle.dumps(m))
+    assert back.continuity == "GC1" and back.image == m.image
+    ts = np.linspace(t[0], t[-1], 77)
+    np.testing.assert_array_equal(back.matrices(ts), m.matrices(ts))
+    ends = m.matrices([0.3, t[-1] - 0.3])
+    e = sk.MotionSpline(P, t, design_parameters=[[1.0, 1.5], [2.2, 3.0], [3.7, 4.3]], end_poses=ends, image="study", max_speed_ratio=None)
+    back = pickle.loads(pickle.dumps(e))
+    np.testing.assert_array_equal(back.matrices(ts), e.matrices(ts))

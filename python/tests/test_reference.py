@@ -38,9 +38,11 @@ def test_spline_vectors(reference: dict[str, Any], k: int) -> None:
     case = reference["splines"][k]
     name = case["name"]
     poses, params = np.array(case["poses"]), np.array(case["params"])
-    auto = sk.MotionSpline(poses, params, continuity=case["continuity"])
+    # The vectors reproduce the paper's construction whatever its quality (the seven-pose
+    # splines loop, which the default quality check rejects: see below), as in Rust.
+    auto = sk.MotionSpline(poses, params, continuity=case["continuity"], max_speed_ratio=None)
     assert auto.image == case["image"], f"{name}: automatic image"
-    m = sk.MotionSpline(poses, params, continuity=case["continuity"], image=case["image"])
+    m = sk.MotionSpline(poses, params, continuity=case["continuity"], image=case["image"], max_speed_ratio=None)
     assert m.continuity == case["continuity"].upper()
     scale = 1.0 + np.abs(poses[:, :3, 3]).max()
     ts = np.array(case["t"])
@@ -58,3 +60,21 @@ def test_spline_vectors(reference: dict[str, Any], k: int) -> None:
         for j in range(5):
             d = projective_distance(seg.control_points[j], np.array(want[j]))
             assert d <= 1e-10, f"{name}: control point A_({i},{j}) differs by {d:e}"
+
+
+@pytest.mark.parametrize("k", SPLINES)
+def test_default_quality_check_on_the_vectors(reference: dict[str, Any], k: int) -> None:
+    """The seven-pose splines loop (their relative screws change handedness): the default
+    max_speed_ratio rejects them, naming the segment; the others are accepted."""
+    case = reference["splines"][k]
+    poses, params = np.array(case["poses"]), np.array(case["params"])
+    if case["name"].startswith("seven poses"):
+        with pytest.raises(sk.DegenerateError, match="swings away between the poses") as info:
+            sk.MotionSpline(poses, params, continuity=case["continuity"])
+        assert info.value.kind == "MotionSwings" and info.value.index is not None
+        assert "change handedness" in str(info.value)
+        m = sk.MotionSpline(poses, params, continuity=case["continuity"], max_speed_ratio=None)
+        assert m.quality()["speed_ratio"] > 25.0
+    else:
+        m = sk.MotionSpline(poses, params, continuity=case["continuity"])
+        assert m.quality()["speed_ratio"] <= 25.0

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import REPO
 
 import study_kinematics
 
@@ -31,11 +32,12 @@ def test_stub_names_the_public_api() -> None:
     assert (PACKAGE / "py.typed").exists()
 
 
-@pytest.mark.skipif(not (PACKAGE.parent.parent / "pyproject.toml").exists(), reason="needs the checkout's mypy config")
+@pytest.mark.skipif(not (REPO / "pyproject.toml").exists(), reason="needs the checkout")
 def test_package_passes_mypy_strict() -> None:
-    root = PACKAGE.parent.parent
+    """The package's sources (with the stub of _core) under mypy --strict (pyproject.toml)."""
+    root = REPO
     r = subprocess.run(
-        [sys.executable, "-m", "mypy", "--config-file", str(root / "pyproject.toml"), str(PACKAGE)],
+        [sys.executable, "-m", "mypy", "--config-file", str(root / "pyproject.toml"), str(root / "python" / "study_kinematics")],
         capture_output=True,
         text=True,
         timeout=300,

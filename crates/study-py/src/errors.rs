@@ -6,7 +6,8 @@
 //!     ├── PoseError               a pose is not a direct rigid displacement, too few poses
 //!     ├── StudyPointError         Study coordinates without a pose (NaN, zero, on G^u, off M6)
 //!     ├── ParameterError          bad parameters t_i, design parameters, evaluation outside
-//!     ├── DegenerateError         conditions (17) fail: conjugate points, pure translations
+//!     ├── DegenerateError         conditions (17) fail (conjugate points, pure translations),
+//!     │                           or the built motion swings away (loops) between the poses
 //!     └── ImageError              the data do not fit the kinematic image asked for
 //! ```
 //! The message is the core's `Display` text. Every exception carries `kind` (the core's
@@ -45,7 +46,7 @@ pyo3::create_exception!(
     study_kinematics,
     DegenerateError,
     StudyError,
-    "A degenerate configuration: conditions (17) fail (conjugate points on the quadric), or the motion meets G^u."
+    "A degenerate configuration: conditions (17) fail (conjugate points on the quadric), the motion swings away between the poses (max_speed_ratio), or it meets G^u."
 );
 pyo3::create_exception!(
     study_kinematics,
@@ -103,6 +104,8 @@ pub fn classify(e: &Error) -> (Class, &'static str, Option<usize>) {
             Some(segment),
         ),
         Error::ImageMismatch { pose, .. } => (Class::Image, "ImageMismatch", Some(pose)),
+        Error::MotionSwings { segment, .. } => (Class::Degenerate, "MotionSwings", Some(segment)),
+        Error::InvalidData { .. } => (Class::Base, "InvalidData", None),
         Error::CapacityExceeded { .. } => (Class::Base, "CapacityExceeded", None),
         // The core's enum is non-exhaustive: a new variant is still a StudyError.
         _ => (Class::Base, "StudyError", None),

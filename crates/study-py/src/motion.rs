@@ -9,17 +9,30 @@ use crate::functions::{displacements, rigidity_tolerance};
 use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyString, PyTuple};
+use pyo3::types::{PyDict, PyString, PyTuple};
+use study_core::quality::DEFAULT_MAX_SPEED_RATIO;
 use study_core::{
     Continuity, Displacement, Error, ImageChoice, ImageKind, Motion, MotionCurve, MotionOptions,
     MotionSpline, ParameterRule, Segment, Twist,
 };
+
+/// The default of `max_speed_ratio` as the text signature shows it.
+const SHOWN_MAX_SPEED_RATIO: f64 = 25.0;
 
 fn image_name(kind: ImageKind) -> &'static str {
     match kind {
         ImageKind::Sphere => "sphere",
         ImageKind::Cylinder => "cylinder",
         _ => "study",
+    }
+}
+
+fn image_choice_name(c: ImageChoice) -> &'static str {
+    match c {
+        ImageChoice::Study => "study",
+        ImageChoice::Sphere => "sphere",
+        ImageChoice::Cylinder => "cylinder",
+        _ => "auto",
     }
 }
 
@@ -185,6 +198,10 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
 /// planar poses, Study's quadric M6 otherwise), ``"study"``, ``"sphere"`` or ``"cylinder"``.
 /// ``tolerance`` is the relative tolerance of the conditions (17), ``image_tolerance`` that of
 /// recognising spherical and planar data, ``rigidity_tolerance`` that of checking the poses.
+/// ``max_speed_ratio`` (default 25) rejects a motion whose speed anywhere exceeds that many
+/// times the chord of its knot interval (``DegenerateError``, kind ``"MotionSwings"``): where
+/// the relative screws of consecutive poses change handedness Algorithm 1 builds a loop;
+/// ``None`` accepts every motion Algorithm 1 builds.
 ///
 /// The motion interpolates every pose at its parameter, is C^1 (or GC^1) at the joints and
 /// rational (degree 8 point paths) on each segment; it is invariant under changes of the
@@ -216,7 +233,11 @@ impl PyMotionSpline {
         tolerance = None,
         image_tolerance = None,
         rigidity_tolerance = None,
+        max_speed_ratio = Some(DEFAULT_MAX_SPEED_RATIO),
     ))]
+    #[pyo3(
+        text_signature = "(poses, params=None, *, continuity=\"C1\", design_parameters=None, end_poses=None, image=\"auto\", length_scale=1.0, tolerance=None, image_tolerance=None, rigidity_tolerance=None, max_speed_ratio=25.0)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -230,7 +251,15 @@ impl PyMotionSpline {
         tolerance: Option<f64>,
         image_tolerance: Option<f64>,
         rigidity_tolerance: Option<f64>,
+        max_speed_ratio: Option<f64>,
     ) -> PyResult<Self> {
+        if let Some(r) = max_speed_ratio
+            && !(r > 0.0)
+        {
+            return Err(PyValueError::new_err(format!(
+                "max_speed_ratio must be a number > 0 or None, got {r}"
+            )));
+        }
         let continuity = parse_continuity(continuity)?;
         let image = parse_image(image)?;
         let defaults = MotionOptions::<f64>::default();
@@ -317,6 +346,7 @@ impl PyMotionSpline {
                 image,
                 tolerance,
                 image_tolerance,
+                max_speed_ratio,
                 ..MotionOptions::default()
             };
             MotionSpline::with_rule(&poses, knots.as_deref(), rule, &options)
@@ -424,6 +454,60 @@ impl PyMotionSpline {
         let t = read(t, "t")?;
         let x = read(X, "X")?;
         self.eval().points(py, &t, &x)
+    }
+
+    /// The poses the motion interpolates, shape ``(N, 4, 4)`` (as validated: rotation blocks
+    /// projected onto SO(3)).
+    #[getter]
+    fn poses<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let m: Vec<[[f64; 4]; 4]> = self.inner.poses().iter().map(|d| d.to_matrix()).collect();
+        to_numpy(py, vec![m.len(), 4, 4], flat2(m))
+    }
+
+    /// The motion's quality from ``samples`` samples per knot interval, as a dict:
+    /// ``exceptional_margin`` (smallest ``|p| / |c|`` along the curve relative to the knots:
+    /// about 1 when well behaved, towards 0 near ``G^u``), ``speed_ratio`` (largest speed times
+    /// interval length over the chord: about 1 to 2 when well behaved) and
+    /// ``worst_parameter`` (where ``speed_ratio`` is reached).
+    #[pyo3(signature = (samples = 16))]
+    fn quality<'py>(&self, py: Python<'py>, samples: usize) -> PyResult<Bound<'py, PyDict>> {
+        let q = py
+            .detach(|| self.inner.quality(samples))
+            .map_err(|e| to_py(py, &e, "", None))?;
+        let d = PyDict::new(py);
+        d.set_item("exceptional_margin", q.exceptional_margin)?;
+        d.set_item("speed_ratio", q.speed_ratio)?;
+        d.set_item("worst_parameter", q.worst_parameter)?;
+        Ok(d)
+    }
+
+    /// Pickling: the poses, parameters and options, from which the motion is rebuilt.
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+        let o = self.inner.options();
+        let args = PyTuple::new(
+            py,
+            [self.poses(py)?.into_any(), self.params(py)?.into_any()],
+        )?;
+        let kw = PyDict::new(py);
+        kw.set_item("continuity", continuity_name(o.continuity))?;
+        if let Some(dp) = o.design_parameters {
+            kw.set_item(
+                "design_parameters",
+                to_numpy(py, vec![dp.len(), 2], flat(dp.to_vec()))?,
+            )?;
+        }
+        if let Some(e) = o.end_poses {
+            let m = vec![e[0].to_matrix(), e[1].to_matrix()];
+            kw.set_item("end_poses", to_numpy(py, vec![2, 4, 4], flat2(m))?)?;
+        }
+        kw.set_item("image", image_choice_name(o.image))?;
+        kw.set_item("tolerance", o.tolerance)?;
+        kw.set_item("image_tolerance", o.image_tolerance)?;
+        kw.set_item("max_speed_ratio", o.max_speed_ratio)?;
+        Ok((args, kw))
     }
 
     fn __len__(&self) -> usize {
@@ -543,5 +627,16 @@ impl PySegment {
     fn __repr__(&self) -> String {
         let [a, m, b] = self.inner.knots();
         format!("Segment(index={}, params=({a}, {m}, {b}))", self.index)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_signature_shows_the_core_default() {
+        assert_eq!(
+            super::SHOWN_MAX_SPEED_RATIO,
+            study_core::quality::DEFAULT_MAX_SPEED_RATIO
+        );
     }
 }
