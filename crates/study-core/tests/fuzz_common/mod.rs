@@ -204,6 +204,11 @@ impl<'a> Bytes<'a> {
 // Shared checks
 // ---------------------------------------------------------------------------------------
 
+/// Errors compared by their text (a NaN in an error is equal to itself here).
+fn same_error(e: &study_core::Error, f: &study_core::Error) -> bool {
+    format!("{e:?}") == format!("{f:?}")
+}
+
 fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
     v.into_iter().fold(0.0, |m, x| {
         if x.abs() > m || x.is_nan() {
@@ -616,7 +621,7 @@ fn vector_checks_untagged(q: &Biquaternion<f64>, tol: f64, out: &mut Findings) {
     }
     match (q.to_matrix(), &disp) {
         (Ok(m), Ok(d)) if m == d.to_matrix() => {}
-        (Err(e), Err(f)) if e == *f => {}
+        (Err(e), Err(f)) if same_error(&e, f) => {}
         (m, d) => out.push(format!(
             "to_matrix {m:?} disagrees with to_displacement {d:?}"
         )),
@@ -805,9 +810,11 @@ pub fn check_spline(data: &[u8]) -> Findings {
         .collect();
     let all_valid = valid.len() == mats.len();
     let new = MotionSpline::new(&valid, params.as_deref(), &options);
-    if all_valid && from_mats != new {
+    if all_valid && !same_motion(&from_mats, &new) {
         out.push(format!(
-            "from_matrices {from_mats:?} differs from new {new:?}"
+            "from_matrices {:?} differs from new {:?}",
+            from_mats.as_ref().err(),
+            new.as_ref().err()
         ));
     }
     if !all_valid && from_mats.is_ok() {
@@ -830,7 +837,7 @@ pub fn check_spline(data: &[u8]) -> Findings {
                 out.push(format!("wrong CapacityExceeded {{ {needed}, {capacity} }}"));
             }
         }
-        (Err(e), Err(f)) if e == f => {}
+        (Err(e), Err(f)) if same_error(e, f) => {}
         (i, s) => out.push(format!(
             "build_motion_into {:?} vs new {:?}",
             i.as_ref().err(),
@@ -892,6 +899,20 @@ pub fn check_spline(data: &[u8]) -> Findings {
         evaluate(&m, &ts32, &xs32, 1e-4, false, "f32", &mut out);
     }
     out
+}
+
+/// The same result: the same error, or motions with the same segments, parameters, image.
+fn same_motion(
+    a: &study_core::Result<MotionSpline<f64>>,
+    b: &study_core::Result<MotionSpline<f64>>,
+) -> bool {
+    match (a, b) {
+        (Ok(x), Ok(y)) => {
+            x.segments() == y.segments() && x.params() == y.params() && x.image() == y.image()
+        }
+        (Err(e), Err(f)) => same_error(e, f),
+        _ => false,
+    }
 }
 
 /// The knots of the sequence Algorithm 1 works on (a point inserted for an odd count).
