@@ -260,12 +260,15 @@ fn main() {
     // each benchmark once, on small batches (unoptimised builds are slow), as a smoke test.
     let bench_mode = std::env::args().any(|a| a == "--bench");
     let n = if bench_mode { BATCH } else { 10_000 };
-    let mut c = Criterion::default().configure_from_args();
-    single::<f64>(&mut c, "f64");
-    single::<f32>(&mut c, "f32");
-    batch::<f64>(&mut c, "f64", n);
-    batch::<f32>(&mut c, "f32", n);
-    references(&mut c, n);
-    c.final_summary();
+    // STUDY_BENCH_SUMMARY_ONLY=1 skips criterion and prints only the summary.
+    if std::env::var_os("STUDY_BENCH_SUMMARY_ONLY").is_none() {
+        let mut c = Criterion::default().configure_from_args();
+        single::<f64>(&mut c, "f64");
+        single::<f32>(&mut c, "f32");
+        batch::<f64>(&mut c, "f64", n);
+        batch::<f32>(&mut c, "f32", n);
+        references(&mut c, n);
+        c.final_summary();
+    }
     summary(n, if bench_mode { 15 } else { 3 });
 }

@@ -1,0 +1,165 @@
+//! The batch functions (`*_into`) give bit for bit what the single-pose functions give, for
+//! sorted and unsorted parameters, uniform and non-uniform knots, at the knots, the joints
+//! and the ends (with their slack); and they neither panic nor extrapolate on bad input.
+
+use study_core::{
+    Displacement, Error, ImageKind, Motion, MotionCurve, MotionOptions, MotionSpline, Real,
+    Segment, Twist,
+};
+
+/// A rifled path (see tests/no_alloc.rs).
+fn poses<T: Real>(n: usize) -> Vec<Displacement<T>> {
+    let mut pose = Displacement::identity();
+    (0..n)
+        .map(|i| {
+            let s = i as f64;
+            let current = pose;
+            let step = Displacement::from_axis_angle(
+                [
+                    T::ONE,
+                    T::from_f64(0.1 * s.sin()),
+                    T::from_f64(0.1 * s.cos()),
+                ],
+                T::from_f64(0.25 + 0.05 * (0.7 * s).sin()),
+                [T::from_f64(0.05), T::ZERO, T::ZERO],
+            )
+            .unwrap();
+            pose = pose * step;
+            current
+        })
+        .collect()
+}
+
+/// Parameters over the range, every knot, the ends with and without slack, scrambled or not.
+fn parameters<T: Real>(m: &impl MotionCurve<T>, knots: &[T], sorted: bool) -> Vec<T> {
+    let (lo, hi) = m.parameter_range();
+    let n = 2_000;
+    let mut ts: Vec<T> = (0..n)
+        .map(|k| T::from_f64(lo.to_f64() + (hi - lo).to_f64() * k as f64 / (n - 1) as f64))
+        .chain(knots.iter().copied())
+        .chain([lo, hi])
+        .collect();
+    // Just inside the slack at both ends.
+    let slack = T::EPSILON * T::from_f64(4.0) * (lo.abs().max(hi.abs()) + (hi - lo));
+    ts.extend([lo - slack, hi + slack]);
+    ts.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    if !sorted {
+        let len = ts.len();
+        for i in 0..len {
+            ts.swap(i, (i * 7919 + 13) % len);
+        }
+    }
+    ts
+}
+
+fn same_as_single<T: Real>(m: &impl MotionCurve<T>, knots: &[T]) {
+    let xs = [[T::ONE, T::ZERO, T::ZERO], [T::ZERO, T::HALF, T::TWO]];
+    for sorted in [true, false] {
+        let ts = parameters(m, knots, sorted);
+        let n = ts.len();
+        let mut mats = vec![[[T::ZERO; 4]; 4]; n];
+        let mut studies = vec![[T::ZERO; 8]; n];
+        let mut spatial = vec![Twist::default(); n];
+        let mut body = vec![Twist::default(); n];
+        let mut pts = vec![[T::ZERO; 3]; 2 * n];
+        m.matrices_into(&ts, &mut mats).unwrap();
+        m.study_into(&ts, &mut studies).unwrap();
+        m.twists_into(&ts, false, &mut spatial).unwrap();
+        m.twists_into(&ts, true, &mut body).unwrap();
+        m.points_into(&ts, &xs, &mut pts).unwrap();
+        for (k, &t) in ts.iter().enumerate() {
+            let mat = m.matrix(t).unwrap();
+            assert_eq!(mats[k], mat, "matrix at {t}");
+            assert_eq!(studies[k], m.study(t).unwrap(), "study at {t}");
+            assert_eq!(spatial[k], m.twist(t).unwrap(), "twist at {t}");
+            assert_eq!(body[k], m.body_twist(t).unwrap(), "body twist at {t}");
+            for (j, x) in xs.iter().enumerate() {
+                let want: [T; 3] = core::array::from_fn(|r| {
+                    mat[r][0] * x[0] + mat[r][1] * x[1] + mat[r][2] * x[2] + mat[r][3]
+                });
+                assert_eq!(pts[2 * k + j], want, "point {j} at {t}");
+            }
+        }
+    }
+}
+
+fn check<T: Real>() {
+    let data = poses::<T>(61);
+    let uniform: Vec<T> = (0..data.len()).map(T::from_usize).collect();
+    // Non-uniform knots: the guess from the parameter's place in the range misses.
+    let skewed: Vec<T> = (0..data.len())
+        .map(|i| {
+            let s = i as f64;
+            T::from_f64(s + 0.4 * (0.5 * s).sin() + 0.02 * s * s)
+        })
+        .collect();
+    for knots in [&uniform, &skewed] {
+        let m = MotionSpline::new(&data, Some(knots), &MotionOptions::default()).unwrap();
+        same_as_single(&m, knots);
+        // A borrowed motion over a part of the segments.
+        let part = Motion::from_segments(&m.segments()[3..11], m.image());
+        let inner = &knots[6..23];
+        same_as_single(&part, inner);
+    }
+}
+
+#[test]
+fn batch_equals_single_f64() {
+    check::<f64>();
+}
+
+#[test]
+fn batch_equals_single_f32() {
+    check::<f32>();
+}
+
+#[test]
+fn bad_input_is_an_error_not_a_panic() {
+    let data = poses::<f64>(21);
+    let m = MotionSpline::new(&data, None, &MotionOptions::default()).unwrap();
+    let mut out = [[[0.0; 4]; 4]; 4];
+    for bad in [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        -1.0,
+        20.5,
+        f64::MAX,
+    ] {
+        let ts = [1.0, 2.0, bad, 3.0];
+        assert!(matches!(
+            m.matrices_into(&ts, &mut out),
+            Err(Error::ParameterOutOfRange { .. })
+        ));
+    }
+    // Overflowing `ts.len() * xs.len()` is a length mismatch.
+    let xs = vec![[0.0; 3]; 3];
+    let ts = [0.0; 2];
+    assert!(matches!(
+        m.points_into(&ts, &xs, &mut []),
+        Err(Error::LengthMismatch { .. })
+    ));
+    // No segments: every parameter is out of range; no parameters: nothing to do.
+    let empty = Motion::<f64>::from_segments(&[], ImageKind::Study);
+    assert!(empty.matrices_into(&[0.0], &mut out[..1]).is_err());
+    assert!(empty.matrices_into(&[], &mut []).is_ok());
+    // Nonsense segments (all zero, or out of order): errors or numbers, never a panic.
+    let zeros = [Segment::<f64>::placeholder(); 3];
+    let z = Motion::from_segments(&zeros, ImageKind::Study);
+    let ts = [0.0, -0.0, 1e-300, f64::NAN];
+    let mut out4 = [[[0.0; 4]; 4]; 4];
+    let _ = z.matrices_into(&ts, &mut out4);
+    let mut reversed: Vec<Segment<f64>> = m.segments().to_vec();
+    reversed.reverse();
+    let r = Motion::from_segments(&reversed, ImageKind::Study);
+    let ts: Vec<f64> = (0..200).map(|k| -5.0 + 0.17 * k as f64).collect();
+    let mut out = vec![[[0.0; 4]; 4]; ts.len()];
+    let mut tw = vec![Twist::default(); ts.len()];
+    let mut st = vec![[0.0; 8]; ts.len()];
+    for t in &ts {
+        let _ = r.matrices_into(&[*t], &mut out[..1]);
+    }
+    let _ = r.matrices_into(&ts, &mut out);
+    let _ = r.twists_into(&ts, true, &mut tw);
+    let _ = r.study_into(&ts, &mut st);
+}
