@@ -16,6 +16,7 @@
 //! under `c ↦ k(t) c`), so [`Quartic::eval_projective`] returns the point up to that factor.
 
 use crate::Real;
+use core::hint::select_unpredictable;
 
 const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
 
@@ -123,15 +124,14 @@ impl<T: Real, const D: usize> Quartic<T, D> {
         let u = T::ONE - s;
         // s ≤ ½: Horner in r = s/(1 - s) from b_4 down; otherwise in r = (1 - s)/s from b_0
         // up. Both choices are selects, not branches, so that unsorted parameters cost no
-        // mispredictions; the 8 lanes of each step vectorise.
+        // mispredictions.
         let low = s <= T::HALF;
-        let r = if low { s } else { u } / if low { u } else { s };
+        // `s ≤ ½` exactly when `s ≤ 1 - s` in floating point, so this is s/(1 - s) or
+        // (1 - s)/s as the case may be (NaN for NaN or infinite s, as either quotient is).
+        let r = s.min(u) / s.max(u);
         let [b0, b1, b2, b3, b4] = &self.weighted;
-        let (c0, c1, c2, c3, c4) = if low {
-            (b4, b3, b2, b1, b0)
-        } else {
-            (b0, b1, b2, b3, b4)
-        };
+        let (c0, c1, c2, c3, c4) =
+            select_unpredictable(low, (b4, b3, b2, b1, b0), (b0, b1, b2, b3, b4));
         let mut acc = *c0;
         for c in [c1, c2, c3, c4] {
             for i in 0..D {
