@@ -15,7 +15,7 @@ use study_benches::{
     SEED, dual_quaternions, floor_coefficients, floor_loop, isometries, lerp_slerp_into, motion,
     motion_parameters, sclerp_into,
 };
-use study_core::{MotionCurve, MotionSpline, Real};
+use study_core::{MotionCurve, MotionSpline, Real, Segment};
 
 /// Poses of the benchmarked motion.
 const POSES: usize = 1_001;
@@ -227,6 +227,9 @@ fn summary(n: usize, rounds: usize) {
     let ours_ns = ns(t[0]);
     let (floor_ns, sclerp_ns, lerp_ns) = (ns(t[4]), ns(t[5]), ns(t[6]));
     println!();
+    if n < BATCH {
+        println!("(smoke test of the summary: small batch, numbers not meaningful)");
+    }
     println!(
         "## Summary: {n} parameters into a preallocated 4x4 buffer, motion through {POSES} poses, \
          median of {rounds} interleaved rounds"
@@ -244,6 +247,14 @@ fn summary(n: usize, rounds: usize) {
         );
     }
     println!();
+    println!(
+        "Memory: {} bytes per segment in f64, {} in f32 (one segment per two poses); \
+         the benchmarked f64 motion holds {} segments, {} bytes.",
+        core::mem::size_of::<Segment<f64>>(),
+        core::mem::size_of::<Segment<f32>>(),
+        r.motion.segments().len(),
+        core::mem::size_of_val(r.motion.segments()),
+    );
     let within = ours_ns / floor_ns;
     let faster = sclerp_ns / ours_ns;
     println!(
