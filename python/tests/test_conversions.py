@@ -17,7 +17,9 @@ import study_kinematics as sk
 def test_study_from_pytransform3d_dual_quaternion(T: np.ndarray) -> None:
     dq = ptr.dual_quaternion_from_transform(T)  # (pw, px, py, pz, qw, qx, qy, qz)
     a = sk.study_from_dual_quaternion(dq)
-    np.testing.assert_allclose(a, sk.study_from_matrix(T), atol=1e-13)
+    # Normalised alike, but compared projectively: the sign choice (largest primal component
+    # positive) flips at ties that round-off decides.
+    assert projective_distance(a, sk.study_from_matrix(T)) < 1e-13
     # The Study point is the conjugate of the usual dual quaternion.
     assert projective_distance(a, sk.conjugate(dq)) < 1e-15
 
@@ -62,7 +64,7 @@ def test_batches_of_dual_quaternions() -> None:
 def test_scipy_rotation_round_trip(T: np.ndarray) -> None:
     r = Rotation.from_matrix(T[:3, :3])
     a = sk.study_from_rotation(r, T[:3, 3])
-    np.testing.assert_allclose(a, sk.study_from_matrix(T), atol=1e-13)
+    assert projective_distance(a, sk.study_from_matrix(T)) < 1e-13
     r2, p = sk.rotation_from_study(5.0 * a)
     np.testing.assert_allclose(r2.as_matrix(), T[:3, :3], atol=1e-13)
     np.testing.assert_allclose(p, T[:3, 3], atol=1e-12)

@@ -270,3 +270,16 @@ def test_no_evaluation_parameter_crashes(ts: list[float]) -> None:
             f(ts)
         except sk.ParameterError:
             pass
+
+
+def test_huge_results_are_memory_errors_not_crashes() -> None:
+    """Broadcasting small inputs to a result too large to allocate raises MemoryError."""
+    a = np.zeros((200_000, 1, 8))
+    b = np.zeros((1, 200_000, 8))
+    with pytest.raises(MemoryError):
+        sk.multiply(a, b)
+    with pytest.raises(MemoryError):
+        sk.change_frames(a[:, :, :8], moving=np.zeros((1, 200_000, 4, 4)) + np.eye(4))
+    m = sk.MotionSpline(general_poses())
+    with pytest.raises(MemoryError):
+        m.points(np.zeros(400_000), np.zeros((400_000, 3)))

@@ -34,7 +34,9 @@ def test_study_points_lie_on_the_quadric_and_are_normalised(T: np.ndarray) -> No
 def test_any_representative_gives_the_same_pose(T: np.ndarray, s: float) -> None:
     a = sk.study_from_matrix(T)
     np.testing.assert_allclose(sk.matrix_from_study(s * a), T, atol=1e-12)
-    np.testing.assert_allclose(sk.normalize(s * a), a, atol=1e-13)
+    n = sk.normalize(s * a)
+    assert abs(np.linalg.norm(n[:4]) - 1.0) < 1e-14
+    assert projective_distance(n, a) < 1e-13  # the sign may flip at a tie of |a_i|
 
 
 @given(poses(), poses())

@@ -9,7 +9,7 @@
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::prelude::*;
 use numpy::{PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArray};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat, PyInt};
 
@@ -274,6 +274,43 @@ pub fn to_numpy_or_float<'py>(
         return Ok(PyFloat::new(py, *x).into_any());
     }
     Ok(to_numpy(py, shape, data)?.into_any())
+}
+
+/// The number of items of `shape`, or `MemoryError` if it does not fit in `usize`.
+///
+/// # Errors
+/// `MemoryError`.
+pub fn checked_len(shape: &[usize]) -> PyResult<usize> {
+    shape
+        .iter()
+        .try_fold(1usize, |n, &d| n.checked_mul(d))
+        .ok_or_else(|| {
+            PyMemoryError::new_err(format!(
+                "a result of shape {} is too large",
+                shape_text(shape)
+            ))
+        })
+}
+
+/// An empty `Vec` with room for `n` items, or `MemoryError` (never an abort of the process).
+///
+/// # Errors
+/// `MemoryError`.
+pub fn with_capacity<T>(n: usize) -> PyResult<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|_| PyMemoryError::new_err(format!("cannot allocate a result of {n} items")))?;
+    Ok(v)
+}
+
+/// `n` copies of `fill`, or `MemoryError`.
+///
+/// # Errors
+/// `MemoryError`.
+pub fn filled<T: Clone>(fill: T, n: usize) -> PyResult<Vec<T>> {
+    let mut v = with_capacity(n)?;
+    v.resize(n, fill);
+    Ok(v)
 }
 
 /// `shape` followed by `core`.

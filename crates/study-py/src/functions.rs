@@ -6,8 +6,8 @@
 //! [`crate::errors`] exceptions.
 
 use crate::convert::{
-    Broadcast, Input, broadcast_shapes, flat, items, leading_shape, matrix, read, read_optional,
-    to_numpy, to_numpy_bool, to_numpy_or_float, with_core,
+    Broadcast, Input, broadcast_shapes, checked_len, flat, items, leading_shape, matrix, read,
+    read_optional, to_numpy, to_numpy_bool, to_numpy_or_float, with_capacity, with_core,
 };
 use crate::errors::{item_error, to_py};
 use numpy::PyArrayDyn;
@@ -37,11 +37,12 @@ pub(crate) fn unary<'py, const I: usize, const O: usize>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let lead = leading_shape(input, name, core_in)?;
     let xs = items::<I>(&input.data);
+    let mut out = with_capacity::<[f64; O]>(xs.len())?;
     let res: Result<Vec<[f64; O]>, (usize, Error)> = py.detach(|| {
-        xs.iter()
-            .enumerate()
-            .map(|(i, x)| f(i, x).map_err(|e| (i, e)))
-            .collect()
+        for (i, x) in xs.iter().enumerate() {
+            out.push(f(i, x).map_err(|e| (i, e))?);
+        }
+        Ok(out)
     });
     match res {
         Ok(v) => to_numpy(py, with_core(&lead, core_out), flat(v)),
@@ -204,14 +205,14 @@ fn binary<R: Send, const A: usize, const B: usize>(
     let out = broadcast_shapes(&[(an, &la), (bn, &lb)])?;
     let (ma, mb) = (Broadcast::new(&la, &out), Broadcast::new(&lb, &out));
     let (xa, xb) = (items::<A>(&a.data), items::<B>(&b.data));
-    let n: usize = out.iter().product();
+    let n = checked_len(&out)?;
+    let mut v = with_capacity::<R>(n)?;
     let res: Result<Vec<R>, (usize, Error)> = py.detach(|| {
-        (0..n)
-            .map(|i| {
-                let ia = ma.index(i);
-                f(&xa[ia], &xb[mb.index(i)]).map_err(|e| (ia, e))
-            })
-            .collect()
+        for i in 0..n {
+            let ia = ma.index(i);
+            v.push(f(&xa[ia], &xb[mb.index(i)]).map_err(|e| (ia, e))?);
+        }
+        Ok(v)
     });
     match res {
         Ok(v) => Ok((out, v)),
@@ -307,13 +308,14 @@ pub fn change_frames<'py>(
         Broadcast::new(&lg, &out),
     );
     let xs = items::<8>(&a.data);
-    let n: usize = out.iter().product();
+    let n = checked_len(&out)?;
+    let mut v = with_capacity::<[f64; 8]>(n)?;
     let v: Vec<[f64; 8]> = py.detach(|| {
-        (0..n)
-            .map(|i| {
-                FrameChange::new(&fs[mf.index(i)], &gs[mg.index(i)]).apply_array(&xs[ma.index(i)])
-            })
-            .collect()
+        for i in 0..n {
+            let tau = FrameChange::new(&fs[mf.index(i)], &gs[mg.index(i)]);
+            v.push(tau.apply_array(&xs[ma.index(i)]));
+        }
+        v
     });
     to_numpy(py, with_core(&out, &[8]), flat(v))
 }

@@ -2,7 +2,8 @@
 //! Python classes, safe to share between threads.
 
 use crate::convert::{
-    Input, flat, flat2, items, matrix, read, read_optional, shape_text, to_numpy, with_core,
+    Input, checked_len, filled, flat, flat2, items, matrix, read, read_optional, shape_text,
+    to_numpy, with_core,
 };
 use crate::errors::{item_error, to_py};
 use crate::functions::{displacements, rigidity_tolerance};
@@ -15,9 +16,6 @@ use study_core::{
     Continuity, Displacement, Error, ImageChoice, ImageKind, Motion, MotionCurve, MotionOptions,
     MotionSpline, ParameterRule, Segment, Twist,
 };
-
-/// The default of `max_speed_ratio` as the text signature shows it.
-const SHOWN_MAX_SPEED_RATIO: f64 = 25.0;
 
 fn image_name(kind: ImageKind) -> &'static str {
     match kind {
@@ -114,10 +112,8 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
 
     fn matrices<'py>(&self, py: Python<'py>, t: &Input) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let ts = &t.data;
-        let res = py.detach(|| {
-            let mut out = vec![[[0.0; 4]; 4]; ts.len()];
-            self.curve.matrices_into(ts, &mut out).map(|()| out)
-        });
+        let mut out = filled([[0.0; 4]; 4], ts.len())?;
+        let res = py.detach(|| self.curve.matrices_into(ts, &mut out).map(|()| out));
         match res {
             Ok(v) => to_numpy(py, with_core(&t.shape, &[4, 4]), flat2(v)),
             Err(e) => Err(self.fail(py, t, e, |x| self.curve.matrix(x).map(|_| ()))),
@@ -126,10 +122,8 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
 
     fn study<'py>(&self, py: Python<'py>, t: &Input) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let ts = &t.data;
-        let res = py.detach(|| {
-            let mut out = vec![[0.0; 8]; ts.len()];
-            self.curve.study_into(ts, &mut out).map(|()| out)
-        });
+        let mut out = filled([0.0; 8], ts.len())?;
+        let res = py.detach(|| self.curve.study_into(ts, &mut out).map(|()| out));
         match res {
             Ok(v) => to_numpy(py, with_core(&t.shape, &[8]), flat(v)),
             Err(e) => Err(self.fail(py, t, e, |x| self.curve.study(x).map(|_| ()))),
@@ -143,8 +137,8 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
         body: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let ts = &t.data;
+        let mut out = filled(Twist::default(), ts.len())?;
         let res = py.detach(|| {
-            let mut out = vec![Twist::default(); ts.len()];
             self.curve
                 .twists_into(ts, body, &mut out)
                 .map(|()| out.iter().map(Twist::to_array).collect::<Vec<_>>())
@@ -170,10 +164,8 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
         let lead = crate::convert::leading_shape(x, "X", &[3])?;
         let xs = items::<3>(&x.data);
         let ts = &t.data;
-        let res = py.detach(|| {
-            let mut out = vec![[0.0; 3]; ts.len() * xs.len()];
-            self.curve.points_into(ts, xs, &mut out).map(|()| out)
-        });
+        let mut out = filled([0.0; 3], checked_len(&[ts.len(), xs.len()])?)?;
+        let res = py.detach(|| self.curve.points_into(ts, xs, &mut out).map(|()| out));
         let mut shape = t.shape.clone();
         shape.extend_from_slice(&lead);
         match res {
@@ -633,10 +625,8 @@ impl PySegment {
 #[cfg(test)]
 mod tests {
     #[test]
+    /// The text signature of `MotionSpline` shows `max_speed_ratio=25.0`.
     fn the_signature_shows_the_core_default() {
-        assert_eq!(
-            super::SHOWN_MAX_SPEED_RATIO,
-            study_core::quality::DEFAULT_MAX_SPEED_RATIO
-        );
+        assert_eq!(study_core::quality::DEFAULT_MAX_SPEED_RATIO, 25.0);
     }
 }
