@@ -27,6 +27,9 @@ step "install study-kinematics[test] (builds the extension with maturin, release
 "$PY" -m pip install --quiet --force-reinstall --no-deps .
 "$PY" -m pip install --quiet "study-kinematics[test]"  # the test extra of what was just installed
 
+step "cargo test -p study-py (the binding's Rust unit tests; they link the venv's libpython)"
+PYO3_PYTHON="$PWD/$PY" cargo test -p study-py --release --quiet
+
 step "pytest (with mypy stubtest)"
 # Run from the tests' folder so that `import study_kinematics` is the installed package, not
 # the source folder python/ (which has no compiled _core unless `maturin develop` put one
