@@ -61,3 +61,68 @@ fn checks_accept_plain_inputs() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// The bugs the fuzzers found, each as a plain test of the failing function (the same
+// inputs as the files in fuzz/regressions/, written out).
+// ---------------------------------------------------------------------------------------
+
+use study_core::{Biquaternion, Displacement};
+
+fn rigid_or_error(r: &study_core::Result<Displacement<f64>>) -> bool {
+    match r {
+        Err(_) => true,
+        Ok(d) => {
+            let m = d.to_matrix();
+            let r = d.rotation();
+            let ok = m.iter().flatten().all(|v| v.is_finite());
+            let det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
+                - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
+                + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
+            ok && (det - 1.0).abs() < 1e-9
+        }
+    }
+}
+
+/// fuzz/regressions/pose_validation/infinite-tolerance-nan-rotation: with `tol = ∞` every
+/// finite matrix passes the checks, and a block of `f64::MAX` entries overflows in the
+/// projection onto SO(3): `Ok` with a NaN rotation.
+#[test]
+fn infinite_tolerance_never_gives_a_nan_rotation() {
+    let x = f64::MAX;
+    let m = [
+        [x, 0.0, 0.0, 0.0],
+        [0.0, x, 0.0, 0.0],
+        [0.0, 0.0, x, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    let r = Displacement::from_matrix_with_tolerance(&m, f64::INFINITY, 0);
+    assert!(rigid_or_error(&r), "{r:?}");
+    // The fuzzer's input: every entry -f64::MAX but m[3][2] = 0.99609375.
+    let mut m = [[-x; 4]; 4];
+    m[3][2] = 0.99609375;
+    let r = Displacement::from_matrix_with_tolerance(&m, f64::INFINITY, 0);
+    assert!(rigid_or_error(&r), "{r:?}");
+}
+
+/// fuzz/regressions/study_mapping/tiny-representative-normalized: the squares of coordinates
+/// near 1e-158 are subnormal, so `|p|` loses digits and `normalized` is off by 1.5e-8.
+#[test]
+fn normalized_is_unit_for_a_tiny_representative() {
+    let a = Biquaternion::from_array([8.854494587438971e-159; 8]);
+    let n = a.normalized().unwrap();
+    assert!((n.primal.norm() - 1.0f64).abs() < 1e-12, "{n:?}");
+}
+
+/// fuzz/regressions/study_mapping/{tiny,huge}-representative-to-displacement: "every
+/// function accepts any nonzero representative", but for the identity scaled by 1e-162
+/// `to_displacement` says `InvalidStudyPoint` (its norm underflows to 0) and scaled by 1e160
+/// `OnExceptionalSpace` (its norm overflows).
+#[test]
+fn to_displacement_accepts_tiny_and_huge_representatives() {
+    for s in [1e-162, 1e160, -1e-200, 1e300] {
+        let a = Biquaternion::<f64>::one().scale(s);
+        let d = a.to_displacement();
+        assert_eq!(d, Ok(Displacement::identity()), "scale {s:e}");
+    }
+}

@@ -18,6 +18,40 @@ use study_core::{
 /// What the checks found: empty when all is well.
 pub type Findings = Vec<String>;
 
+/// How often the deeper checks ran (for judging a corpus; not used by the checks).
+pub mod stats {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// Spline inputs decoded.
+    pub static SPLINE_INPUTS: AtomicUsize = AtomicUsize::new(0);
+    /// Motions built (`MotionSpline::new` Ok).
+    pub static SPLINE_BUILT: AtomicUsize = AtomicUsize::new(0);
+    /// Motions whose interpolation was checked (well-scaled data).
+    pub static SPLINE_INTERPOLATION_CHECKED: AtomicUsize = AtomicUsize::new(0);
+    /// Poses checked for interpolation.
+    pub static POSES_CHECKED: AtomicUsize = AtomicUsize::new(0);
+
+    /// How often each error of `MotionSpline::new` occurred (by variant name).
+    pub static SPLINE_ERRORS: std::sync::Mutex<std::collections::BTreeMap<String, usize>> =
+        std::sync::Mutex::new(std::collections::BTreeMap::new());
+
+    pub(crate) fn error(e: &study_core::Error) {
+        let name = format!("{e:?}");
+        let name = if std::env::var_os("FUZZ_STATS_FULL").is_some() {
+            name
+        } else {
+            name.split([' ', '{', '(']).next().unwrap_or("").to_string()
+        };
+        if let Ok(mut m) = SPLINE_ERRORS.lock() {
+            *m.entry(name).or_default() += 1;
+        }
+    }
+
+    pub(crate) fn bump(c: &AtomicUsize, by: usize) {
+        c.fetch_add(by, Ordering::Relaxed);
+    }
+}
+
 // ---------------------------------------------------------------------------------------
 // Decoding
 // ---------------------------------------------------------------------------------------
@@ -701,6 +735,7 @@ const CAPACITY: usize = 6;
 pub fn check_spline(data: &[u8]) -> Findings {
     let mut b = Bytes::new(data);
     let mut out = Findings::new();
+    stats::bump(&stats::SPLINE_INPUTS, 1);
     let n = usize::from(b.u8() % 21);
     let mats = pose_sequence(&mut b, n);
 
@@ -749,11 +784,11 @@ pub fn check_spline(data: &[u8]) -> Findings {
     } else {
         Continuity::Gc1
     };
-    let image = match b.u8() % 4 {
-        0 => ImageChoice::Auto,
-        1 => ImageChoice::Study,
-        2 => ImageChoice::Sphere,
-        _ => ImageChoice::Cylinder,
+    let image = match b.u8() % 8 {
+        0 => ImageChoice::Study,
+        1 => ImageChoice::Sphere,
+        2 => ImageChoice::Cylinder,
+        _ => ImageChoice::Auto,
     };
     let knots: Vec<f64> = params
         .clone()
@@ -810,6 +845,9 @@ pub fn check_spline(data: &[u8]) -> Findings {
         .collect();
     let all_valid = valid.len() == mats.len();
     let new = MotionSpline::new(&valid, params.as_deref(), &options);
+    if let Err(e) = &new {
+        stats::error(e);
+    }
     if all_valid && !same_motion(&from_mats, &new) {
         out.push(format!(
             "from_matrices {:?} differs from new {:?}",
@@ -856,8 +894,11 @@ pub fn check_spline(data: &[u8]) -> Findings {
         && end_poses.is_none_or(|e| e.iter().all(|d| max_abs(d.translation()) <= 1e3));
     if let Ok(m) = &new {
         let sane = well_scaled && knots_sane(m.params());
+        stats::bump(&stats::SPLINE_BUILT, 1);
         evaluate(m, &ts, &xs, 1e-9, sane, "new", &mut out);
         if sane {
+            stats::bump(&stats::SPLINE_INTERPOLATION_CHECKED, 1);
+            stats::bump(&stats::POSES_CHECKED, valid.len());
             interpolates(m, &valid, m.params(), "new", &mut out);
         }
     }
@@ -939,12 +980,25 @@ fn knots_sane(t: &[f64]) -> bool {
 /// Up to `n` matrices with structure: general, spherical or planar data (in some frame),
 /// poses repeated or differing from the previous one by a pure rotation or translation.
 fn pose_sequence(b: &mut Bytes<'_>, n: usize) -> Vec<[[f64; 4]; 4]> {
-    let kind = b.u8() % 4;
+    let kind = b.u8() % 6;
     let (f, g) = (b.rigid(), b.rigid());
+    // A smooth motion, as a planner or a sensor gives: axis, angle and position change
+    // steadily with the index.
+    let axis0 = [b.nice(), b.nice(), b.nice()];
+    let axis1 = [b.nice(), b.nice(), b.nice()].map(|v| v * 0.25);
+    let (phase, speed) = (b.nice(), b.nice() * 0.25);
+    let v = [b.nice(), b.nice(), b.nice()];
+    let acc = [b.nice(), b.nice(), b.nice()].map(|v| v * 0.1);
+    let reach = match b.u8() % 8 {
+        0 => 1e3,
+        1 => 1e-3,
+        _ => 1.0,
+    };
     let mut mats: Vec<[[f64; 4]; 4]> = Vec::with_capacity(n);
     for i in 0..n {
         let prev = (i > 0).then(|| mats[i - 1]);
-        let m = match (b.u8() % 8, prev) {
+        let s = i as f64;
+        let m = match (b.u8() % 16, prev) {
             (0, Some(p)) => p,
             (1, Some(p)) => {
                 let rot = Displacement::from_axis_angle(
@@ -967,6 +1021,7 @@ fn pose_sequence(b: &mut Bytes<'_>, n: usize) -> Vec<[[f64; 4]; 4]> {
             }
             (3, _) => b.matrix(),
             _ => match kind {
+                0 => b.rigid().to_matrix(),
                 1 => {
                     let r = Displacement::from_axis_angle(
                         [b.nice(), b.nice(), b.nice()],
@@ -985,7 +1040,13 @@ fn pose_sequence(b: &mut Bytes<'_>, n: usize) -> Vec<[[f64; 4]; 4]> {
                     .unwrap_or_default();
                     (f * r * g).to_matrix()
                 }
-                _ => b.rigid().to_matrix(),
+                _ => {
+                    let axis = [0, 1, 2].map(|k| axis0[k] + axis1[k] * s);
+                    let p = [0, 1, 2].map(|k| (v[k] * s + acc[k] * s * s) * reach);
+                    Displacement::from_axis_angle(axis, phase + speed * s, p)
+                        .unwrap_or_else(|_| Displacement::from_translation(p))
+                        .to_matrix()
+                }
             },
         };
         mats.push(m);
