@@ -44,3 +44,17 @@ def test_package_passes_mypy_strict() -> None:
         cwd=root,
     )
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_docstrings_and_the_package_example() -> None:
+    import doctest
+
+    import study_kinematics as sk
+
+    assert doctest.testmod(sk).failed == 0
+    for name in sk.__all__:
+        obj = getattr(sk, name)
+        if callable(obj):
+            assert obj.__doc__ and len(obj.__doc__) > 40, name
+    for name in ("study_from_matrix", "matrix_from_study", "bilinear", "transform_points", "change_frames", "is_conjugate"):
+        assert "eq" in getattr(sk, name).__doc__ or "Theorem" in getattr(sk, name).__doc__, name
