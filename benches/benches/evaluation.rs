@@ -281,5 +281,5 @@ fn main() {
         references(&mut c, n);
         c.final_summary();
     }
-    summary(n, if bench_mode { 15 } else { 3 });
+    summary(n, if bench_mode { 21 } else { 3 });
 }
