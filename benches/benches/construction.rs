@@ -1,10 +1,9 @@
 //! Construction of the C¹ motion from 1,001 and 100,001 poses (f64 and f32): the time per
 //! pose should not grow with the number of poses (Algorithm 1 is one pass).
 
-use criterion::{
-    BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
-};
+use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput};
 use std::hint::black_box;
+use std::time::Instant;
 use study_benches::{SEED, poses};
 use study_core::{MotionOptions, MotionSpline, Real};
 
@@ -30,5 +29,63 @@ fn construction(c: &mut Criterion) {
     construct::<f32>(c, "f32");
 }
 
-criterion_group!(benches, construction);
-criterion_main!(benches);
+/// Construction per pose at both sizes, best of a few runs each, interleaved: the scaling
+/// in this run.
+fn summary(sizes: &[usize], rounds: usize) {
+    println!();
+    if sizes[0] < 1_001 {
+        println!("(smoke test of the summary: small sizes, numbers not meaningful)");
+    }
+    println!("## Summary: construction per pose (best of {rounds} interleaved runs)");
+    println!();
+    println!("| poses | f64 µs/pose | f32 µs/pose | f64 poses/s |");
+    println!("| ---: | ---: | ---: | ---: |");
+    let data: Vec<_> = sizes
+        .iter()
+        .map(|&n| (poses::<f64>(n, SEED), poses::<f32>(n, SEED)))
+        .collect();
+    let mut best = vec![[f64::MAX; 2]; sizes.len()];
+    for _ in 0..rounds {
+        for ((p64, p32), b) in data.iter().zip(best.iter_mut()) {
+            let start = Instant::now();
+            black_box(MotionSpline::new(p64, None, &MotionOptions::default()).expect("builds"));
+            b[0] = b[0].min(start.elapsed().as_secs_f64());
+            let start = Instant::now();
+            black_box(MotionSpline::new(p32, None, &MotionOptions::default()).expect("builds"));
+            b[1] = b[1].min(start.elapsed().as_secs_f64());
+        }
+    }
+    let per_pose: Vec<[f64; 2]> = sizes
+        .iter()
+        .zip(&best)
+        .map(|(&n, b)| b.map(|s| s * 1e6 / n as f64))
+        .collect();
+    for (n, p) in sizes.iter().zip(&per_pose) {
+        println!("| {n} | {:.2} | {:.2} | {:.0} |", p[0], p[1], 1e6 / p[0]);
+    }
+    if let (Some(first), Some(last)) = (per_pose.first(), per_pose.last()) {
+        println!();
+        println!(
+            "Per-pose cost at {} poses / at {} poses: {:.2} (f64), {:.2} (f32); 1.00 is linear.",
+            sizes[sizes.len() - 1],
+            sizes[0],
+            last[0] / first[0],
+            last[1] / first[1]
+        );
+    }
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; `cargo test --benches` runs each benchmark once.
+    let bench_mode = std::env::args().any(|a| a == "--bench");
+    if std::env::var_os("STUDY_BENCH_SUMMARY_ONLY").is_none() {
+        let mut c = Criterion::default().configure_from_args();
+        construction(&mut c);
+        c.final_summary();
+    }
+    if bench_mode {
+        summary(&[1_001, 100_001], 5);
+    } else {
+        summary(&[101, 1_001], 1);
+    }
+}
