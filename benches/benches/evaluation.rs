@@ -255,6 +255,9 @@ fn summary(n: usize, rounds: usize) {
         r.motion.segments().len(),
         core::mem::size_of_val(r.motion.segments()),
     );
+    if n < BATCH {
+        return;
+    }
     let within = ours_ns / floor_ns;
     let faster = sclerp_ns / ours_ns;
     println!(
