@@ -41,6 +41,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._core import (
     DegenerateError,
+    FormatError,
     ImageError,
     MotionSpline,
     ParameterError,
@@ -71,6 +72,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DegenerateError",
+    "FormatError",
     "ImageError",
     "MotionSpline",
     "ParameterError",

@@ -114,3 +114,34 @@ fn value_types_round_trip_and_validate() {
         serde_json::from_str(&serde_json::to_string(&m).unwrap()).unwrap();
     assert_eq!(back, m);
 }
+
+/// The shared vector `tests/vectors/motion_c1.json` (written by the example `save_motion`, and
+/// byte for byte by Python's `MotionSpline.to_json(indent=2)`, see
+/// python/tests/test_interchange.py) loads as the motion built here from the same poses, and
+/// evaluates identically.
+#[test]
+fn shared_motion_file_loads_as_a_fresh_build() {
+    let text = include_str!("../../../tests/vectors/motion_c1.json");
+    let loaded: MotionSpline<f64> = serde_json::from_str(text).unwrap();
+    let data: serde_json::Value =
+        serde_json::from_str(include_str!("../../../tests/data/poses.json")).unwrap();
+    let matrices: Vec<[[f64; 4]; 4]> = serde_json::from_value(data["poses"].clone()).unwrap();
+    let params: Vec<f64> = serde_json::from_value(data["params"].clone()).unwrap();
+    let fresh =
+        MotionSpline::from_matrices(&matrices, Some(&params), &MotionOptions::default()).unwrap();
+    assert_eq!(loaded, fresh);
+    let (a, b) = fresh.parameter_range();
+    for k in 0..=1000 {
+        let t = a + (b - a) * k as f64 / 1000.0;
+        assert_eq!(loaded.matrix(t).unwrap(), fresh.matrix(t).unwrap());
+        assert_eq!(loaded.twist(t).unwrap(), fresh.twist(t).unwrap());
+    }
+    // Written again, it is the same text.
+    assert_eq!(serde_json::to_string_pretty(&loaded).unwrap() + "\n", text);
+    // The vector with every option (sphere, GC1, design parameters, end poses).
+    let text = include_str!("../../../tests/vectors/motion_sphere_gc1.json");
+    let m: MotionSpline<f64> = serde_json::from_str(text).unwrap();
+    assert_eq!(m.image(), study_core::ImageKind::Sphere);
+    assert_eq!(m.options().continuity, Continuity::Gc1);
+    assert!(m.options().design_parameters.is_some() && m.options().end_poses.is_some());
+}

@@ -8,7 +8,9 @@
 //!     ├── ParameterError          bad parameters t_i, design parameters, evaluation outside
 //!     ├── DegenerateError         conditions (17) fail (conjugate points, pure translations),
 //!     │                           or the built motion swings away (loops) between the poses
-//!     └── ImageError              the data do not fit the kinematic image asked for
+//!     ├── ImageError              the data do not fit the kinematic image asked for
+//!     └── FormatError             a saved motion that cannot be loaded: not JSON, not the
+//!                                 study-motion schema, or tampered with (docs/motion-format.md)
 //! ```
 //! The message is the core's `Display` text. Every exception carries `kind` (the core's
 //! variant name, e.g. `"NotOrthonormal"`) and `index` (the pose, parameter, joint or segment
@@ -55,6 +57,13 @@ pyo3::create_exception!(
     "The poses do not fit the kinematic image that was asked for (sphere or cylinder)."
 );
 
+pyo3::create_exception!(
+    study_kinematics,
+    FormatError,
+    StudyError,
+    "A saved motion that cannot be loaded: not JSON, not the study-motion schema (format, version, fields), or segments that differ from the rebuilt motion (a tampered or truncated file). Bad poses or parameters in a file raise PoseError, ParameterError, ... as in construction."
+);
+
 /// The exception class of a core error.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Class {
@@ -70,6 +79,8 @@ pub enum Class {
     Degenerate,
     /// `ImageError`.
     Image,
+    /// `FormatError`.
+    Format,
 }
 
 /// Class, variant name and the index the error names (if any).
@@ -105,7 +116,7 @@ pub fn classify(e: &Error) -> (Class, &'static str, Option<usize>) {
         ),
         Error::ImageMismatch { pose, .. } => (Class::Image, "ImageMismatch", Some(pose)),
         Error::MotionSwings { segment, .. } => (Class::Degenerate, "MotionSwings", Some(segment)),
-        Error::InvalidData { .. } => (Class::Base, "InvalidData", None),
+        Error::InvalidData { .. } => (Class::Format, "InvalidData", None),
         Error::CapacityExceeded { .. } => (Class::Base, "CapacityExceeded", None),
         // The core's enum is non-exhaustive: a new variant is still a StudyError.
         _ => (Class::Base, "StudyError", None),
@@ -125,12 +136,24 @@ pub fn to_py(py: Python<'_>, e: &Error, prefix: &str, item: Option<usize>) -> Py
         Class::Parameter => ParameterError::new_err(msg),
         Class::Degenerate => DegenerateError::new_err(msg),
         Class::Image => ImageError::new_err(msg),
+        Class::Format => FormatError::new_err(msg),
     };
     let value = err.value(py);
     // Attribute failures cannot happen on a fresh exception; ignore them rather than mask
     // the real error.
     let _ = value.setattr("kind", kind);
     let _ = value.setattr("index", index.or(item));
+    err
+}
+
+/// A file that is not a saved motion at all (not JSON, missing or mistyped fields): a
+/// `FormatError` of kind `"InvalidData"`, like the core's [`Error::InvalidData`], with the
+/// reader's message (which names the line and column).
+pub fn format_error(py: Python<'_>, reader_message: &str) -> PyErr {
+    let err = FormatError::new_err(format!("invalid saved motion: {reader_message}"));
+    let value = err.value(py);
+    let _ = value.setattr("kind", "InvalidData");
+    let _ = value.setattr("index", py.None());
     err
 }
 
@@ -156,6 +179,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         ("ParameterError", py.get_type::<ParameterError>()),
         ("DegenerateError", py.get_type::<DegenerateError>()),
         ("ImageError", py.get_type::<ImageError>()),
+        ("FormatError", py.get_type::<FormatError>()),
     ] {
         if name == "StudyError" {
             ty.setattr("kind", py.None())?;
@@ -236,6 +260,7 @@ mod tests {
                 },
                 Class::Image,
             ),
+            (Error::InvalidData { reason: "tampered" }, Class::Format),
             (
                 Error::CapacityExceeded {
                     needed: 2,

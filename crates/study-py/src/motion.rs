@@ -5,13 +5,14 @@ use crate::convert::{
     Input, checked_len, filled, flat, flat2, items, matrix, read, read_optional, shape_text,
     to_numpy, with_core,
 };
-use crate::errors::{item_error, to_py};
+use crate::errors::{format_error, item_error, to_py};
 use crate::functions::{displacements, rigidity_tolerance};
 use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 use study_core::quality::DEFAULT_MAX_SPEED_RATIO;
+use study_core::serde_forms::MotionForm;
 use study_core::{
     Continuity, Displacement, Error, ImageChoice, ImageKind, Motion, MotionCurve, MotionOptions,
     MotionSpline, ParameterRule, Segment, Twist,
@@ -22,15 +23,6 @@ fn image_name(kind: ImageKind) -> &'static str {
         ImageKind::Sphere => "sphere",
         ImageKind::Cylinder => "cylinder",
         _ => "study",
-    }
-}
-
-fn image_choice_name(c: ImageChoice) -> &'static str {
-    match c {
-        ImageChoice::Study => "study",
-        ImageChoice::Sphere => "sphere",
-        ImageChoice::Cylinder => "cylinder",
-        _ => "auto",
     }
 }
 
@@ -207,6 +199,28 @@ pub struct PyMotionSpline {
 impl PyMotionSpline {
     fn eval(&self) -> Eval<'_, MotionSpline<f64>> {
         Eval { curve: &self.inner }
+    }
+
+    fn from_inner(inner: MotionSpline<f64>) -> Self {
+        let continuity = inner.options().continuity;
+        Self { inner, continuity }
+    }
+}
+
+/// The `study-motion` JSON text of `m`: compact, or pretty with `indent` spaces.
+fn write_json(m: &MotionSpline<f64>, indent: Option<usize>) -> serde_json::Result<String> {
+    use serde::Serialize;
+    match indent {
+        None => serde_json::to_string(m),
+        Some(n) => {
+            let pad = vec![b' '; n];
+            let mut out = Vec::new();
+            let fmt = serde_json::ser::PrettyFormatter::with_indent(&pad);
+            let mut ser = serde_json::Serializer::with_formatter(&mut out, fmt);
+            m.serialize(&mut ser)?;
+            // serde_json writes UTF-8 only.
+            Ok(String::from_utf8_lossy(&out).into_owned())
+        }
     }
 }
 
@@ -473,33 +487,62 @@ impl PyMotionSpline {
         Ok(d)
     }
 
-    /// Pickling: the poses, parameters and options, from which the motion is rebuilt.
-    fn __getnewargs_ex__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-        let o = self.inner.options();
-        let args = PyTuple::new(
-            py,
-            [self.poses(py)?.into_any(), self.params(py)?.into_any()],
-        )?;
-        let kw = PyDict::new(py);
-        kw.set_item("continuity", continuity_name(o.continuity))?;
-        if let Some(dp) = o.design_parameters {
-            kw.set_item(
-                "design_parameters",
-                to_numpy(py, vec![dp.len(), 2], flat(dp.to_vec()))?,
-            )?;
+    /// The motion as JSON text in the documented, versioned ``study-motion`` form (version 1,
+    /// ``docs/motion-format.md``): poses, parameters, options, image and the segments' Bézier
+    /// and control points. Written by the same Rust code as ``study-core``'s ``serde`` feature,
+    /// with every number in shortest round-trip form, so that the text reads back bit for bit
+    /// in Python and in Rust. ``indent`` (spaces) gives one value per line; ``None`` (the
+    /// default) gives one compact line.
+    #[pyo3(signature = (*, indent = None))]
+    fn to_json(&self, py: Python<'_>, indent: Option<usize>) -> PyResult<String> {
+        py.detach(|| write_json(&self.inner, indent))
+            .map_err(|e| PyValueError::new_err(format!("cannot write the motion as JSON: {e}")))
+    }
+
+    /// The motion saved by ``to_json`` (or by Rust's ``serde_json::to_string``), rebuilt from
+    /// its poses, parameters and options and checked against the saved segments bit for bit.
+    ///
+    /// Raises ``FormatError`` for text that is not JSON, not the ``study-motion`` schema (format
+    /// tag, version, fields), or whose segments differ from the rebuilt motion (a tampered or
+    /// truncated file); a bad pose or parameter in the file raises the error construction
+    /// raises (``PoseError``, ``ParameterError``, ...). Never a different motion.
+    #[classmethod]
+    fn from_json(_cls: &Bound<'_, pyo3::types::PyType>, py: Python<'_>, s: &str) -> PyResult<Self> {
+        let text = s.to_owned();
+        match py.detach(|| serde_json::from_str::<MotionForm<f64>>(&text)) {
+            Err(e) => Err(format_error(py, &e.to_string())),
+            Ok(form) => match py.detach(|| MotionSpline::try_from(form)) {
+                Ok(inner) => Ok(Self::from_inner(inner)),
+                Err(e) => Err(to_py(py, &e, "", None)),
+            },
         }
-        if let Some(e) = o.end_poses {
-            let m = vec![e[0].to_matrix(), e[1].to_matrix()];
-            kw.set_item("end_poses", to_numpy(py, vec![2, 4, 4], flat2(m))?)?;
-        }
-        kw.set_item("image", image_choice_name(o.image))?;
-        kw.set_item("tolerance", o.tolerance)?;
-        kw.set_item("image_tolerance", o.image_tolerance)?;
-        kw.set_item("max_speed_ratio", o.max_speed_ratio)?;
-        Ok((args, kw))
+    }
+
+    /// The JSON form as a dict of plain Python values (lists, floats, strings, ``None``):
+    /// ``json.loads(self.to_json())``.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = self.to_json(py, None)?;
+        py.import("json")?.call_method1("loads", (text,))
+    }
+
+    /// The motion of a dict in the JSON form (as ``to_dict`` returns it; JSON values only):
+    /// ``from_json(json.dumps(d))``, with the same checks and errors.
+    #[classmethod]
+    fn from_dict(
+        cls: &Bound<'_, pyo3::types::PyType>,
+        py: Python<'_>,
+        d: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let text: String = py.import("json")?.call_method1("dumps", (d,))?.extract()?;
+        Self::from_json(cls, py, &text)
+    }
+
+    /// Pickling (also for ``multiprocessing`` and process pools): the compact JSON form,
+    /// loaded with ``from_json`` (rebuilt and checked).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let py = slf.py();
+        let load = slf.get_type().getattr("from_json")?;
+        Ok((load, (slf.get().to_json(py, None)?,)))
     }
 
     fn __len__(&self) -> usize {
