@@ -819,3 +819,73 @@ fn reconstructed_condition_list_17_is_checked_pair_by_pair() {
         assert!(got.approx_eq(&want, 1e-10), "A{j}");
     }
 }
+
+/// Example 1: SO(3) is the generator x4 = x5 = x6 = x7 = 0, SE(2) (rotations about axes
+/// parallel to z, translations in the xy-plane) the generator x1 = x2 = x4 = x7 = 0; the
+/// points of a generator are pairwise conjugate (Theorem 2 (b)), so Algorithm 1 on M6 has no
+/// result there, and after any change of frames the data are still recognised.
+#[test]
+fn example_1_generators_and_their_recognition() {
+    let rot = |ax: [f64; 3], ang: f64| Displacement::from_axis_angle(ax, ang, [0.0; 3]).unwrap();
+    let so3: Vec<_> = (0..6)
+        .map(|i| rot([1.0, 0.2 * i as f64, -0.3], 0.5 + 0.4 * i as f64))
+        .collect();
+    let se2: Vec<_> = (0..6)
+        .map(|i| {
+            Displacement::from_axis_angle(
+                [0.0, 0.0, 1.0],
+                0.3 + 0.5 * i as f64,
+                [i as f64, (i * i) as f64 * 0.2, 0.0],
+            )
+            .unwrap()
+        })
+        .collect();
+    for p in &so3 {
+        let a = Biquaternion::from_displacement(p).to_array();
+        assert!(a[4..].iter().all(|x| x.abs() < 1e-15), "SO(3): {a:?}");
+    }
+    for p in &se2 {
+        let a = Biquaternion::from_displacement(p).to_array();
+        assert!(
+            [a[1], a[2], a[4], a[7]].iter().all(|x| x.abs() < 1e-15),
+            "SE(2): {a:?}"
+        );
+    }
+    for set in [&so3, &se2] {
+        for p in set.iter() {
+            for q in set.iter() {
+                let (a, b) = (
+                    Biquaternion::from_displacement(p).to_array(),
+                    Biquaternion::from_displacement(q).to_array(),
+                );
+                assert!(study::bilinear(&a, &b).abs() < 1e-14);
+            }
+        }
+    }
+    // α Γ β: the same sets after frame changes are recognised as sphere and cylinder.
+    let f = Displacement::from_axis_angle([0.3, -1.0, 0.2], 1.3, [2.0, -1.0, 4.0]).unwrap();
+    let g = Displacement::from_axis_angle([1.0, 0.5, 0.0], -0.7, [0.5, 0.5, -1.0]).unwrap();
+    let moved = |s: &[Displacement<f64>]| s.iter().map(|p| f * *p * g).collect::<Vec<_>>();
+    assert_eq!(
+        study_core::image::detect(&moved(&so3), 1e-9).unwrap().kind,
+        ImageKind::Sphere
+    );
+    assert_eq!(
+        study_core::image::detect(&moved(&se2), 1e-9).unwrap().kind,
+        ImageKind::Cylinder
+    );
+    let general: Vec<_> = (0..6)
+        .map(|i| {
+            Displacement::from_axis_angle(
+                [1.0, 0.2 * i as f64, -0.3],
+                0.5 + 0.4 * i as f64,
+                [i as f64, 0.3, 0.1 * (i * i) as f64],
+            )
+            .unwrap()
+        })
+        .collect();
+    assert_eq!(
+        study_core::image::detect(&general, 1e-9).unwrap().kind,
+        ImageKind::Study
+    );
+}
