@@ -67,7 +67,9 @@ fn checks_accept_plain_inputs() {
 // inputs as the files in fuzz/regressions/, written out).
 // ---------------------------------------------------------------------------------------
 
-use study_core::{Biquaternion, Displacement};
+use study_core::{
+    Biquaternion, Continuity, Displacement, MotionCurve, MotionOptions, MotionSpline,
+};
 
 fn rigid_or_error(r: &study_core::Result<Displacement<f64>>) -> bool {
     match r {
@@ -125,4 +127,61 @@ fn to_displacement_accepts_tiny_and_huge_representatives() {
         let d = a.to_displacement();
         assert_eq!(d, Ok(Displacement::identity()), "scale {s:e}");
     }
+}
+
+/// fuzz/regressions/spline/f32-tiny-homogeneous-point-at-pose-parameter: an f32 motion
+/// through 17 nearly equal poses, with one short interval next to intervals a million times
+/// longer and a lenient condition tolerance (1e-14), is built; at the parameter of pose 1
+/// its homogeneous Study point is about 1e-22, whose squares are subnormal in f32, and
+/// `matrix` returns `Ok` with inf and NaN entries (also `twist`, `body_twist`; `study_point`
+/// is not of unit norm).
+#[test]
+fn f32_motion_is_finite_at_its_own_pose_parameter() {
+    let mats: Vec<[[f32; 4]; 4]> = (0..17)
+        .map(|i| {
+            let s = f64::from(i);
+            let p = -(s + 0.1 * s * s) / 4096.0;
+            let angle = (1.0 + 0.25 * s) / 4096.0;
+            Displacement::from_axis_angle([1.0, 1.0, 1.0], angle, [p; 3])
+                .unwrap()
+                .to_matrix()
+                .map(|r| r.map(|v| v as f32))
+        })
+        .collect();
+    // As the fuzzer decoded them, in f64, then rounded.
+    let params: [f32; 17] = [
+        -169.43359375,
+        -166.60886328125,
+        997880.2661367188,
+        997883.1533671876,
+        997886.0405976564,
+        997888.9278281252,
+        997890.6675976565,
+        997892.362933594,
+        997894.0582695316,
+        997895.7536054691,
+        997897.4489414067,
+        997899.1442773442,
+        997900.8396132818,
+        997902.5349492193,
+        997904.2302851569,
+        997905.9256210944,
+        997907.620957032,
+    ]
+    .map(|t: f64| t as f32);
+    let options = MotionOptions {
+        continuity: Continuity::Gc1,
+        tolerance: 1e-14,
+        ..MotionOptions::default()
+    };
+    let Ok(motion) = MotionSpline::from_matrices(&mats, Some(&params), &options) else {
+        return; // an error is an honest answer
+    };
+    let pose = Displacement::from_matrix(&mats[1]).unwrap();
+    let m = motion.matrix(params[1]);
+    let ok = m.is_ok_and(|m| {
+        let want = pose.to_matrix();
+        (0..3).all(|i| (0..4).all(|j| (m[i][j] - want[i][j]).abs() < 1e-3))
+    });
+    assert!(ok, "{m:?}, want {pose:?}");
 }

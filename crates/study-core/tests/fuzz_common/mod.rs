@@ -639,6 +639,24 @@ fn extreme_tag(a: &[f64; 8]) -> &'static str {
     }
 }
 
+/// [`EXTREME_SCALE`] for homogeneous Study coordinates of `T` whose squares leave the normal
+/// range (with a margin of 1e3): primal part too small or a coordinate too large.
+fn homogeneous_tag<T: Real>(c: &[T; 8]) -> &'static str {
+    let single = T::EPSILON.to_f64() > 1e-10;
+    let (min, max) = if single {
+        (f64::from(f32::MIN_POSITIVE), f64::from(f32::MAX))
+    } else {
+        (f64::MIN_POSITIVE, f64::MAX)
+    };
+    let c = to64(*c);
+    let pmax = max_abs(c[..4].iter().copied());
+    if pmax < 1e3 * min.sqrt() || max_abs(c) > 1e-3 * max.sqrt() {
+        EXTREME_SCALE
+    } else {
+        ""
+    }
+}
+
 fn vector_checks(q: &Biquaternion<f64>, tol: f64, out: &mut Findings) {
     let a = q.to_array();
     let tag = extreme_tag(&a);
@@ -900,6 +918,9 @@ pub fn check_spline(data: &[u8]) -> Findings {
             stats::bump(&stats::SPLINE_INTERPOLATION_CHECKED, 1);
             stats::bump(&stats::POSES_CHECKED, valid.len());
             interpolates(m, &valid, m.params(), "new", &mut out);
+            if continuity == Continuity::C1 && design.is_none() {
+                c1_at_joints(m, "new", &mut out);
+            }
         }
     }
     if let Ok(m) = &ruled {
@@ -934,6 +955,12 @@ pub fn check_spline(data: &[u8]) -> Findings {
         image_tolerance: image_tolerance as f32,
         ..MotionOptions::default()
     };
+    if std::env::var_os("FUZZ_DUMP").is_some() {
+        eprintln!(
+            "matrices: {mats:?}\nparams: {params:?}\noptions: {options:?}\nts: {ts:?}\nxs: {xs:?}\n\
+             f32 matrices: {mats32:?}\nf32 params: {params32:?}\nf32 options: {options32:?}"
+        );
+    }
     if let Ok(m) = MotionSpline::from_matrices(&mats32, params32.as_deref(), &options32) {
         let ts32: Vec<f32> = ts.iter().map(|v| *v as f32).collect();
         let xs32: Vec<[f32; 3]> = xs.iter().map(|x| x.map(|v| v as f32)).collect();
@@ -1094,7 +1121,11 @@ fn evaluate<T: Real, M: MotionCurve<T>>(
         ));
         return;
     }
+    let mut any_extreme = false;
     for &t in ts {
+        let tag = m.study(t).map(|c| homogeneous_tag(&c)).unwrap_or("");
+        any_extreme |= !tag.is_empty();
+        let what = &format!("{tag}{what}");
         let inside = t >= t0 && t <= tn;
         match m.segment_index(t) {
             Ok(i) if i < segments.len() => {
@@ -1154,6 +1185,7 @@ fn evaluate<T: Real, M: MotionCurve<T>>(
         }
     }
     // Batch evaluation agrees with single evaluation.
+    let what = &format!("{}{what}", if any_extreme { EXTREME_SCALE } else { "" });
     let mut mats = vec![[[T::ZERO; 4]; 4]; ts.len()];
     if let Ok(()) = m.matrices_into(ts, &mut mats) {
         for (t, x) in ts.iter().zip(&mats) {
@@ -1187,6 +1219,25 @@ fn evaluate<T: Real, M: MotionCurve<T>>(
     }
     let mut st = vec![[T::ZERO; 8]; ts.len()];
     let _ = m.study_into(ts, &mut st);
+}
+
+/// With the default C¹ design parameters the twists on both sides of every joint are equal
+/// ("for any data", `spline::c1_partner`): relative 1e-6.
+fn c1_at_joints<M: MotionCurve<f64>>(m: &M, what: &str, out: &mut Findings) {
+    for (i, w) in m.segments().windows(2).enumerate() {
+        let t = w[0].knots()[2];
+        if let (Ok(l), Ok(r)) = (w[0].twist(t), w[1].twist(t)) {
+            let (l, r) = (l.to_array(), r.to_array());
+            let size = l.iter().chain(&r).map(|v| v * v).sum::<f64>().sqrt();
+            let diff = (0..6).map(|k| (l[k] - r[k]).powi(2)).sum::<f64>().sqrt();
+            if !(diff <= 1e-6 * size) {
+                out.push(format!(
+                    "{what}: C¹ motion has a twist jump of {:e} (relative) at joint {i}, t = {t}: {l:?} vs {r:?}",
+                    diff / size
+                ));
+            }
+        }
+    }
 }
 
 /// The motion passes through pose `i` at `t_i` (relative 1e-6).
