@@ -201,8 +201,7 @@ pub trait MotionCurve<T: Real> {
             return no_segments(ts);
         };
         for (t, o) in ts.iter().zip(out.iter_mut()) {
-            let t = *t;
-            matrix_into(&cursor.piece(t)?.eval_projective(t), o)?;
+            matrix_into(&cursor.eval(*t)?, o)?;
         }
         Ok(())
     }
@@ -222,8 +221,7 @@ pub trait MotionCurve<T: Real> {
             return no_segments(ts);
         };
         for (t, o) in ts.iter().zip(out.iter_mut()) {
-            let t = *t;
-            *o = cursor.piece(t)?.eval_projective(t);
+            *o = cursor.eval(*t)?;
         }
         Ok(())
     }
@@ -278,8 +276,7 @@ pub trait MotionCurve<T: Real> {
         };
         let mut m = [[T::ZERO; 4]; 4];
         for (t, row) in ts.iter().zip(out.chunks_exact_mut(xs.len())) {
-            let t = *t;
-            matrix_into(&cursor.piece(t)?.eval_projective(t), &mut m)?;
+            matrix_into(&cursor.eval(*t)?, &mut m)?;
             for (x, o) in xs.iter().zip(row.iter_mut()) {
                 *o = [
                     m[0][0] * x[0] + m[0][1] * x[1] + m[0][2] * x[2] + m[0][3],
@@ -406,16 +403,37 @@ impl<'a, T: Real> Cursor<'a, T> {
         t >= self.lo && t < self.hi
     }
 
+    /// `true` if the current piece evaluates `t`.
+    #[inline(always)]
+    fn hit(&self, t: T) -> bool {
+        t >= self.lo && t < self.hi && t <= self.range_hi
+    }
+
     /// The piece that evaluates `t`.
     ///
     /// # Errors
     /// [`Error::ParameterOutOfRange`].
     #[inline(always)]
     fn piece(&mut self, t: T) -> Result<&'a Quartic<T, 8>> {
-        if t >= self.lo && t < self.hi && t <= self.range_hi {
+        if self.hit(t) {
             Ok(self.piece)
         } else {
             self.seek(t)
+        }
+    }
+
+    /// The Study point at `t` ([`Segment::study`]): on a hit (sorted input) by the
+    /// branching evaluation, whose branch is then predicted; after a search (input in
+    /// random order) by the branch-free one. Both give the same numbers.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`].
+    #[inline(always)]
+    fn eval(&mut self, t: T) -> Result<[T; 8]> {
+        if self.hit(t) {
+            Ok(self.piece.eval_projective(t))
+        } else {
+            Ok(self.seek(t)?.eval_projective_unpredictable(t))
         }
     }
 
@@ -483,7 +501,9 @@ pub(crate) fn matrix_into<T: Real>(c: &[T; 8], out: &mut [[T; 4]; 4]) -> Result<
     let m00 = a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3;
     let dd = a4 * a4 + a5 * a5 + a6 * a6 + a7 * a7;
     let tiny = T::EPSILON * T::from_f64(64.0);
-    if !(m00 > tiny * tiny * (m00 + dd)) || !m00.is_finite() {
+    // This also rejects an infinite or NaN `m00` (`∞ > ∞` and comparisons with NaN are
+    // false; `m00, dd ≥ 0`), so `m00` needs no separate finiteness test.
+    if !(m00 > tiny * tiny * (m00 + dd)) {
         return Err(Error::OnExceptionalSpace);
     }
     let s = T::ONE / m00;

@@ -121,13 +121,40 @@ impl<T: Real, const D: usize> Quartic<T, D> {
     #[must_use]
     pub fn eval_projective(&self, t: T) -> [T; D] {
         let s = (t - self.start) * self.inv_span;
+        let b = &self.weighted;
+        if s <= T::HALF {
+            let r = s / (T::ONE - s);
+            let mut acc = b[4];
+            for k in (0..4).rev() {
+                for i in 0..D {
+                    acc[i] = acc[i] * r + b[k][i];
+                }
+            }
+            acc
+        } else {
+            let r = (T::ONE - s) / s;
+            let mut acc = b[0];
+            for k in 1..5 {
+                for i in 0..D {
+                    acc[i] = acc[i] * r + b[k][i];
+                }
+            }
+            acc
+        }
+    }
+
+    /// [`Quartic::eval_projective`] with the same operations and results, but without a
+    /// data-dependent branch: for parameters in random order, where the branch on `s ≤ ½`
+    /// would be mispredicted half of the time. (With sorted parameters the branch is
+    /// predicted and the branching form is faster.)
+    #[inline(always)]
+    #[must_use]
+    pub(crate) fn eval_projective_unpredictable(&self, t: T) -> [T; D] {
+        let s = (t - self.start) * self.inv_span;
         let u = T::ONE - s;
-        // s ≤ ½: Horner in r = s/(1 - s) from b_4 down; otherwise in r = (1 - s)/s from b_0
-        // up. Both choices are selects, not branches, so that unsorted parameters cost no
-        // mispredictions.
-        let low = s <= T::HALF;
         // `s ≤ ½` exactly when `s ≤ 1 - s` in floating point, so this is s/(1 - s) or
         // (1 - s)/s as the case may be (NaN for NaN or infinite s, as either quotient is).
+        let low = s <= T::HALF;
         let r = s.min(u) / s.max(u);
         let [b0, b1, b2, b3, b4] = &self.weighted;
         let (c0, c1, c2, c3, c4) =
