@@ -1,0 +1,113 @@
+"""The user guide cannot rot: every Python block of docs/*.md (and of the README) runs, every
+figure is redrawn by docs/make_figures.py, and every picture, example and doc-test the guide
+refers to exists.
+
+The guide's Rust blocks are doc-tests of study-core (``UserGuide`` in crates/study-core/src/
+lib.rs, run by ``cargo test -p study-core --features serde``).
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from conftest import REPO
+
+DOCS = REPO / "docs"
+README = REPO / "README.md"
+
+pytestmark = pytest.mark.skipif(not (DOCS / "guide.md").exists(), reason="needs the checkout")
+
+FENCE = re.compile(r"^```(\w*)\n(.*?)^```", flags=re.S | re.M)
+IMAGE = re.compile(r"!\[[^\]]*\]\(([^)]+\.png)\)")
+
+
+def blocks(path: Path, lang: str) -> list[str]:
+    return [body for tag, body in FENCE.findall(path.read_text(encoding="utf-8")) if tag == lang]
+
+
+def pages() -> list[Path]:
+    return sorted(DOCS.glob("*.md"))
+
+
+def run_blocks(path: Path, monkeypatch: pytest.MonkeyPatch) -> int:
+    """Execute the Python blocks of ``path`` in order in one namespace, from the repository's
+    root (where the guide tells the reader to start Python)."""
+    monkeypatch.chdir(REPO)
+    namespace: dict[str, object] = {"__name__": f"guide:{path.name}"}
+    code = blocks(path, "python")
+    for k, body in enumerate(code):
+        exec(compile(body, f"{path.name}, python block {k + 1}", "exec"), namespace)
+    return len(code)
+
+
+@pytest.mark.parametrize("page", pages(), ids=lambda p: p.name)
+def test_python_blocks_of_the_docs_run(page: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    run_blocks(page, monkeypatch)
+
+
+def test_the_guide_has_its_examples(monkeypatch: pytest.MonkeyPatch) -> None:
+    guide = DOCS / "guide.md"
+    assert len(blocks(guide, "python")) >= 12
+    assert len(blocks(guide, "rust")) >= 2
+    # No indented code blocks: rustdoc would take them for Rust doc-tests.
+    text = FENCE.sub("", guide.read_text(encoding="utf-8"))
+    assert not re.search(r"\n\n    \S", text)
+
+
+def test_readme_python_block_runs(monkeypatch: pytest.MonkeyPatch) -> None:
+    assert run_blocks(README, monkeypatch) >= 1
+
+
+def test_rust_blocks_of_the_guide_are_doctests() -> None:
+    lib = (REPO / "crates" / "study-core" / "src" / "lib.rs").read_text(encoding="utf-8")
+    assert 'include_str!("../../../docs/guide.md")' in lib
+
+
+def test_referenced_examples_exist() -> None:
+    for page in [*pages(), README]:
+        for name in re.findall(r"--example\s+(\w+)", page.read_text(encoding="utf-8")):
+            assert (REPO / "crates" / "study-core" / "examples" / f"{name}.rs").exists(), (page.name, name)
+
+
+def figure_names() -> list[str]:
+    sys.path.insert(0, str(DOCS))
+    try:
+        import make_figures
+    finally:
+        sys.path.remove(str(DOCS))
+    return list(make_figures.FIGURES)
+
+
+def test_every_picture_exists_and_comes_from_the_script() -> None:
+    made = set(figure_names())
+    committed = {p.name for p in (DOCS / "figures").glob("*.png")}
+    assert made == committed, "run python docs/make_figures.py and commit docs/figures"
+    used = set()
+    for page in pages():
+        for link in IMAGE.findall(page.read_text(encoding="utf-8")):
+            assert (page.parent / link).exists(), (page.name, link)
+            used.add(Path(link).name)
+    readme_links = IMAGE.findall(README.read_text(encoding="utf-8"))
+    assert readme_links and all((REPO / link).exists() for link in readme_links)
+    assert used == made, "every figure is shown in the guide"
+
+
+def test_figure_script_draws_every_figure(tmp_path: Path) -> None:
+    start = time.perf_counter()
+    r = subprocess.run(
+        [sys.executable, str(DOCS / "make_figures.py"), str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    elapsed = time.perf_counter() - start
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert elapsed < 30, f"the figures took {elapsed:.1f} s"
+    for name in figure_names():
+        data = (tmp_path / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000, name
