@@ -422,16 +422,21 @@ impl<'a, T: Real> Cursor<'a, T> {
         }
     }
 
-    /// The Study point at `t` ([`Segment::study`]): on a hit (sorted input) by the
-    /// branching evaluation, whose branch is then predicted; after a search (input in
-    /// random order) by the branch-free one. Both give the same numbers.
+    /// The Study point at `t` ([`Segment::study`]): on a hit (sorted input) in f64 by the
+    /// branching evaluation, whose branch is then predicted; otherwise (f32, or after a
+    /// search: input in random order) by the branch-free one. Both give the same numbers;
+    /// the choice is what measured faster here (benches/, x86-64 baseline codegen).
     ///
     /// # Errors
     /// [`Error::ParameterOutOfRange`].
     #[inline(always)]
     fn eval(&mut self, t: T) -> Result<[T; 8]> {
         if self.hit(t) {
-            Ok(self.piece.eval_projective(t))
+            Ok(if core::mem::size_of::<T>() == 8 {
+                self.piece.eval_projective(t)
+            } else {
+                self.piece.eval_projective_unpredictable(t)
+            })
         } else {
             Ok(self.seek(t)?.eval_projective_unpredictable(t))
         }
