@@ -111,3 +111,20 @@ def test_figure_script_draws_every_figure(tmp_path: Path) -> None:
     for name in figure_names():
         data = (tmp_path / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000, name
+
+
+def slug(heading: str) -> str:
+    """GitHub's anchor of an ASCII heading: lower case, punctuation dropped, spaces to hyphens."""
+    return re.sub(r"[^a-z0-9 -]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def test_links_to_sections_resolve() -> None:
+    anchors = {
+        page.name: {slug(h) for h in re.findall(r"^#+ (.+)$", FENCE.sub("", page.read_text(encoding="utf-8")), flags=re.M)}
+        for page in pages()
+    }
+    for page in [*pages(), README]:
+        text = page.read_text(encoding="utf-8")
+        for target, anchor in re.findall(r"\]\(([\w./-]*)#([\w-]+)\)", text):
+            name = Path(target).name if target else page.name
+            assert anchor in anchors[name], (page.name, target, anchor)
