@@ -10,7 +10,11 @@ mod fuzz_common;
 
 /// Findings of bugs already reported (their inputs are in fuzz/regressions/): skipped here so
 /// that fuzzing goes on to find others; tests/fuzz_regressions.rs still fails on them.
-const KNOWN: &[&str] = &[fuzz_common::EXTREME_SCALE, fuzz_common::INFINITE_TOLERANCE];
+const KNOWN: &[&str] = &[
+    fuzz_common::EXTREME_SCALE,
+    fuzz_common::INFINITE_TOLERANCE,
+    fuzz_common::TINY_SPAN,
+];
 
 fuzz_target!(|data: &[u8]| {
     let mut findings = fuzz_common::check_study_mapping(data);

@@ -185,3 +185,33 @@ fn f32_motion_is_finite_at_its_own_pose_parameter() {
     });
     assert!(ok, "{m:?}, want {pose:?}");
 }
+
+/// fuzz/regressions/spline/subnormal-parameters-nan-twist: parameters spaced by about
+/// 1e-308 pass `check_parameters` (finite, increasing) and the motion is built, but the
+/// speeds overflow: `twist` and `body_twist` return `Ok` with NaN or infinite entries. (At a
+/// spacing of 1e-300 the motion is rejected as `MotionSwings { ratio: inf }`, which names
+/// the wrong cause.)
+#[test]
+fn subnormal_parameter_spacing_gives_no_nan_twist() {
+    let poses: Vec<Displacement<f64>> = (0..3)
+        .map(|i| {
+            let s = f64::from(i);
+            let p = [s, 0.3 * s * s, -0.2 * s];
+            Displacement::from_axis_angle([0.3, 1.0, 0.2 * s], 0.4 * s + 0.1, p).unwrap()
+        })
+        .collect();
+    let h = 1e-308;
+    let Ok(motion) = MotionSpline::new(&poses, Some(&[0.0, h, 2.0 * h]), &MotionOptions::default())
+    else {
+        return; // an error is an honest answer
+    };
+    for t in [0.5 * h, h, 1.5 * h] {
+        let twists = [motion.twist(t), motion.body_twist(t)];
+        for x in twists.iter().flatten() {
+            assert!(
+                x.to_array().iter().all(|v| v.is_finite()),
+                "t = {t:e}: {x:?}"
+            );
+        }
+    }
+}

@@ -639,6 +639,25 @@ fn extreme_tag(a: &[f64; 8]) -> &'static str {
     }
 }
 
+/// The tag of findings on motions with knot intervals so short (below `1e6 / MAX`) that
+/// speeds overflow.
+pub const TINY_SPAN: &str = "[tiny-knot-span] ";
+
+fn span_tag<T: Real>(segments: &[Segment<T>]) -> &'static str {
+    let single = T::EPSILON.to_f64() > 1e-10;
+    let limit = 1e6
+        / if single {
+            f64::from(f32::MAX)
+        } else {
+            f64::MAX
+        };
+    let tiny = segments.iter().any(|s| {
+        let k = to64(s.knots());
+        !(k[1] - k[0] >= limit && k[2] - k[1] >= limit)
+    });
+    if tiny { TINY_SPAN } else { "" }
+}
+
 /// [`EXTREME_SCALE`] for homogeneous Study coordinates of `T` whose squares leave the normal
 /// range (with a margin of 1e3): primal part too small or a coordinate too large.
 fn homogeneous_tag<T: Real>(c: &[T; 8]) -> &'static str {
@@ -1122,7 +1141,9 @@ fn evaluate<T: Real, M: MotionCurve<T>>(
         return;
     }
     let mut any_extreme = false;
+    let what = &format!("{}{what}", span_tag(segments));
     for &t in ts {
+        let te = t.to_f64();
         let tag = m.study(t).map(|c| homogeneous_tag(&c)).unwrap_or("");
         any_extreme |= !tag.is_empty();
         let what = &format!("{tag}{what}");
@@ -1132,43 +1153,45 @@ fn evaluate<T: Real, M: MotionCurve<T>>(
                 let k = segments[i].knots();
                 let ok = (i == 0 || t >= k[0]) && (i + 1 == segments.len() || t < k[2]);
                 if !ok {
-                    out.push(format!("{what}: segment_index({t}) = {i} with knots {k:?}"));
+                    out.push(format!(
+                        "{what}: segment_index({te:e}) = {i} with knots {k:?}"
+                    ));
                 }
             }
-            Ok(i) => out.push(format!("{what}: segment_index({t}) = {i} out of bounds")),
-            Err(e) if inside => out.push(format!("{what}: in-range t = {t} rejected: {e:?}")),
+            Ok(i) => out.push(format!("{what}: segment_index({te:e}) = {i} out of bounds")),
+            Err(e) if inside => out.push(format!("{what}: in-range t = {te:e} rejected: {e:?}")),
             Err(_) => {}
         }
         let mat = m.matrix(t);
         if let Ok(x) = &mat {
-            check_pose_matrix(x, rigid_tol, &format!("{what}: matrix({t})"), out);
+            check_pose_matrix(x, rigid_tol, &format!("{what}: matrix({te:e})"), out);
         }
         if let Ok(d) = m.displacement(t) {
-            check_displacement(&d, rigid_tol, &format!("{what}: displacement({t})"), out);
+            check_displacement(&d, rigid_tol, &format!("{what}: displacement({te:e})"), out);
         }
         if let Ok(s) = m.study_point(t) {
             let pn = s.primal.norm().to_f64();
             if !s.is_finite() || !((pn - 1.0).abs() <= rigid_tol) {
-                out.push(format!("{what}: study_point({t}) = {s:?}"));
+                out.push(format!("{what}: study_point({te:e}) = {s:?}"));
             }
         }
         let tw = m.twist(t);
         if let Ok(x) = &tw
             && !twist_finite(x)
         {
-            out.push(format!("{what}: twist({t}) = {x:?}"));
+            out.push(format!("{what}: twist({te:e}) = {x:?}"));
         }
         let bt = m.body_twist(t);
         if let Ok(x) = &bt
             && !twist_finite(x)
         {
-            out.push(format!("{what}: body_twist({t}) = {x:?}"));
+            out.push(format!("{what}: body_twist({te:e}) = {x:?}"));
         }
         for x in xs {
             if let Ok(p) = m.point(t, *x)
                 && !p.iter().all(|v| v.is_finite())
             {
-                out.push(format!("{what}: point({t}, {x:?}) = {p:?}"));
+                out.push(format!("{what}: point({te:e}, {x:?}) = {p:?}"));
             }
         }
         if let Ok(i) = m.segment_index(t) {
@@ -1180,7 +1203,7 @@ fn evaluate<T: Real, M: MotionCurve<T>>(
         if well_scaled && inside && mat.is_err() {
             // The builder promised a motion over the whole range.
             out.push(format!(
-                "{what}: matrix({t}) inside the range fails: {mat:?}"
+                "{what}: matrix({te:e}) inside the range fails: {mat:?}"
             ));
         }
     }
@@ -1190,7 +1213,10 @@ fn evaluate<T: Real, M: MotionCurve<T>>(
     if let Ok(()) = m.matrices_into(ts, &mut mats) {
         for (t, x) in ts.iter().zip(&mats) {
             if m.matrix(*t).as_ref() != Ok(x) {
-                out.push(format!("{what}: matrices_into at {t} differs from matrix"));
+                out.push(format!(
+                    "{what}: matrices_into at {:e} differs from matrix",
+                    t.to_f64()
+                ));
             }
         }
     }
@@ -1206,7 +1232,10 @@ fn evaluate<T: Real, M: MotionCurve<T>>(
             for (t, x) in ts.iter().zip(&tws) {
                 let single = if body { m.body_twist(*t) } else { m.twist(*t) };
                 if single.as_ref() != Ok(x) {
-                    out.push(format!("{what}: twists_into(body = {body}) at {t} differs"));
+                    out.push(format!(
+                        "{what}: twists_into(body = {body}) at {:e} differs",
+                        t.to_f64()
+                    ));
                 }
             }
         }
