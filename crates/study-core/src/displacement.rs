@@ -100,8 +100,14 @@ impl<T: Real> Displacement<T> {
     /// errors report.
     ///
     /// # Errors
-    /// As [`Displacement::from_matrix`].
+    /// As [`Displacement::from_matrix`], and [`Error::InvalidTolerance`] unless `tol` is
+    /// finite and non-negative.
     pub fn from_matrix_with_tolerance(m: &[[T; 4]; 4], tol: T, pose: usize) -> Result<Self> {
+        if !(tol >= T::ZERO && tol.is_finite()) {
+            return Err(Error::InvalidTolerance {
+                value: tol.to_f64(),
+            });
+        }
         if !m.iter().flatten().all(|v| v.is_finite()) {
             return Err(Error::NonFinitePose { pose });
         }
@@ -141,7 +147,14 @@ impl<T: Real> Displacement<T> {
             r
         } else {
             let q = quaternion_from_rotation(&r);
-            rotation_from_unit_quaternion(q.scale(T::ONE / q.norm()))
+            let n = q.norm();
+            if !(n > T::ZERO && n.is_finite()) {
+                return Err(Error::NotOrthonormal {
+                    pose,
+                    deviation: dev.to_f64(),
+                });
+            }
+            rotation_from_unit_quaternion(q.scale(T::ONE / n))
         };
         Ok(Self {
             rotation,

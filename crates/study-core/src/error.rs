@@ -104,6 +104,14 @@ pub enum Error {
         /// Index of the pose.
         pose: usize,
     },
+    /// A tolerance is negative, NaN or infinite.
+    InvalidTolerance {
+        /// The value given.
+        value: f64,
+    },
+    /// A result is too large for the scalar type (for example a twist at parameters spaced
+    /// closer than the type can resolve).
+    Overflow,
     /// A vector handed in as a rotation axis or quaternion is zero or not finite.
     InvalidRotation,
     /// The point lies on the exceptional 3-space `G^u` (`a0 = a1 = a2 = a3 = 0`): it has no
@@ -195,6 +203,15 @@ pub enum Error {
         /// (the weights `<a_i, a_j>` have mixed signs), the usual cause.
         handedness_changes: bool,
     },
+    /// The motion's curve evaluates to (numerically) the zero vector at the parameter: its
+    /// coefficients cancel there, and the pose is undefined.
+    CurveVanishes,
+    /// Segment `segment` does not reproduce its poses to `sqrt(ε)/10` in this scalar type:
+    /// the data are too ill-conditioned for it (use f64, or spread the parameters and poses).
+    LostPrecision {
+        /// The segment concerned.
+        segment: usize,
+    },
     /// Saved data are malformed, of an unknown format or version, or do not match the motion
     /// they claim to describe (a tampered or truncated file).
     InvalidData {
@@ -238,6 +255,10 @@ impl fmt::Display for Error {
                 "pose {pose}: the rotation block has determinant -1 (a mirror, not a direct displacement)"
             ),
             Error::InvalidRotation => f.write_str("rotation axis or quaternion is zero or not finite"),
+            Error::InvalidTolerance { value } => {
+                write!(f, "tolerance {value} must be finite and non-negative")
+            }
+            Error::Overflow => f.write_str("the result overflows the scalar type"),
             Error::OnExceptionalSpace => f.write_str(
                 "the point lies on the exceptional 3-space G^u (a0 = a1 = a2 = a3 = 0) and has no preimage",
             ),
@@ -308,6 +329,13 @@ impl fmt::Display for Error {
                 }
                 f.write_str("; add poses there, change the parameters, or raise max_speed_ratio to accept it")
             }
+            Error::CurveVanishes => f.write_str(
+                "the motion's curve vanishes numerically at this parameter: its coefficients cancel and the pose is undefined",
+            ),
+            Error::LostPrecision { segment } => write!(
+                f,
+                "segment {segment} does not reproduce its poses in this precision: the data are too ill-conditioned (use f64 or spread the parameters)"
+            ),
             Error::InvalidData { reason } => write!(f, "invalid saved motion: {reason}"),
             Error::CurveMeetsExceptionalSpace { segment } => write!(
                 f,

@@ -511,6 +511,11 @@ pub(crate) fn matrix_into<T: Real>(c: &[T; 8], out: &mut [[T; 4]; 4]) -> Result<
     if !(m00 > tiny * tiny * (m00 + dd)) {
         return Err(Error::OnExceptionalSpace);
     }
+    // Segment coefficients are normalised to magnitude 1; a point whose squares are not
+    // normal numbers (with a margin of 1/ε) has cancelled away and has no pose.
+    if !(m00 > T::MIN_POSITIVE / T::EPSILON) {
+        return Err(Error::CurveVanishes);
+    }
     let s = T::ONE / m00;
     let t = s + s;
     let (o, z) = (T::ONE, T::ZERO);
@@ -550,10 +555,15 @@ pub(crate) fn spatial_twist<T: Real>(c: &[T; 8], dc: &[T; 8]) -> Result<Twist<T>
     }
     let x = da.conjugate() * a;
     let s = T::TWO / n;
-    Ok(Twist {
+    let xi = Twist {
         angular: x.primal.vector().map(|v| v * s),
         linear: x.dual.vector().map(|v| v * s),
-    })
+    };
+    if xi.to_array().iter().all(|v| v.is_finite()) {
+        Ok(xi)
+    } else {
+        Err(Error::Overflow)
+    }
 }
 
 fn to_body<T: Real>(pose: &Displacement<T>, xi: &Twist<T>) -> Twist<T> {
@@ -754,6 +764,15 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
         ends,
         |i, qb: QbCurve<T, D>| {
             let knots = qb.knots();
+            // Self-check: the curve must reproduce its three interpolated points. It does in
+            // exact arithmetic (Theorem 3 (b)); on data too ill-conditioned for the scalar
+            // type it does not, and the motion would be wrong there.
+            let cp0 = qb.control_points();
+            for (j, t) in [(0usize, knots[0]), (2, knots[1]), (4, knots[2])] {
+                if !reproduces(&qb.eval(t), &cp0[j]) {
+                    return Err(Error::LostPrecision { segment: i });
+                }
+            }
             let [p0, p1] = qb.pieces();
             let pieces: [Quartic<T, 8>; 2] = [p0.map(to_study), p1.map(to_study)];
             let cp = qb.control_points();
@@ -784,6 +803,30 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
             emit(i, segment)
         },
     )
+}
+
+/// `true` if `g` is a finite nonzero multiple of `a` to `sqrt(ε) / 10`: the part of `ĝ`
+/// orthogonal to `â` (unit vectors) is at most that long.
+fn reproduces<T: Real, const D: usize>(g: &[T; D], a: &[T; D]) -> bool {
+    let unit = |v: &[T; D]| -> Option<[T; D]> {
+        let big = v.iter().fold(T::ZERO, |m, x| m.max(x.abs()));
+        if !(big > T::ZERO && big.is_finite()) {
+            return None;
+        }
+        let w = v.map(|x| x / big);
+        let n = w.iter().fold(T::ZERO, |s, x| s + *x * *x).sqrt();
+        Some(w.map(|x| x / n))
+    };
+    let (Some(g), Some(a)) = (unit(g), unit(a)) else {
+        return false;
+    };
+    let c = (0..D).fold(T::ZERO, |s, k| s + g[k] * a[k]);
+    let off = (0..D).fold(T::ZERO, |s, k| {
+        let r = g[k] - c * a[k];
+        s + r * r
+    });
+    let tol = T::EPSILON.sqrt() * T::from_f64(0.1);
+    off <= tol * tol
 }
 
 /// Samples per knot interval of the quality check in [`build_motion`].

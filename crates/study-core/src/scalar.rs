@@ -46,6 +46,8 @@ pub trait Real:
     const EPSILON: Self;
     /// π.
     const PI: Self;
+    /// The smallest positive normal number.
+    const MIN_POSITIVE: Self;
     /// Conversion from `f64` (rounding for `f32`).
     fn from_f64(x: f64) -> Self;
     /// Conversion to `f64` (exact).
@@ -85,6 +87,7 @@ macro_rules! impl_real {
             const HALF: Self = 0.5;
             const EPSILON: Self = $t::EPSILON;
             const PI: Self = core::$t::consts::PI;
+            const MIN_POSITIVE: Self = $t::MIN_POSITIVE;
             #[inline]
             fn from_f64(x: f64) -> Self {
                 x as $t

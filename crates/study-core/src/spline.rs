@@ -195,7 +195,13 @@ fn remap<T: Real, P: PointSequence<T, D> + ?Sized, const D: usize>(
     }
 }
 
-/// Validate count, finiteness and strict monotonicity of the parameters.
+/// The square root of the smallest positive normal number: ~1.5e-154 (f64), ~1.1e-19 (f32).
+fn min_spacing<T: Real>() -> T {
+    T::MIN_POSITIVE.sqrt()
+}
+
+/// Validate count, finiteness and strict monotonicity of the parameters (neighbours at
+/// least 8 ulps and `sqrt(MIN_POSITIVE)` apart).
 pub(crate) fn check_parameters<T: Real>(knots: &[T], count: usize) -> Result<()> {
     if knots.len() != count {
         return Err(Error::LengthMismatch {
@@ -209,6 +215,17 @@ pub(crate) fn check_parameters<T: Real>(knots: &[T], count: usize) -> Result<()>
         }
         if i > 0 && !(*t > knots[i - 1]) {
             return Err(Error::ParametersNotIncreasing { index: i });
+        }
+        // Neighbours must be resolvable: a spacing below 8 ulps of the parameters, or below
+        // the square root of the smallest normal number, leaves no digits for the local
+        // parameter and overflows derivatives.
+        if i > 0 {
+            let h = *t - knots[i - 1];
+            let floor = (T::EPSILON * T::from_f64(8.0) * t.abs().max(knots[i - 1].abs()))
+                .max(min_spacing::<T>());
+            if !(h >= floor) {
+                return Err(Error::ParametersNotIncreasing { index: i });
+            }
         }
     }
     Ok(())

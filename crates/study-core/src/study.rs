@@ -63,6 +63,10 @@ pub fn bilinear<T: Real>(x: &[T; 8], y: &[T; 8]) -> T {
 /// ```
 #[must_use]
 pub fn is_conjugate<T: Real>(a: &Biquaternion<T>, b: &Biquaternion<T>, tol: T) -> bool {
+    // Unit-scale representatives first: any scale, from subnormal to huge, is accepted.
+    let (Some(a), Some(b)) = (a.rescaled(), b.rescaled()) else {
+        return false;
+    };
     let f = bilinear(&a.to_array(), &b.to_array());
     f.abs() <= tol * a.euclidean_norm() * b.euclidean_norm()
 }
@@ -166,12 +170,29 @@ impl<T: Real> Biquaternion<T> {
         ]
     }
 
+    /// The representative divided by its largest coordinate magnitude (so that squares
+    /// neither overflow nor underflow), or `None` for zero or non-finite coordinates.
+    #[must_use]
+    pub fn rescaled(&self) -> Option<Self> {
+        if !self.is_finite() {
+            return None;
+        }
+        let big = self.to_array().iter().fold(T::ZERO, |m, v| m.max(v.abs()));
+        if big > T::ZERO {
+            Some(self.scale(T::ONE / big))
+        } else {
+            None
+        }
+    }
+
     /// `true` if the point lies on the exceptional 3-space `G^u`
     /// (`|(a0, a1, a2, a3)| <= 64 ε |a|`), where eq. (7) has no solution.
     #[must_use]
     pub fn is_on_exceptional_space(&self) -> bool {
-        let p = self.primal.norm();
-        !(p > T::EPSILON * T::from_f64(64.0) * self.euclidean_norm())
+        match self.rescaled() {
+            Some(a) => !(a.primal.norm() > T::EPSILON * T::from_f64(64.0) * a.euclidean_norm()),
+            None => true,
+        }
     }
 
     /// The inverse of Study's mapping, eq. (7): the displacement of any representative `a`
@@ -188,14 +209,12 @@ impl<T: Real> Biquaternion<T> {
     /// assert!(a.to_displacement().unwrap().approx_eq(&t, 1e-14));
     /// ```
     pub fn to_displacement(&self) -> Result<Displacement<T>> {
-        if !self.is_finite() || self.euclidean_norm() == T::ZERO {
-            return Err(Error::InvalidStudyPoint);
-        }
-        if self.is_on_exceptional_space() {
+        let a = self.rescaled().ok_or(Error::InvalidStudyPoint)?;
+        if a.is_on_exceptional_space() {
             return Err(Error::OnExceptionalSpace);
         }
-        // Scale first: keeps the squares within range for any representative.
-        let a = self.scale(T::ONE / self.primal.norm());
+        // Unit primal part: keeps the squares within range for any representative.
+        let a = a.scale(T::ONE / a.primal.norm());
         let h = a.paper_matrix();
         let inv = T::ONE / h[0][0];
         let mut r = [[T::ZERO; 3]; 3];
@@ -219,7 +238,10 @@ impl<T: Real> Biquaternion<T> {
     /// `<a, a>` of eq. (6) divided by `|a|²`: zero on Study's quadric.
     #[must_use]
     pub fn quadric_residual(&self) -> T {
-        let a = self.to_array();
+        let Some(r) = self.rescaled() else {
+            return T::ZERO;
+        };
+        let a = r.to_array();
         let n = self.primal.norm_squared() + self.dual.norm_squared();
         if n > T::ZERO {
             bilinear(&a, &a) / n
@@ -234,7 +256,7 @@ impl<T: Real> Biquaternion<T> {
     /// # Errors
     /// [`Error::InvalidStudyPoint`], [`Error::OnExceptionalSpace`], [`Error::NotOnQuadric`].
     pub fn check_on_quadric(&self, tol: T) -> Result<()> {
-        if !self.is_finite() || self.euclidean_norm() == T::ZERO {
+        if self.rescaled().is_none() {
             return Err(Error::InvalidStudyPoint);
         }
         if self.is_on_exceptional_space() {
@@ -256,21 +278,19 @@ impl<T: Real> Biquaternion<T> {
     /// # Errors
     /// [`Error::InvalidStudyPoint`], [`Error::OnExceptionalSpace`].
     pub fn normalized(&self) -> Result<Self> {
-        if !self.is_finite() || self.euclidean_norm() == T::ZERO {
-            return Err(Error::InvalidStudyPoint);
-        }
-        if self.is_on_exceptional_space() {
+        let a = self.rescaled().ok_or(Error::InvalidStudyPoint)?;
+        if a.is_on_exceptional_space() {
             return Err(Error::OnExceptionalSpace);
         }
-        let p = self.primal.to_array();
+        let p = a.primal.to_array();
         let mut k = 0;
         for i in 1..4 {
             if p[i].abs() > p[k].abs() {
                 k = i;
             }
         }
-        let s = T::ONE / self.primal.norm();
-        Ok(self.scale(if p[k] < T::ZERO { -s } else { s }))
+        let s = T::ONE / a.primal.norm();
+        Ok(a.scale(if p[k] < T::ZERO { -s } else { s }))
     }
 
     /// The Study point of "first `self`, then `other`" (`T_other T_self`): the product

@@ -433,6 +433,8 @@ fn validate<T: Real>(
                     let size = max_abs((0..9).map(|k| mf[k / 3][k % 3])).max(1.0);
                     p == pose && finite && det_in <= 1e-6 * size * size * size
                 }
+                // A negative, NaN or infinite tolerance is itself bad input.
+                Error::InvalidTolerance { .. } => !(tol64 >= 0.0 && tol64.is_finite()),
                 _ => false,
             };
             if !named {
