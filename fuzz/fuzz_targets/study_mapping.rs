@@ -8,13 +8,10 @@ use libfuzzer_sys::fuzz_target;
 #[path = "../../crates/study-core/tests/fuzz_common/mod.rs"]
 mod fuzz_common;
 
-/// Findings of bugs already reported (their inputs are in fuzz/regressions/): skipped here so
-/// that fuzzing goes on to find others; tests/fuzz_regressions.rs still fails on them.
-const KNOWN: &[&str] = &[
-    fuzz_common::EXTREME_SCALE,
-    fuzz_common::INFINITE_TOLERANCE,
-    fuzz_common::TINY_SPAN,
-];
+/// Tags (see fuzz_common) of findings of bugs already reported but not yet fixed, skipped
+/// here so that fuzzing goes on to find others; tests/fuzz_regressions.rs still fails on
+/// them. Empty: every bug found so far is fixed.
+const KNOWN: &[&str] = &[];
 
 fuzz_target!(|data: &[u8]| {
     let mut findings = fuzz_common::check_study_mapping(data);
