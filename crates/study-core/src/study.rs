@@ -242,7 +242,7 @@ impl<T: Real> Biquaternion<T> {
             return T::ZERO;
         };
         let a = r.to_array();
-        let n = self.primal.norm_squared() + self.dual.norm_squared();
+        let n = r.primal.norm_squared() + r.dual.norm_squared();
         if n > T::ZERO {
             bilinear(&a, &a) / n
         } else {

@@ -342,3 +342,26 @@ fn gc1_and_c1_differ_only_at_the_joints_design() {
     assert!(jump(&b) > 1e-3, "GC1 twist jump {}", jump(&b));
     let _ = ImageChoice::Auto;
 }
+
+#[test]
+fn study_point_functions_accept_any_scale() {
+    let t = Displacement::<f64>::from_axis_angle([1.0, 2.0, -1.0], 0.8, [3.0, -1.0, 2.0]).unwrap();
+    let a = Biquaternion::from_displacement(&t);
+    let off = Biquaternion::<f64>::from_array([1.0, 0.5, 0.0, 0.0, 0.3, 0.0, 1.0, 0.0]);
+    let want = off.quadric_residual();
+    assert!(want.abs() > 0.01);
+    for s in [1e-300, 1e-162, 1e-5, 1.0, 3.0, 1e160, 1e300] {
+        assert!(
+            a.scale(s).to_displacement().unwrap().approx_eq(&t, 1e-14),
+            "scale {s:e}"
+        );
+        assert!(a.scale(s).quadric_residual().abs() < 1e-16, "scale {s:e}");
+        assert!(
+            (off.scale(s).quadric_residual() - want).abs() < 1e-15,
+            "scale {s:e}"
+        );
+        let n = a.scale(-s).normalized().unwrap();
+        assert!((n.primal.norm() - 1.0).abs() < 1e-15);
+        assert!(study_core::study::is_conjugate(&a.scale(s), &a, 1e-12));
+    }
+}
