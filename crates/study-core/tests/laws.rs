@@ -889,3 +889,94 @@ fn example_1_generators_and_their_recognition() {
         ImageKind::Study
     );
 }
+
+/// The motion-design laws on the sphere S^3 and the cylinder Z^3, for random spherical and
+/// planar data seen through random frames (`F · P_i · G`).
+mod degenerate_laws {
+    use super::*;
+
+    fn check(
+        poses: &[Displacement<f64>],
+        params: &[f64],
+        image: ImageKind,
+        f: &Displacement<f64>,
+        g: &Displacement<f64>,
+    ) -> Result<(), TestCaseError> {
+        let options = MotionOptions {
+            max_speed_ratio: None,
+            ..MotionOptions::default()
+        };
+        let m = MotionSpline::new(poses, Some(params), &options);
+        prop_assume!(m.is_ok());
+        let m = m.unwrap();
+        prop_assert_eq!(m.image(), image);
+        let scale = 1.0
+            + poses
+                .iter()
+                .flat_map(|p| p.translation())
+                .map(f64::abs)
+                .fold(0.0, f64::max);
+        for (t, p) in params.iter().zip(poses) {
+            prop_assert!(max_abs_diff(&m.matrix(*t).unwrap(), &p.to_matrix()) <= 1e-10 * scale);
+        }
+        let s = m.segments();
+        for i in 0..s.len() - 1 {
+            let t = s[i].knots()[2];
+            let (l, r) = (
+                s[i].twist(t).unwrap().to_array(),
+                s[i + 1].twist(t).unwrap().to_array(),
+            );
+            let n = l.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            prop_assert!(
+                (0..6).all(|k| (l[k] - r[k]).abs() <= 1e-9 * n),
+                "C1 at joint {}",
+                i
+            );
+        }
+        let moved: Vec<_> = poses.iter().map(|p| *f * *p * *g).collect();
+        let m2 = MotionSpline::new(&moved, Some(params), &options).unwrap();
+        prop_assert_eq!(m2.image(), image);
+        let (t0, tn) = m.parameter_range();
+        for k in 0..=16 {
+            let t = t0 + (tn - t0) * k as f64 / 16.0;
+            let want = *f * m.displacement(t).unwrap() * *g;
+            prop_assert!(
+                max_abs_diff(&m2.displacement(t).unwrap().to_matrix(), &want.to_matrix())
+                    <= 1e-9 * (scale + 20.0)
+            );
+            let c = m.study(t).unwrap();
+            prop_assert!(
+                study::bilinear(&c, &c).abs() <= 1e-12 * c.iter().map(|x| x * x).sum::<f64>()
+            );
+        }
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(cases(32))]
+
+        #[test]
+        fn spherical_data_obey_the_laws_on_the_sphere(
+            steps in pose_sequence(3..=9), ts in increasing(9), centre in prop::array::uniform3(-3.0f64..3.0), f in pose(3.0), g in pose(3.0)
+        ) {
+            let c = Displacement::from_translation(centre);
+            let poses: Vec<_> = sequence::<f64>(&steps).iter().map(|p| c * Displacement::from_rotation_translation(p.rotation_quaternion(), [0.0; 3]).unwrap() * c.inverse()).collect();
+            check(&poses, &ts[..poses.len()], ImageKind::Sphere, &make(&f), &make(&g))?;
+        }
+
+        #[test]
+        fn planar_data_obey_the_laws_on_the_cylinder(
+            angles in prop::collection::vec(0.2f64..1.0, 3..=9), shifts in prop::collection::vec(prop::array::uniform2(-1.0f64..1.0), 9), ts in increasing(9), tilt in pose(2.0), f in pose(3.0), g in pose(3.0)
+        ) {
+            let tilt = make::<f64>(&tilt);
+            let (mut phi, mut x, mut y) = (0.0, 0.0, 0.0);
+            let poses: Vec<_> = angles.iter().zip(&shifts).map(|(a, s)| {
+                phi += a;
+                x += s[0];
+                y += s[1];
+                tilt * Displacement::from_axis_angle([0.0, 0.0, 1.0], phi, [x, y, 0.0]).unwrap() * tilt.inverse()
+            }).collect();
+            check(&poses, &ts[..poses.len()], ImageKind::Cylinder, &make(&f), &make(&g))?;
+        }
+    }
+}
