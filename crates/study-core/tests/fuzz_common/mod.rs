@@ -703,11 +703,12 @@ fn vector_checks_untagged(q: &Biquaternion<f64>, tol: f64, out: &mut Findings) {
     if let Ok(n) = &norm {
         let na = n.to_array();
         let pn = n.primal.norm();
-        let pivot = na[..4]
+        // The largest-magnitude primal component is positive (up to rounding ties).
+        let largest = max_abs(na[..4].iter().copied());
+        let pivot_positive = na[..4]
             .iter()
-            .copied()
-            .fold(0.0f64, |m, v| if v.abs() > m.abs() { v } else { m });
-        if !n.is_finite() || !((pn - 1.0).abs() <= 1e-12) || !(pivot > 0.0) {
+            .any(|&v| v > 0.0 && v >= largest * (1.0 - 1e-12));
+        if !n.is_finite() || !((pn - 1.0).abs() <= 1e-12) || !pivot_positive {
             out.push(format!("normalized: {na:?} (|p| = {pn}) for {a:?}"));
         } else if !same_point(&na, &a, 1e-12) {
             out.push(format!("normalized: {na:?} is not the point {a:?}"));
