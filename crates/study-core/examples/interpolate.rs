@@ -1,11 +1,12 @@
-//! The main job: interpolate the shipped UR5e pick-and-place poses with a C¹ rational motion
-//! and report what was checked.
+//! The main job: interpolate the shipped UR5e poses (a six-joint sweep) with a C¹ rational
+//! motion and report what was checked.
 //!
 //! Run with `cargo run --release -p study-core --example interpolate [-- poses.json]`.
 
-use serde_json::Value;
+mod common;
+
 use std::time::Instant;
-use study_core::{Continuity, Displacement, MotionCurve, MotionOptions, MotionSpline};
+use study_core::{Continuity, MotionCurve, MotionOptions, MotionSpline};
 
 fn main() {
     if let Err(e) = run() {
@@ -18,30 +19,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let path = std::env::args().nth(1).unwrap_or_else(|| {
         concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/poses.json").to_string()
     });
-    let data: Value = serde_json::from_str(&std::fs::read_to_string(&path)?)?;
-    let num = |v: &Value| v.as_f64().ok_or("expected a number");
-    let mut poses = Vec::new();
-    for (i, p) in data["poses"]
-        .as_array()
-        .ok_or("no poses")?
-        .iter()
-        .enumerate()
-    {
-        let mut m = [[0.0; 4]; 4];
-        for r in 0..4 {
-            for c in 0..4 {
-                m[r][c] = num(&p[r][c])?;
-            }
-        }
-        poses.push(Displacement::from_matrix_with_tolerance(&m, 1e-6, i)?);
-    }
-    let params: Vec<f64> = data["params"]
-        .as_array()
-        .ok_or("no params")?
-        .iter()
-        .map(num)
-        .collect::<Result<_, _>>()?;
-    println!("{}", data["description"].as_str().unwrap_or(""));
+    let file = common::parse::<f64>(&std::fs::read_to_string(&path)?, 1e-6)?;
+    let (poses, params) = (file.poses, file.params);
+    println!("{}", file.description);
     println!("{} poses, parameters {:?}", poses.len(), params);
 
     for continuity in [Continuity::C1, Continuity::Gc1] {
@@ -123,28 +103,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         "/../../tests/data/pick_and_place.json"
     );
     if path.ends_with("poses.json") && std::path::Path::new(other).exists() {
-        let data: Value = serde_json::from_str(&std::fs::read_to_string(other)?)?;
-        let mut poses = Vec::new();
-        for (i, p) in data["poses"]
-            .as_array()
-            .ok_or("no poses")?
-            .iter()
-            .enumerate()
-        {
-            let mut m = [[0.0; 4]; 4];
-            for r in 0..4 {
-                for c in 0..4 {
-                    m[r][c] = num(&p[r][c])?;
-                }
-            }
-            poses.push(Displacement::from_matrix_with_tolerance(&m, 1e-6, i)?);
-        }
-        let params: Vec<f64> = data["params"]
-            .as_array()
-            .ok_or("no params")?
-            .iter()
-            .map(num)
-            .collect::<Result<_, _>>()?;
+        let file = common::parse::<f64>(&std::fs::read_to_string(other)?, 1e-6)?;
+        let (poses, params) = (file.poses, file.params);
         println!("\nThe pick-and-place cycle (tests/data/pick_and_place.json):");
         match MotionSpline::new(&poses, Some(&params), &MotionOptions::default()) {
             Ok(m) => println!("  built, quality {:?}", m.quality(64)?),

@@ -200,7 +200,8 @@ pub enum Error {
         /// Its speed ratio.
         ratio: f64,
         /// `true` if the relative screws of the segment's three poses change handedness
-        /// (the weights `<a_i, a_j>` have mixed signs), the usual cause.
+        /// (the weights `<a_i, a_j>` have mixed signs), the usual cause; the loop is then a
+        /// property of Algorithm 1 on these data, not of the sampling.
         handedness_changes: bool,
     },
     /// The motion's curve evaluates to (numerically) the zero vector at the parameter: its
@@ -327,7 +328,7 @@ impl fmt::Display for Error {
                         "; the relative screws of its poses change handedness (the weights <a_i, a_j> of Study's quadric change sign), where Algorithm 1 builds a loop",
                     )?;
                 }
-                f.write_str("; add poses there, change the parameters, or raise max_speed_ratio to accept it")
+                f.write_str("; the paper's construction cannot avoid that loop (denser poses do not help where the handedness changes): accept it with a larger max_speed_ratio, or interpolate such data differently")
             }
             Error::CurveVanishes => f.write_str(
                 "the motion's curve vanishes numerically at this parameter: its coefficients cancel and the pose is undefined",

@@ -475,21 +475,26 @@ fn sign_and_scale_of_representatives_do_not_matter() {
     }
 }
 
-/// Theorem 3 (b): a QB-curve touches the conic C_{i0,i1,i4} at A_{i0} and C_{i0,i3,i4} at
-/// A_{i4}, and interpolates A_{i0}, A_{i2}, A_{i4}.
-#[test]
-fn qb_curve_touches_its_end_conics_theorem_3b() {
+/// Five Study points of a general screw sequence: control points for the QB-curve tests.
+fn five_control_points() -> [[f64; 8]; 5] {
     let pose = |ax: [f64; 3], ang: f64, p: [f64; 3]| {
         Biquaternion::from_displacement(&Displacement::from_axis_angle(ax, ang, p).unwrap())
             .to_array()
     };
-    let pts = [
+    [
         pose([1.0, 0.0, 0.2], 0.1, [0.0, 0.0, 0.0]),
         pose([0.0, 1.0, 0.3], 0.5, [1.0, 0.2, 0.3]),
         pose([0.2, 0.0, 1.0], 0.9, [2.0, 0.5, 0.1]),
         pose([1.0, 1.0, 0.0], 1.2, [3.0, 1.0, 0.7]),
         pose([1.0, 0.0, 1.0], 1.6, [4.0, 0.0, 1.2]),
-    ];
+    ]
+}
+
+/// Theorem 3 (b): a QB-curve touches the conic C_{i0,i1,i4} at A_{i0} and C_{i0,i3,i4} at
+/// A_{i4}, and interpolates A_{i0}, A_{i2}, A_{i4}.
+#[test]
+fn qb_curve_touches_its_end_conics_theorem_3b() {
+    let pts = five_control_points();
     let knots = [0.0, 0.8, 2.0];
     let qb = QbCurve::new(&StudyQuadric, pts, knots, 1e-12).unwrap();
     for (j, t) in [(0usize, knots[0]), (2, knots[1]), (4, knots[2])] {
@@ -774,17 +779,7 @@ fn printed_eq_12_without_the_bar_is_not_a_point_map() {
 /// (`<a_0, a_2>`) does no harm.
 #[test]
 fn reconstructed_condition_list_17_is_checked_pair_by_pair() {
-    let pose = |ax: [f64; 3], ang: f64, p: [f64; 3]| {
-        Biquaternion::from_displacement(&Displacement::from_axis_angle(ax, ang, p).unwrap())
-            .to_array()
-    };
-    let base = [
-        pose([1.0, 0.0, 0.2], 0.1, [0.0, 0.0, 0.0]),
-        pose([0.0, 1.0, 0.3], 0.5, [1.0, 0.2, 0.3]),
-        pose([0.2, 0.0, 1.0], 0.9, [2.0, 0.5, 0.1]),
-        pose([1.0, 1.0, 0.0], 1.2, [3.0, 1.0, 0.7]),
-        pose([1.0, 0.0, 1.0], 1.6, [4.0, 0.0, 1.2]),
-    ];
+    let base = five_control_points();
     let knots = [0.0, 1.0, 2.0];
     assert!(QbCurve::new(&StudyQuadric, base, knots, 1e-12).is_ok());
     // Make point k a pure rotation of point j (so <a_j, a_k> = 0): about an axis through the

@@ -12,6 +12,18 @@ fn vectors() -> Value {
     serde_json::from_str(text).expect("reference.json parses")
 }
 
+/// The poses and parameters of a spline case.
+fn poses_and_params(case: &Value) -> (Vec<Displacement<f64>>, Vec<f64>) {
+    let poses = case["poses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| Displacement::from_matrix(&matrix(p)).unwrap())
+        .collect();
+    let params = case["params"].as_array().unwrap().iter().map(f).collect();
+    (poses, params)
+}
+
 fn f(v: &Value) -> f64 {
     v.as_f64().expect("number")
 }
@@ -69,13 +81,7 @@ fn splines_match_matrices_twists_and_control_points() {
     let v = vectors();
     for case in v["splines"].as_array().unwrap() {
         let name = case["name"].as_str().unwrap();
-        let poses: Vec<Displacement<f64>> = case["poses"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|p| Displacement::from_matrix(&matrix(p)).unwrap())
-            .collect();
-        let params: Vec<f64> = case["params"].as_array().unwrap().iter().map(f).collect();
+        let (poses, params) = poses_and_params(case);
         let image = match case["image"].as_str().unwrap() {
             "study" => (ImageChoice::Study, ImageKind::Study),
             "sphere" => (ImageChoice::Sphere, ImageKind::Sphere),
@@ -147,13 +153,7 @@ fn splines_match_matrices_twists_and_control_points() {
 fn seven_pose_reference_motion_loops_and_the_default_check_says_so() {
     let v = vectors();
     let case = &v["splines"][1];
-    let poses: Vec<Displacement<f64>> = case["poses"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| Displacement::from_matrix(&matrix(p)).unwrap())
-        .collect();
-    let params: Vec<f64> = case["params"].as_array().unwrap().iter().map(f).collect();
+    let (poses, params) = poses_and_params(case);
     match MotionSpline::new(&poses, Some(&params), &MotionOptions::default()) {
         Err(study_core::Error::MotionSwings {
             handedness_changes: true,
@@ -165,13 +165,7 @@ fn seven_pose_reference_motion_loops_and_the_default_check_says_so() {
     // The five-pose, sphere and cylinder vectors pass the default check.
     for k in [0usize, 3, 4] {
         let case = &v["splines"][k];
-        let poses: Vec<Displacement<f64>> = case["poses"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|p| Displacement::from_matrix(&matrix(p)).unwrap())
-            .collect();
-        let params: Vec<f64> = case["params"].as_array().unwrap().iter().map(f).collect();
+        let (poses, params) = poses_and_params(case);
         assert!(
             MotionSpline::new(&poses, Some(&params), &MotionOptions::default()).is_ok(),
             "case {k}"
