@@ -8,6 +8,11 @@
 //! Each `check_*` function takes raw bytes and returns the *findings*: a panic of the library
 //! is a crash (it propagates), a finding is a lie (an `Ok` result that is wrong, or a valid
 //! input that is rejected). The fuzz targets panic on any finding.
+//!
+//! The files in `fuzz/regressions/` mean what this decoding makes of them: change the decoding
+//! of a target and its regression files test something else (the named tests in
+//! `fuzz_regressions.rs` write each bug's input out and do not depend on the decoding).
+//! `FUZZ_DUMP=1` prints a decoded spline input.
 
 use study_core::{
     Biquaternion, Continuity, Displacement, FrameChange, ImageChoice, MotionCurve, MotionOptions,
