@@ -100,10 +100,11 @@ impl<T: Real> Displacement<T> {
     /// errors report.
     ///
     /// # Errors
-    /// As [`Displacement::from_matrix`], and [`Error::InvalidTolerance`] unless `tol` is
-    /// finite and non-negative.
+    /// As [`Displacement::from_matrix`], and [`Error::InvalidTolerance`] unless
+    /// `0 <= tol < 1/2`.
     pub fn from_matrix_with_tolerance(m: &[[T; 4]; 4], tol: T, pose: usize) -> Result<Self> {
-        if !(tol >= T::ZERO && tol.is_finite()) {
+        // A tolerance of 1/2 or more would let the zero matrix pass as orthonormal.
+        if !(tol >= T::ZERO && tol < T::HALF) {
             return Err(Error::InvalidTolerance {
                 value: tol.to_f64(),
             });

@@ -104,7 +104,7 @@ pub enum Error {
         /// Index of the pose.
         pose: usize,
     },
-    /// A tolerance is negative, NaN or infinite.
+    /// A tolerance is negative, NaN, infinite, or (for rigidity) 1/2 or more.
     InvalidTolerance {
         /// The value given.
         value: f64,
@@ -257,7 +257,7 @@ impl fmt::Display for Error {
             ),
             Error::InvalidRotation => f.write_str("rotation axis or quaternion is zero or not finite"),
             Error::InvalidTolerance { value } => {
-                write!(f, "tolerance {value} must be finite and non-negative")
+                write!(f, "tolerance {value} is not a valid tolerance (it must be finite and non-negative; for rigidity below 1/2)")
             }
             Error::Overflow => f.write_str("the result overflows the scalar type"),
             Error::OnExceptionalSpace => f.write_str(

@@ -293,9 +293,15 @@ pub fn algorithm1<T: Real, Q: Quadric<T, D>, P: PointSequence<T, D> + ?Sized, co
             Some(dp) => dp[j],
             None => {
                 let s3 = (k(1) + k(2)) * T::HALF;
+                let mid = (k(2) + k(3)) * T::HALF;
                 let s1 = match options.continuity {
-                    Continuity::C1 => c1_partner([k(0), k(1), k(2), k(3), k(4)], s3),
-                    Continuity::Gc1 => (k(2) + k(3)) * T::HALF,
+                    Continuity::C1 => {
+                        let s = c1_partner([k(0), k(1), k(2), k(3), k(4)], s3);
+                        // In exact arithmetic the partner lies inside (t_{2i+2}, t_{2i+3});
+                        // if rounding puts it on a knot, the midpoint keeps the motion GC¹.
+                        if s > k(2) && s < k(3) { s } else { mid }
+                    }
+                    Continuity::Gc1 => mid,
                 };
                 [s3, s1]
             }
