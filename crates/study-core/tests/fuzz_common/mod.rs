@@ -439,7 +439,7 @@ fn validate<T: Real>(
                     p == pose && finite && det_in <= 1e-6 * size * size * size
                 }
                 // A negative, NaN or infinite tolerance is itself bad input.
-                Error::InvalidTolerance { .. } => !(tol64 >= 0.0 && tol64 < 0.5),
+                Error::InvalidTolerance { .. } => !(0.0..0.5).contains(&tol64),
                 _ => false,
             };
             if !named {
