@@ -613,14 +613,38 @@ struct ImagePoints<'a, T, I, const D: usize> {
     poses: &'a [Displacement<T>],
     frame: CanonicalFrame<T>,
     cache: Cell<(usize, bool)>,
+    /// The last few raw points, direct-mapped by index (Algorithm 1 reads points
+    /// `2i - 2 … 2i + 4` around segment `i`, each several times).
+    recent: Cell<[(usize, [T; D]); RECENT]>,
     _image: core::marker::PhantomData<I>,
 }
 
-impl<T: Real, I: KinematicImage<T, D>, const D: usize> ImagePoints<'_, T, I, D> {
+/// Size of [`ImagePoints`]' cache of raw points.
+const RECENT: usize = 8;
+
+impl<'a, T: Real, I: KinematicImage<T, D>, const D: usize> ImagePoints<'a, T, I, D> {
+    fn new(poses: &'a [Displacement<T>], frame: CanonicalFrame<T>) -> Self {
+        Self {
+            poses,
+            frame,
+            cache: Cell::new((0, false)),
+            recent: Cell::new([(usize::MAX, [T::ZERO; D]); RECENT]),
+            _image: core::marker::PhantomData,
+        }
+    }
+
     fn raw(&self, k: usize) -> [T; D] {
-        I::from_study(&Biquaternion::from_displacement(
+        let mut recent = self.recent.get();
+        let slot = &mut recent[k % RECENT];
+        if slot.0 == k {
+            return slot.1;
+        }
+        let p = I::from_study(&Biquaternion::from_displacement(
             &self.frame.canonical(&self.poses[k]),
-        ))
+        ));
+        *slot = (k, p);
+        self.recent.set(recent);
+        p
     }
     fn flip_between(&self, k: usize) -> bool {
         // true if raw(k) must be flipped relative to raw(k - 1)
@@ -715,12 +739,7 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
     back: &FrameChange<T>,
     emit: &mut impl FnMut(usize, Segment<T>) -> Result<()>,
 ) -> Result<usize> {
-    let points = ImagePoints::<T, I, D> {
-        poses,
-        frame,
-        cache: Cell::new((0, false)),
-        _image: core::marker::PhantomData,
-    };
+    let points = ImagePoints::<T, I, D>::new(poses, frame);
     let ends = options.end_poses.map(|e| {
         let lift = |t: &Displacement<T>| {
             I::from_study(&Biquaternion::from_displacement(&frame.canonical(t)))

@@ -70,11 +70,9 @@ impl<T: Real> Segment<T> {
                 }
                 let xi = spatial_twist(&c, &dc)
                     .map_err(|_| Error::CurveMeetsExceptionalSpace { segment: 0 })?;
-                let pose =
-                    matrix_of(&c).map_err(|_| Error::CurveMeetsExceptionalSpace { segment: 0 })?;
-                // Velocity of the moving origin: ṗ = v + ω × p.
+                // Velocity of the moving origin: ṗ = v + ω × p, with p from eq. (7).
                 let (w, v) = (xi.angular, xi.linear);
-                let p = [pose[0][3], pose[1][3], pose[2][3]];
+                let p = translation_of(&c);
                 let pd = [
                     v[0] + w[1] * p[2] - w[2] * p[1],
                     v[1] + w[2] * p[0] - w[0] * p[2],
@@ -94,6 +92,18 @@ impl<T: Real> Segment<T> {
         }
         Ok(q)
     }
+}
+
+/// The translation `(m10, m20, m30) / m00` of eq. (7) (the caller has checked `m00 > 0`).
+#[inline]
+fn translation_of<T: Real>(c: &[T; 8]) -> [T; 3] {
+    let [a0, a1, a2, a3, a4, a5, a6, a7] = *c;
+    let s = T::TWO / (a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3);
+    [
+        s * (a2 * a7 - a3 * a6 - a0 * a5 + a1 * a4),
+        s * (a3 * a5 - a1 * a7 - a0 * a6 + a2 * a4),
+        s * (a1 * a6 - a2 * a5 - a0 * a7 + a3 * a4),
+    ]
 }
 
 /// `sqrt(θ² + (|Δp| / L)²)` between two pose matrices.

@@ -341,6 +341,8 @@ pub fn algorithm1<T: Real, Q: Quadric<T, D>, P: PointSequence<T, D> + ?Sized, co
         }
     }
     // Steps 2-4, one segment at a time.
+    // The conic of joint i serves segment i (A_{i,3}) and segment i + 1 (A_{i+1,1}).
+    let mut joint_conic: Option<Conic<T, D>> = None;
     for i in 0..segments {
         let a1 = match (i, end_points) {
             (0, Some(e)) => e[0],
@@ -349,9 +351,13 @@ pub fn algorithm1<T: Real, Q: Quadric<T, D>, P: PointSequence<T, D> + ?Sized, co
                 data.conic(quadric, 0, step, tol)?
                     .eval((data.knot(0) + data.knot(1)) * T::HALF)
             }
-            _ => data
-                .conic(quadric, 2 * i - 2, 2, tol)?
-                .eval(design(i - 1)?[1]),
+            _ => {
+                let conic = match joint_conic {
+                    Some(c) => c,
+                    None => data.conic(quadric, 2 * i - 2, 2, tol)?,
+                };
+                conic.eval(design(i - 1)?[1])
+            }
         };
         let a3 = if i == segments - 1 {
             match end_points {
@@ -366,7 +372,9 @@ pub fn algorithm1<T: Real, Q: Quadric<T, D>, P: PointSequence<T, D> + ?Sized, co
                 }
             }
         } else {
-            data.conic(quadric, 2 * i, 2, tol)?.eval(design(i)?[0])
+            let conic = data.conic(quadric, 2 * i, 2, tol)?;
+            joint_conic = Some(conic);
+            conic.eval(design(i)?[0])
         };
         let idx = [2 * i, 2 * i + 1, 2 * i + 2];
         let pts = [
