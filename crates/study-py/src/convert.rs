@@ -4,14 +4,15 @@
 //! Input of any dtype that holds real numbers (float64 and float32 directly, integers and
 //! other floats through numpy) and any strides is read **once**, in logical (C) order, into
 //! a `Vec<f64>`; nothing else copies it. Results are built in `Vec`s and handed to numpy
-//! without copying (`PyArray::from_owned_array`).
+//! without copying (`PyArray::from_owned_array`), or, for large results of the batch
+//! evaluations, written straight into an array that numpy allocated ([`write_result`]).
 
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::prelude::*;
 use numpy::{PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArray};
 use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyFloat, PyInt};
+use pyo3::types::{PyBool, PyFloat, PyInt, PyTuple};
 
 /// A real array read from Python: data in C order and the shape.
 #[derive(Clone, Debug)]
@@ -157,6 +158,12 @@ pub fn core_spec(core: &[usize]) -> String {
 /// Fixed-size items of an array whose trailing axes were checked: `data` chunked by `N`.
 pub fn items<const N: usize>(data: &[f64]) -> &[[f64; N]] {
     data.as_chunks::<N>().0
+}
+
+/// The mutable counterpart of [`items`]: `data` chunked by `N` (a trailing remainder is left
+/// out).
+pub fn chunks_mut<T, const N: usize>(data: &mut [T]) -> &mut [[T; N]] {
+    data.as_chunks_mut::<N>().0
 }
 
 /// The 4x4 matrix of a chunk of 16 numbers in C order.
@@ -311,6 +318,86 @@ pub fn filled<T: Clone>(fill: T, n: usize) -> PyResult<Vec<T>> {
     let mut v = with_capacity(n)?;
     v.resize(n, fill);
     Ok(v)
+}
+
+/// Results of at most this many numbers are built in a `Vec` (no Python call: the cheaper
+/// way for one pose); larger ones are written into an array that numpy allocated.
+pub const SMALL_RESULT: usize = 1 << 14;
+
+/// A zero-filled float64 numpy array of shape `shape` for a result to be written into, or
+/// `MemoryError`.
+///
+/// numpy allocates it (`numpy.zeros`: `calloc`, with a huge-page hint for large arrays), so
+/// the OS hands out zeroed pages lazily and the evaluation writes each byte once, straight
+/// into the array that is returned: no fill pass, no copy. (A `Vec` filled with zeros and
+/// then handed over costs a second pass over the result and, for a result of 100 MB, a
+/// small-page fault per 4 KiB: on a VM that tripled the time of a 1M-pose batch.)
+///
+/// # Errors
+/// `MemoryError` if the result does not fit in memory (or in `isize` bytes).
+pub fn zeros<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let n = checked_len(shape)?;
+    if n.checked_mul(size_of::<f64>())
+        .is_none_or(|bytes| isize::try_from(bytes).is_err())
+    {
+        return Err(PyMemoryError::new_err(format!(
+            "a result of shape {} is too large",
+            shape_text(shape)
+        )));
+    }
+    let dims = PyTuple::new(py, shape)?;
+    let arr = py.import("numpy")?.call_method1("zeros", (dims,))?;
+    arr.cast_into::<PyArrayDyn<f64>>()
+        .map_err(|_| PyTypeError::new_err("numpy.zeros did not return a float64 array"))
+}
+
+/// The float64 array of shape `shape` that `fill` writes, without the GIL, into storage of
+/// that many numbers (C order): the caller's array `out` if given (written in place and
+/// returned), else zeroed storage: a `Vec` handed to numpy for a small result, an array from
+/// [`zeros`] for a large one (written in place). The outer error is Python's (allocation, a
+/// bad `out`), the inner one `fill`'s.
+///
+/// # Errors
+/// `MemoryError` if the result cannot be allocated; `TypeError` if `out` is not a float64
+/// array, `ValueError` if it has another shape, is not C-contiguous or not writeable.
+pub fn write_result<'py, E: Send>(
+    py: Python<'py>,
+    shape: &[usize],
+    out: Option<&Bound<'py, PyAny>>,
+    fill: impl FnOnce(&mut [f64]) -> Result<(), E> + Send,
+) -> PyResult<Result<Bound<'py, PyArrayDyn<f64>>, E>> {
+    if let Some(o) = out.filter(|o| !o.is_none()) {
+        let arr = o
+            .cast::<PyArrayDyn<f64>>()
+            .map_err(|_| PyTypeError::new_err("out must be a numpy array of dtype float64"))?;
+        if arr.shape() != shape {
+            return Err(shape_error("out", &shape_text(shape), arr.shape()));
+        }
+        let mut view = arr.try_readwrite().map_err(|_| {
+            PyValueError::new_err("out must be a writeable array not borrowed elsewhere")
+        })?;
+        let data = view
+            .as_slice_mut()
+            .map_err(|_| PyValueError::new_err("out must be C-contiguous"))?;
+        let res = py.detach(|| fill(data));
+        drop(view);
+        return Ok(res.map(|()| arr.clone()));
+    }
+    let n = checked_len(shape)?;
+    if n <= SMALL_RESULT {
+        let mut v = filled(0.0, n)?;
+        return match py.detach(|| fill(&mut v)) {
+            Ok(()) => to_numpy(py, shape.to_vec(), v).map(Ok),
+            Err(e) => Ok(Err(e)),
+        };
+    }
+    let arr = zeros(py, shape)?;
+    let res = {
+        let mut view = arr.try_readwrite()?;
+        let out = view.as_slice_mut()?;
+        py.detach(|| fill(out))
+    };
+    Ok(res.map(|()| arr))
 }
 
 /// `shape` followed by `core`.

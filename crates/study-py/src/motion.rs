@@ -2,8 +2,8 @@
 //! Python classes, safe to share between threads.
 
 use crate::convert::{
-    Input, checked_len, filled, flat, flat2, items, matrix, read, read_optional, shape_text,
-    to_numpy, with_core,
+    Input, chunks_mut, filled, flat, flat2, items, matrix, read, read_optional, shape_text,
+    to_numpy, with_core, write_result,
 };
 use crate::errors::{format_error, item_error, to_py};
 use crate::functions::{displacements, rigidity_tolerance};
@@ -102,24 +102,34 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
         }
     }
 
-    fn matrices<'py>(&self, py: Python<'py>, t: &Input) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    // matrices, study and points write into the storage of the array they return
+    // (`convert::write_result`), without the GIL.
+
+    fn matrices<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Input,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let ts = &t.data;
-        let mut out = filled([[0.0; 4]; 4], ts.len())?;
-        let res = py.detach(|| self.curve.matrices_into(ts, &mut out).map(|()| out));
-        match res {
-            Ok(v) => to_numpy(py, with_core(&t.shape, &[4, 4]), flat2(v)),
-            Err(e) => Err(self.fail(py, t, e, |x| self.curve.matrix(x).map(|_| ()))),
-        }
+        let res = write_result(py, &with_core(&t.shape, &[4, 4]), out, |out| {
+            let out = chunks_mut::<_, 4>(chunks_mut::<_, 4>(out));
+            self.curve.matrices_into(ts, out)
+        })?;
+        res.map_err(|e| self.fail(py, t, e, |x| self.curve.matrix(x).map(|_| ())))
     }
 
-    fn study<'py>(&self, py: Python<'py>, t: &Input) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn study<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Input,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let ts = &t.data;
-        let mut out = filled([0.0; 8], ts.len())?;
-        let res = py.detach(|| self.curve.study_into(ts, &mut out).map(|()| out));
-        match res {
-            Ok(v) => to_numpy(py, with_core(&t.shape, &[8]), flat(v)),
-            Err(e) => Err(self.fail(py, t, e, |x| self.curve.study(x).map(|_| ()))),
-        }
+        let res = write_result(py, &with_core(&t.shape, &[8]), out, |out| {
+            self.curve.study_into(ts, chunks_mut::<_, 8>(out))
+        })?;
+        res.map_err(|e| self.fail(py, t, e, |x| self.curve.study(x).map(|_| ())))
     }
 
     fn twists<'py>(
@@ -152,18 +162,17 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
         py: Python<'py>,
         t: &Input,
         x: &Input,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let lead = crate::convert::leading_shape(x, "X", &[3])?;
         let xs = items::<3>(&x.data);
         let ts = &t.data;
-        let mut out = filled([0.0; 3], checked_len(&[ts.len(), xs.len()])?)?;
-        let res = py.detach(|| self.curve.points_into(ts, xs, &mut out).map(|()| out));
         let mut shape = t.shape.clone();
         shape.extend_from_slice(&lead);
-        match res {
-            Ok(v) => to_numpy(py, with_core(&shape, &[3]), flat(v)),
-            Err(e) => Err(self.fail(py, t, e, |s| self.curve.matrix(s).map(|_| ()))),
-        }
+        let res = write_result(py, &with_core(&shape, &[3]), out, |out| {
+            self.curve.points_into(ts, xs, chunks_mut::<_, 3>(out))
+        })?;
+        res.map_err(|e| self.fail(py, t, e, |s| self.curve.matrix(s).map(|_| ())))
     }
 }
 
@@ -412,24 +421,33 @@ impl PyMotionSpline {
     /// ``S + (4, 4)``. At a joint the right-hand segment is used.
     ///
     /// Parameters outside ``[t_0, t_n]`` raise ``ParameterError`` naming the index.
+    ///
+    /// ``out``: a C-contiguous, writeable float64 array of the result's shape to write the
+    /// result into (and return) instead of a new array, e.g. to reuse one buffer over many
+    /// calls; its contents are unspecified if the call raises. The same ``out`` is taken by
+    /// ``study`` and ``points``.
+    #[pyo3(signature = (t, *, out = None))]
     fn matrices<'py>(
         &self,
         py: Python<'py>,
         t: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let t = read(t, "t")?;
-        self.eval().matrices(py, &t)
+        self.eval().matrices(py, &t, out)
     }
 
     /// The homogeneous Study points ``c(t)`` of the spline curve (eq. (16); any scale):
     /// ``S + (8,)``.
+    #[pyo3(signature = (t, *, out = None))]
     fn study<'py>(
         &self,
         py: Python<'py>,
         t: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let t = read(t, "t")?;
-        self.eval().study(py, &t)
+        self.eval().study(py, &t, out)
     }
 
     /// The twists ``(ω, v)`` from the exact derivative of the curve: ``S + (6,)``.
@@ -451,15 +469,17 @@ impl PyMotionSpline {
     /// The paths of body points ``X`` (shape ``(K, 3)`` or ``(3,)``, coordinates in the moving
     /// frame): ``S + (K, 3)``, e.g. ``(M,), (K, 3) -> (M, K, 3)``.
     #[allow(non_snake_case)]
+    #[pyo3(signature = (t, X, *, out = None))]
     fn points<'py>(
         &self,
         py: Python<'py>,
         t: &Bound<'py, PyAny>,
         X: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let t = read(t, "t")?;
         let x = read(X, "X")?;
-        self.eval().points(py, &t, &x)
+        self.eval().points(py, &t, &x, out)
     }
 
     /// The poses the motion interpolates, shape ``(N, 4, 4)`` (as validated: rotation blocks
@@ -632,7 +652,7 @@ impl PySegment {
         t: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let t = read(t, "t")?;
-        self.with_eval(|e| e.matrices(py, &t))
+        self.with_eval(|e| e.matrices(py, &t, None))
     }
 
     /// The homogeneous Study points of this segment: ``S + (8,)``.
@@ -642,7 +662,7 @@ impl PySegment {
         t: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let t = read(t, "t")?;
-        self.with_eval(|e| e.study(py, &t))
+        self.with_eval(|e| e.study(py, &t, None))
     }
 
     /// The twists ``(ω, v)`` of this segment: ``S + (6,)``; ``frame`` as for
