@@ -351,7 +351,7 @@ pub fn study_frame<T: Real>(poses: &[Displacement<T>]) -> CanonicalFrame<T> {
 }
 
 /// The [`length_scale`], or 1 if the positions coincide.
-fn unit_of_length<T: Real>(poses: &[Displacement<T>]) -> T {
+pub(crate) fn unit_of_length<T: Real>(poses: &[Displacement<T>]) -> T {
     let l = length_scale(poses);
     if l > T::ZERO && l.is_finite() {
         l

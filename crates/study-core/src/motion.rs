@@ -11,7 +11,9 @@
 //! (RM) every segment is a rational motion (of degree 8 in the point paths); (CTI) the motion
 //! of the poses `F T_i G` is `F γ(t) G`: only the projective structure of the quadric is used.
 
-use crate::image::{CanonicalFrame, detect, fit_plane, fit_sphere, length_scale, study_frame};
+use crate::image::{
+    CanonicalFrame, detect, fit_plane, fit_sphere, length_scale, study_frame, unit_of_length,
+};
 use crate::quadric::{Cylinder, KinematicImage, Sphere, StudyQuadric};
 use crate::quartic::Quartic;
 use crate::spline::{SplineOptions, algorithm1, check_parameters, default_condition_tolerance};
@@ -518,6 +520,7 @@ pub(crate) fn matrix_into<T: Real>(c: &[T; 8], out: &mut [[T; 4]; 4]) -> Result<
     }
     let s = T::ONE / m00;
     let t = s + s;
+    let p = translation_part(c, t);
     let (o, z) = (T::ONE, T::ZERO);
     // eq. (7) with m31 corrected, divided by m00 and rearranged to [[R, p], [0, 1]].
     *out = [
@@ -525,23 +528,35 @@ pub(crate) fn matrix_into<T: Real>(c: &[T; 8], out: &mut [[T; 4]; 4]) -> Result<
             (a0 * a0 + a1 * a1 - a2 * a2 - a3 * a3) * s,
             t * (a1 * a2 + a0 * a3),
             t * (a3 * a1 - a0 * a2),
-            t * (a2 * a7 - a3 * a6 - a0 * a5 + a1 * a4),
+            p[0],
         ],
         [
             t * (a1 * a2 - a0 * a3),
             (a0 * a0 - a1 * a1 + a2 * a2 - a3 * a3) * s,
             t * (a2 * a3 + a0 * a1),
-            t * (a3 * a5 - a1 * a7 - a0 * a6 + a2 * a4),
+            p[1],
         ],
         [
             t * (a3 * a1 + a0 * a2),
             t * (a2 * a3 - a0 * a1),
             (a0 * a0 - a1 * a1 - a2 * a2 + a3 * a3) * s,
-            t * (a1 * a6 - a2 * a5 - a0 * a7 + a3 * a4),
+            p[2],
         ],
         [z, z, z, o],
     ];
     Ok(())
+}
+
+/// The translation column `(m10, m20, m30) / m00` of eq. (7), given `two_over_m00 = 2/m00`.
+#[inline(always)]
+pub(crate) fn translation_part<T: Real>(c: &[T; 8], two_over_m00: T) -> [T; 3] {
+    let [a0, a1, a2, a3, a4, a5, a6, a7] = *c;
+    let t = two_over_m00;
+    [
+        t * (a2 * a7 - a3 * a6 - a0 * a5 + a1 * a4),
+        t * (a3 * a5 - a1 * a7 - a0 * a6 + a2 * a4),
+        t * (a1 * a6 - a2 * a5 - a0 * a7 + a3 * a4),
+    ]
 }
 
 /// `vec(2 c̄' c) / |c_p|²`: the spatial twist of the curve `c` with derivative `dc`.
@@ -550,7 +565,7 @@ pub(crate) fn spatial_twist<T: Real>(c: &[T; 8], dc: &[T; 8]) -> Result<Twist<T>
     let da = Biquaternion::from_array(*dc);
     let n = a.primal.norm_squared();
     let tiny = T::EPSILON * T::from_f64(64.0);
-    if !(n > tiny * tiny * a.euclidean_norm() * a.euclidean_norm()) {
+    if !(n > tiny * tiny * (n + a.dual.norm_squared())) {
         return Err(Error::OnExceptionalSpace);
     }
     let x = da.conjugate() * a;
@@ -672,16 +687,24 @@ impl<T: Real, I: KinematicImage<T, D>, const D: usize> crate::spline::PointSeque
         self.poses.len()
     }
     fn point(&self, k: usize) -> [T; D] {
-        let mut p = self.raw(k);
+        let p = self.raw(k);
         if self.sign(k) {
-            let w = p[D - 1];
-            p = p.map(|v| -v);
-            if I::KIND != ImageKind::Study {
-                p[D - 1] = w; // the homogenising coordinate w stays positive
-            }
+            antipode::<T, I, D>(&p)
+        } else {
+            p
         }
-        p
     }
+}
+
+/// The other representative of the same element of the subgroup: `-x` on Study's quadric
+/// (the same projective point), the antipodal point on the sphere and the cylinder, whose
+/// homogenising coordinate `w` stays positive.
+fn antipode<T: Real, I: KinematicImage<T, D>, const D: usize>(x: &[T; D]) -> [T; D] {
+    let mut y = x.map(|v| -v);
+    if I::KIND != ImageKind::Study {
+        y[D - 1] = x[D - 1];
+    }
+    y
 }
 
 /// Build the motion through `poses` at `params`, handing each segment to `emit`: the core of
@@ -750,11 +773,7 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
         let (p0, pn) = (points.point(0), points.point(poses.len() - 1));
         let flip = |x: &mut [T; D], r: &[T; D]| {
             if I::primal(x).dot(I::primal(r)) < T::ZERO {
-                let w = x[D - 1];
-                *x = x.map(|v| -v);
-                if I::KIND != ImageKind::Study {
-                    x[D - 1] = w;
-                }
+                *x = antipode::<T, I, D>(x);
             }
         };
         flip(&mut a, &p0);
@@ -762,10 +781,7 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
         [a, b]
     });
     let scale = frame.scale;
-    let length = {
-        let l = length_scale(poses);
-        if l > T::ZERO { l } else { T::ONE }
-    };
+    let length = unit_of_length(poses);
     let quadric = I::default();
     let to_study = |x: &[T; D]| -> [T; 8] {
         let mut s = I::to_study(x);
@@ -776,7 +792,7 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
         back.apply_array(&s)
     };
     algorithm1(
-        &I::default(),
+        &quadric,
         &points,
         params,
         spline,
@@ -786,22 +802,15 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
             // Self-check: the curve must reproduce its three interpolated points. It does in
             // exact arithmetic (Theorem 3 (b)); on data too ill-conditioned for the scalar
             // type it does not, and the motion would be wrong there.
-            let cp0 = qb.control_points();
+            let cp = qb.control_points();
             for (j, t) in [(0usize, knots[0]), (2, knots[1]), (4, knots[2])] {
-                if !reproduces(&qb.eval(t), &cp0[j]) {
+                if !reproduces(&qb.eval(t), &cp[j]) {
                     return Err(Error::LostPrecision { segment: i });
                 }
             }
             let [p0, p1] = qb.pieces();
             let pieces: [Quartic<T, 8>; 2] = [p0.map(to_study), p1.map(to_study)];
-            let cp = qb.control_points();
-            let control_points = [
-                to_study(&cp[0]),
-                to_study(&cp[1]),
-                to_study(&cp[2]),
-                to_study(&cp[3]),
-                to_study(&cp[4]),
-            ];
+            let control_points = cp.map(|x| to_study(&x));
             let segment = Segment {
                 knots,
                 pieces,

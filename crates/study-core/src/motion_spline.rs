@@ -44,7 +44,6 @@ pub struct MotionSpline<T> {
     segments: Vec<Segment<T>>,
     params: Vec<T>,
     image: ImageKind,
-    length: T,
     pub(crate) spec: Spec<T>,
 }
 
@@ -99,12 +98,10 @@ impl<T: Real> MotionSpline<T> {
             segments.push(s);
             Ok(())
         })?;
-        let l = crate::image::length_scale(poses);
         Ok(Self {
             segments,
             params,
             image,
-            length: if l > T::ZERO { l } else { T::ONE },
             spec: Spec {
                 poses: poses.to_vec(),
                 continuity: options.continuity,
@@ -176,7 +173,7 @@ impl<T: Real> MotionSpline<T> {
     /// they all coincide), which weighs translation against rotation in [`Quality`].
     #[must_use]
     pub fn length_scale(&self) -> T {
-        self.length
+        crate::image::unit_of_length(&self.spec.poses)
     }
 
     /// The motion's [`Quality`] from `samples` samples per knot interval: how close it comes
@@ -185,7 +182,7 @@ impl<T: Real> MotionSpline<T> {
     /// # Errors
     /// [`crate::Error::CurveMeetsExceptionalSpace`].
     pub fn quality(&self, samples: usize) -> Result<Quality<T>> {
-        crate::quality::motion_quality(&self.segments, samples, self.length)
+        crate::quality::motion_quality(&self.segments, samples, self.length_scale())
     }
 }
 

@@ -5,7 +5,7 @@
 //! where the translation of the motion grows without bound: the motion swings far away
 //! between the poses. Both figures below detect that.
 
-use crate::motion::{matrix_of, spatial_twist};
+use crate::motion::{matrix_of, spatial_twist, translation_part};
 use crate::{Error, Real, Result, Segment};
 
 /// The quality of one segment (or, aggregated, of a motion).
@@ -72,7 +72,10 @@ impl<T: Real> Segment<T> {
                     .map_err(|_| Error::CurveMeetsExceptionalSpace { segment: 0 })?;
                 // Velocity of the moving origin: ṗ = v + ω × p, with p from eq. (7).
                 let (w, v) = (xi.angular, xi.linear);
-                let p = translation_of(&c);
+                let p = translation_part(
+                    &c,
+                    T::TWO / (c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]),
+                );
                 let pd = [
                     v[0] + w[1] * p[2] - w[2] * p[1],
                     v[1] + w[2] * p[0] - w[0] * p[2],
@@ -92,18 +95,6 @@ impl<T: Real> Segment<T> {
         }
         Ok(q)
     }
-}
-
-/// The translation `(m10, m20, m30) / m00` of eq. (7) (the caller has checked `m00 > 0`).
-#[inline]
-fn translation_of<T: Real>(c: &[T; 8]) -> [T; 3] {
-    let [a0, a1, a2, a3, a4, a5, a6, a7] = *c;
-    let s = T::TWO / (a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3);
-    [
-        s * (a2 * a7 - a3 * a6 - a0 * a5 + a1 * a4),
-        s * (a3 * a5 - a1 * a7 - a0 * a6 + a2 * a4),
-        s * (a1 * a6 - a2 * a5 - a0 * a7 + a3 * a4),
-    ]
 }
 
 /// `sqrt(θ² + (|Δp| / L)²)` between two pose matrices.

@@ -213,18 +213,16 @@ impl<T: Real> Biquaternion<T> {
         if a.is_on_exceptional_space() {
             return Err(Error::OnExceptionalSpace);
         }
-        // Unit primal part: keeps the squares within range for any representative.
-        let a = a.scale(T::ONE / a.primal.norm());
-        let h = a.paper_matrix();
-        let inv = T::ONE / h[0][0];
-        let mut r = [[T::ZERO; 3]; 3];
-        for (i, row) in r.iter_mut().enumerate() {
-            for (j, e) in row.iter_mut().enumerate() {
-                *e = h[i + 1][j + 1] * inv;
-            }
-        }
-        let p = [h[1][0] * inv, h[2][0] * inv, h[3][0] * inv];
-        Ok(Displacement::from_parts_unchecked(r, p))
+        // Unit primal part, then eq. (7) normalised (the formula the motions evaluate).
+        let m = crate::motion::matrix_of(&a.scale(T::ONE / a.primal.norm()).to_array())?;
+        Ok(Displacement::from_parts_unchecked(
+            [
+                [m[0][0], m[0][1], m[0][2]],
+                [m[1][0], m[1][1], m[1][2]],
+                [m[2][0], m[2][1], m[2][2]],
+            ],
+            [m[0][3], m[1][3], m[2][3]],
+        ))
     }
 
     /// The usual matrix `[[R, p], [0, 0, 0, 1]]` of the point (eq. (7), rearranged).

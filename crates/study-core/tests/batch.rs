@@ -3,32 +3,11 @@
 //! and the ends (with their slack); and they neither panic nor extrapolate on bad input.
 
 use study_core::{
-    Displacement, Error, ImageKind, Motion, MotionCurve, MotionOptions, MotionSpline, Real,
-    Segment, Twist,
+    Error, ImageKind, Motion, MotionCurve, MotionOptions, MotionSpline, Real, Segment, Twist,
 };
 
-/// A rifled path (see tests/no_alloc.rs).
-fn poses<T: Real>(n: usize) -> Vec<Displacement<T>> {
-    let mut pose = Displacement::identity();
-    (0..n)
-        .map(|i| {
-            let s = i as f64;
-            let current = pose;
-            let step = Displacement::from_axis_angle(
-                [
-                    T::ONE,
-                    T::from_f64(0.1 * s.sin()),
-                    T::from_f64(0.1 * s.cos()),
-                ],
-                T::from_f64(0.25 + 0.05 * (0.7 * s).sin()),
-                [T::from_f64(0.05), T::ZERO, T::ZERO],
-            )
-            .unwrap();
-            pose = pose * step;
-            current
-        })
-        .collect()
-}
+mod common;
+use common::rifled_poses as poses;
 
 /// Parameters over the range, every knot, the ends with and without slack, scrambled or not.
 fn parameters<T: Real>(m: &impl MotionCurve<T>, knots: &[T], sorted: bool) -> Vec<T> {
