@@ -330,13 +330,34 @@ macro_rules! spline_laws {
                     let m = build(&poses, &params, Continuity::C1);
                     prop_assume!(m.is_ok());
                     let m = m.unwrap();
-                    let s = m.segments();
-                    for i in 0..s.len() - 1 {
+                    // The same data in f64 measure how ill-conditioned the joints are: the
+                    // bound is the scalar's own bound, or the f64 jump scaled from f64's
+                    // epsilon to this scalar's, whichever is larger.
+                    let p64 = sequence::<f64>(&steps);
+                    let m64 = MotionSpline::new(&p64, Some(&ts[..p64.len()]), &MotionOptions { image: ImageChoice::Study, max_speed_ratio: None, ..MotionOptions::default() });
+                    let jump = |s: &[study_core::Segment<T>], i: usize| {
                         let t = s[i].knots()[2];
                         let (l, r) = (s[i].twist(t).unwrap().to_array(), s[i + 1].twist(t).unwrap().to_array());
                         let n = l.iter().map(|x| x.to_f64().abs()).fold(0.0, f64::max).max(1e-300);
-                        let d = (0..6).map(|k| (l[k] - r[k]).to_f64().abs()).fold(0.0, f64::max);
-                        prop_assert!(d <= $twist * n, "joint {i}: twist jump {:e}", d / n);
+                        (0..6).map(|k| (l[k] - r[k]).to_f64().abs()).fold(0.0, f64::max) / n
+                    };
+                    let s = m.segments();
+                    for i in 0..s.len() - 1 {
+                        let d = jump(s, i);
+                        // (For f64 itself the bound stays the plain one: the law is not
+                        // measured against itself.)
+                        let conditioning = match &m64 {
+                            Ok(m64) if m64.segments().len() == s.len() && T::EPSILON.to_f64() > f64::EPSILON => {
+                                let s64 = m64.segments();
+                                let t = s64[i].knots()[2];
+                                let (l, r) = (s64[i].twist(t).unwrap().to_array(), s64[i + 1].twist(t).unwrap().to_array());
+                                let n = l.iter().map(|x| x.abs()).fold(0.0, f64::max).max(1e-300);
+                                (0..6).map(|k| (l[k] - r[k]).abs()).fold(0.0, f64::max) / n / f64::EPSILON
+                            }
+                            _ => 0.0,
+                        };
+                        let bound = ($twist as f64).max(10.0 * conditioning * T::EPSILON.to_f64());
+                        prop_assert!(d <= bound, "joint {i}: twist jump {:e} (bound {:e})", d, bound);
                     }
                 }
 
