@@ -53,7 +53,11 @@ impl<T: Real> FrameChange<T> {
     #[inline]
     #[must_use]
     pub fn apply(&self, x: &Biquaternion<T>) -> Biquaternion<T> {
-        self.left * *x * self.right
+        // A factor 1 (an unchanged frame, as the moving frame of general data) is skipped:
+        // the product would give the same values.
+        let one = Biquaternion::one();
+        let y = if self.left == one { *x } else { self.left * *x };
+        if self.right == one { y } else { y * self.right }
     }
 
     /// `τ` on raw coordinates.

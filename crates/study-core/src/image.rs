@@ -35,7 +35,7 @@ impl<T: Real> CanonicalFrame<T> {
     /// projected exactly onto the subgroup (SO(3) or planar SE(2)).
     #[must_use]
     pub fn canonical(&self, t: &Displacement<T>) -> Displacement<T> {
-        let p = self.fixed * *t * self.moving;
+        let p = then(&self.fixed, &then(t, &self.moving));
         let inv = T::ONE / self.scale;
         let p = Displacement::from_parts_unchecked(p.rotation(), p.translation().map(|v| v * inv));
         match self.kind {
@@ -52,6 +52,20 @@ impl<T: Real> CanonicalFrame<T> {
             }
             _ => p,
         }
+    }
+}
+
+/// `a * b`, skipping the product where `b` is the identity or `a` a pure translation (the
+/// frames of general data): the same values, without the 3x3 products.
+fn then<T: Real>(a: &Displacement<T>, b: &Displacement<T>) -> Displacement<T> {
+    let id = Displacement::<T>::identity();
+    if *b == id {
+        *a
+    } else if a.rotation() == id.rotation() {
+        let (p, q) = (b.translation(), a.translation());
+        Displacement::from_parts_unchecked(b.rotation(), [p[0] + q[0], p[1] + q[1], p[2] + q[2]])
+    } else {
+        *a * *b
     }
 }
 

@@ -622,61 +622,32 @@ impl<T: Real> MotionCurve<T> for Motion<'_, T> {
 }
 
 /// The image points of the poses, computed on demand, with antipodal representatives
-/// aligned along the sequence (`p_i · p_{i+1} ≥ 0`). Accesses are nearly monotone, so the
-/// running sign is cached.
+/// aligned along the sequence (`p_i · p_{i+1} ≥ 0`). Algorithm 1 reads the points in
+/// increasing order, once each, so only the last aligned point is kept; any other access
+/// walks from it (or from the first point) to the point asked for.
 struct ImagePoints<'a, T, I, const D: usize> {
     poses: &'a [Displacement<T>],
     frame: CanonicalFrame<T>,
-    cache: Cell<(usize, bool)>,
-    /// The last few raw points, direct-mapped by index (Algorithm 1 reads points
-    /// `2i - 2 … 2i + 4` around segment `i`, each several times).
-    recent: Cell<[(usize, [T; D]); RECENT]>,
+    /// The last point handed out, aligned, and its index (`usize::MAX`: none yet).
+    last: Cell<(usize, [T; D])>,
     _image: core::marker::PhantomData<I>,
 }
-
-/// Size of [`ImagePoints`]' cache of raw points.
-const RECENT: usize = 8;
 
 impl<'a, T: Real, I: KinematicImage<T, D>, const D: usize> ImagePoints<'a, T, I, D> {
     fn new(poses: &'a [Displacement<T>], frame: CanonicalFrame<T>) -> Self {
         Self {
             poses,
             frame,
-            cache: Cell::new((0, false)),
-            recent: Cell::new([(usize::MAX, [T::ZERO; D]); RECENT]),
+            last: Cell::new((usize::MAX, [T::ZERO; D])),
             _image: core::marker::PhantomData,
         }
     }
 
+    /// The image point of pose `k` as computed, either representative.
     fn raw(&self, k: usize) -> [T; D] {
-        let mut recent = self.recent.get();
-        let slot = &mut recent[k % RECENT];
-        if slot.0 == k {
-            return slot.1;
-        }
-        let p = I::from_study(&Biquaternion::from_displacement(
+        I::from_study(&Biquaternion::from_displacement(
             &self.frame.canonical(&self.poses[k]),
-        ));
-        *slot = (k, p);
-        self.recent.set(recent);
-        p
-    }
-    fn flip_between(&self, k: usize) -> bool {
-        // true if raw(k) must be flipped relative to raw(k - 1)
-        I::primal(&self.raw(k - 1)).dot(I::primal(&self.raw(k))) < T::ZERO
-    }
-    fn sign(&self, k: usize) -> bool {
-        let (mut at, mut neg) = self.cache.get();
-        while at < k {
-            at += 1;
-            neg ^= self.flip_between(at);
-        }
-        while at > k {
-            neg ^= self.flip_between(at);
-            at -= 1;
-        }
-        self.cache.set((at, neg));
-        neg
+        ))
     }
 }
 
@@ -687,12 +658,23 @@ impl<T: Real, I: KinematicImage<T, D>, const D: usize> crate::spline::PointSeque
         self.poses.len()
     }
     fn point(&self, k: usize) -> [T; D] {
-        let p = self.raw(k);
-        if self.sign(k) {
-            antipode::<T, I, D>(&p)
-        } else {
-            p
+        let (mut at, mut p) = self.last.get();
+        // Restart from the first point (aligned by definition) when that is nearer.
+        if at == usize::MAX || (k < at && k <= at - k) {
+            (at, p) = (0, self.raw(0));
         }
+        // The sign relation of neighbours is symmetric, so walking either way agrees.
+        while at != k {
+            at = if at < k { at + 1 } else { at - 1 };
+            let q = self.raw(at);
+            p = if I::primal(&q).dot(I::primal(&p)) < T::ZERO {
+                antipode::<T, I, D>(&q)
+            } else {
+                q
+            };
+        }
+        self.last.set((at, p));
+        p
     }
 }
 
@@ -841,9 +823,10 @@ fn reproduces<T: Real, const D: usize>(g: &[T; D], a: &[T; D]) -> bool {
         if !(big > T::ZERO && big.is_finite()) {
             return None;
         }
-        let w = v.map(|x| x / big);
-        let n = w.iter().fold(T::ZERO, |s, x| s + *x * *x).sqrt();
-        Some(w.map(|x| x / n))
+        let inv = T::ONE / big;
+        let w = v.map(|x| x * inv);
+        let inv = T::ONE / w.iter().fold(T::ZERO, |s, x| s + *x * *x).sqrt();
+        Some(w.map(|x| x * inv))
     };
     let (Some(g), Some(a)) = (unit(g), unit(a)) else {
         return false;

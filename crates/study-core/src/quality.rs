@@ -5,8 +5,8 @@
 //! where the translation of the motion grows without bound: the motion swings far away
 //! between the poses. Both figures below detect that.
 
-use crate::motion::{matrix_of, spatial_twist, translation_part};
-use crate::{Error, Real, Result, Segment};
+use crate::motion::matrix_of;
+use crate::{Biquaternion, Error, Real, Result, Segment};
 
 /// The quality of one segment (or, aggregated, of a motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,7 +30,8 @@ pub struct Quality<T> {
 pub const DEFAULT_MAX_SPEED_RATIO: f64 = 25.0;
 
 impl<T: Real> Segment<T> {
-    /// The [`Quality`] of this segment from `samples` samples per knot interval (at least 2),
+    /// The [`Quality`] of this segment from `samples + 1` evenly spaced samples per knot
+    /// interval, both ends included (`samples` at least 2),
     /// with the length scale `length` (> 0) weighing translation against rotation.
     ///
     /// # Errors
@@ -38,62 +39,116 @@ impl<T: Real> Segment<T> {
     pub fn quality(&self, samples: usize, length: T) -> Result<Quality<T>> {
         let samples = samples.max(2);
         let k = self.knots;
-        let ratio = |c: &[T; 8]| {
-            let p = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]).sqrt();
-            let d = (c[4] * c[4] + c[5] * c[5] + c[6] * c[6] + c[7] * c[7]).sqrt();
-            p / (p + d)
-        };
-        let knot_margin = ratio(&self.study(k[0]))
-            .min(ratio(&self.study(k[1])))
-            .min(ratio(&self.study(k[2])));
         let len = if length > T::ZERO { length } else { T::ONE };
+        let inv_len2 = T::ONE / (len * len);
+        let on_gu = Error::CurveMeetsExceptionalSpace { segment: 0 };
+        // The margin to G^u is `|p| / (|p| + |d|) = 1 / (1 + sqrt(|d|² / |p|²))`, decreasing
+        // in the "skew" `|d|² / |p|²`: the samples only track the largest skew.
+        let mut knot_skew = T::ZERO;
+        let mut skew = T::ZERO;
         let mut q = Quality {
             exceptional_margin: T::ONE,
             speed_ratio: T::ZERO,
             worst_parameter: k[0],
         };
-        for (a, b) in [(k[0], k[1]), (k[1], k[2])] {
+        let floor = T::EPSILON * T::from_f64(1e3);
+        let inv_n = T::ONE / T::from_usize(samples);
+        // Each knot interval is one Bézier piece; in its local parameter `s ∈ [0, 1]` the
+        // speed times the interval's length is the speed in `s`.
+        for piece in &self.pieces {
+            let (ca, cb) = (piece.weighted[0], piece.weighted[4]);
             let (ma, mb) = (
-                matrix_of(&self.study(a))
-                    .map_err(|_| Error::CurveMeetsExceptionalSpace { segment: 0 })?,
-                matrix_of(&self.study(b))
-                    .map_err(|_| Error::CurveMeetsExceptionalSpace { segment: 0 })?,
+                matrix_of(&ca).map_err(|_| on_gu)?,
+                matrix_of(&cb).map_err(|_| on_gu)?,
             );
-            let chord = chord(&ma, &mb, len);
-            let floor = T::EPSILON * T::from_f64(1e3);
+            knot_skew = knot_skew.max(skew_of(&ca)).max(skew_of(&cb));
+            let chord = chord(&ma, &mb, len).max(floor);
+            let [p0, p1, p2, p3, p4] = power_basis(&piece.weighted);
+            let four = T::from_f64(4.0);
+            let three = T::from_f64(3.0);
+            let (d3, d2, d1) = (
+                p4.map(|v| v * four),
+                p3.map(|v| v * three),
+                p2.map(|v| v * T::TWO),
+            );
+            // The fastest sample of the interval, by its squared speed.
+            let (mut fastest, mut at) = (T::ZERO, T::ZERO);
             for j in 0..=samples {
-                let t = a + (b - a) * T::from_usize(j) / T::from_usize(samples);
-                let (c, dc) = self.study_with_derivative(t);
-                let m = ratio(&c) / knot_margin;
-                if m < q.exceptional_margin {
-                    q.exceptional_margin = m;
+                let s = T::from_usize(j) * inv_n;
+                let (mut c, mut dc) = (p4, d3);
+                for i in 0..8 {
+                    c[i] = (((c[i] * s + p3[i]) * s + p2[i]) * s + p1[i]) * s + p0[i];
+                    dc[i] = ((dc[i] * s + d2[i]) * s + d1[i]) * s + p1[i];
                 }
-                let xi = spatial_twist(&c, &dc)
-                    .map_err(|_| Error::CurveMeetsExceptionalSpace { segment: 0 })?;
-                // Velocity of the moving origin: ṗ = v + ω × p, with p from eq. (7).
-                let (w, v) = (xi.angular, xi.linear);
-                let p = translation_part(
-                    &c,
-                    T::TWO / (c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]),
-                );
-                let pd = [
-                    v[0] + w[1] * p[2] - w[2] * p[1],
-                    v[1] + w[2] * p[0] - w[0] * p[2],
-                    v[2] + w[0] * p[1] - w[1] * p[0],
-                ];
-                let speed = (w[0] * w[0]
-                    + w[1] * w[1]
-                    + w[2] * w[2]
-                    + (pd[0] * pd[0] + pd[1] * pd[1] + pd[2] * pd[2]) / (len * len))
-                    .sqrt();
-                let r = speed * (b - a) / chord.max(floor);
-                if r > q.speed_ratio {
-                    q.speed_ratio = r;
-                    q.worst_parameter = t;
+                let (s2, sk) = squared_speed(&c, &dc, inv_len2).ok_or(on_gu)?;
+                skew = skew.max(sk);
+                if s2 > fastest {
+                    (fastest, at) = (s2, s);
                 }
             }
+            let r = fastest.sqrt() / chord;
+            if r > q.speed_ratio {
+                q.speed_ratio = r;
+                q.worst_parameter = piece.start + (piece.end - piece.start) * at;
+            }
         }
+        let margin = |s: T| T::ONE / (T::ONE + s.sqrt());
+        q.exceptional_margin = (margin(skew) / margin(knot_skew)).min(T::ONE);
         Ok(q)
+    }
+}
+
+/// The power-basis coefficients `P_k` of a quartic in Bernstein form with weighted control
+/// points `w_i = C(4, i) b_i`: `Σ_i w_i (1 - s)^{4-i} s^i = Σ_k P_k s^k`, so that samples cost
+/// no division.
+fn power_basis<T: Real>(w: &[[T; 8]; 5]) -> [[T; 8]; 5] {
+    let (three, four, six) = (T::from_f64(3.0), T::from_f64(4.0), T::from_f64(6.0));
+    let mut p = [[T::ZERO; 8]; 5];
+    for i in 0..8 {
+        let [w0, w1, w2, w3, w4] = [w[0][i], w[1][i], w[2][i], w[3][i], w[4][i]];
+        p[0][i] = w0;
+        p[1][i] = w1 - four * w0;
+        p[2][i] = w2 - three * w1 + six * w0;
+        p[3][i] = w3 - T::TWO * w2 + three * w1 - four * w0;
+        p[4][i] = w4 - w3 + w2 - w1 + w0;
+    }
+    p
+}
+
+/// `|d|² / |p|²` of a Study point `c = (p, d)`.
+fn skew_of<T: Real>(c: &[T; 8]) -> T {
+    let pp = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3];
+    let dd = c[4] * c[4] + c[5] * c[5] + c[6] * c[6] + c[7] * c[7];
+    dd / pp
+}
+
+/// The squared speed `|ω|² + |ȯ|² / L²` (angular velocity and velocity of the moving origin,
+/// `inv_len2 = 1 / L²`) of the motion `c(t)` with derivative `dc`, and the skew
+/// `|d|² / |p|²`; `None` on `G^u` or if the speed overflows.
+///
+/// Both speeds are those of the body twist `2 ċ c̄ / |p|² = ω_b + v_b e` (the vector parts;
+/// `c ↦ k(t) c` only adds a real multiple of 1 to `ċ c̄`), whose norms equal the spatial
+/// angular speed and the speed of the moving origin: three quaternion products, no square
+/// root and no pose.
+#[inline(always)]
+fn squared_speed<T: Real>(c: &[T; 8], dc: &[T; 8], inv_len2: T) -> Option<(T, T)> {
+    let a = Biquaternion::from_array(*c);
+    let da = Biquaternion::from_array(*dc);
+    let pp = a.primal.norm_squared();
+    let dd = a.dual.norm_squared();
+    let tiny = T::EPSILON * T::from_f64(64.0);
+    if !(pp > tiny * tiny * (pp + dd)) {
+        return None;
+    }
+    let y = da * a.conjugate();
+    let sq = |v: [T; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    let ip = T::ONE / pp;
+    let s2 =
+        T::from_f64(4.0) * ip * (ip * sq(y.primal.vector()) + ip * sq(y.dual.vector()) * inv_len2);
+    if s2.is_finite() {
+        Some((s2, dd * ip))
+    } else {
+        None
     }
 }
 

@@ -82,10 +82,14 @@ impl<T: Real, const D: usize> Quartic<T, D> {
                 }
             }
         }
-        let mut big = T::ZERO;
-        for v in b.iter().flatten() {
-            big = big.max(v.abs());
+        // The largest magnitude, per coordinate first (independent chains, vectorised).
+        let mut lanes = [T::ZERO; D];
+        for c in &b {
+            for (m, v) in lanes.iter_mut().zip(c) {
+                *m = m.max(v.abs());
+            }
         }
+        let big = lanes.iter().fold(T::ZERO, |m, v| m.max(*v));
         let s = if big > T::ZERO && big.is_finite() {
             T::ONE / big
         } else {

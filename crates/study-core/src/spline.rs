@@ -11,8 +11,8 @@
 //!    parameters `t_{2i}, t_{2i+1}, t_{2i+2}`.
 //!
 //! Theorem 4: the spline interpolates every `A_i` at `t_i`, is GC¹ at the joints `A_{2i+2}` and
-//! C^∞ elsewhere. The joints are checked with the conditions (17) (ERRATA E5) before anything
-//! is built.
+//! C^∞ elsewhere. Each joint and segment is checked with the conditions (17) (ERRATA E5) as
+//! it is built, in one pass that reads every point once.
 //!
 //! **Defaults and extensions** (not in the paper, all local and projectively invariant):
 //! - `s_{i,3}` is the midpoint of `(t_{2i+1}, t_{2i+2})`;
@@ -128,48 +128,80 @@ impl<T: Copy, const D: usize> PointSequence<T, D> for [[T; D]] {
     }
 }
 
-/// The data of Algorithm 1 with the odd-count extension applied.
+/// The data of Algorithm 1 with the odd-count extension applied, read once per point: the
+/// last few points are kept (Algorithm 1 reads points `2i - 1 … 2i + 4` around segment `i`,
+/// some several times), and each is checked when it is first read.
 struct Data<'a, T, P: ?Sized, const D: usize> {
     points: &'a P,
     knots: &'a [T],
-    inserted: Option<([T; D], T)>,
+    /// The parameter `t*` of the point inserted for an odd count, known from the start.
+    inserted_knot: Option<T>,
+    /// The inserted point itself, computed when the last segment needs it.
+    inserted: Option<[T; D]>,
+    recent: [(usize, [T; D]); RECENT],
 }
+
+/// Points kept by [`Data`].
+const RECENT: usize = 8;
 
 impl<T: Real, P: PointSequence<T, D> + ?Sized, const D: usize> Data<'_, T, P, D> {
     fn len(&self) -> usize {
-        self.points.len() + usize::from(self.inserted.is_some())
+        self.points.len() + usize::from(self.inserted_knot.is_some())
     }
-    fn point(&self, k: usize) -> [T; D] {
-        match self.inserted {
-            Some((p, _)) if k == self.points.len() - 1 => p,
-            Some(_) if k == self.points.len() => self.points.point(k - 1),
-            _ => self.points.point(k),
+    /// The index of the inserted point, if any.
+    fn inserted_at(&self) -> Option<usize> {
+        self.inserted_knot.map(|_| self.points.len() - 1)
+    }
+    /// The index in `points` of data point `k` (not the inserted one).
+    fn source(&self, k: usize) -> usize {
+        match self.inserted_at() {
+            Some(at) if k > at => k - 1,
+            _ => k,
         }
+    }
+    fn point(&mut self, k: usize) -> Result<[T; D]> {
+        if self.inserted_at() == Some(k) {
+            return self.inserted.ok_or(Error::InvalidData {
+                reason: "the inserted point was read before it was built",
+            });
+        }
+        let slot = k % RECENT;
+        if self.recent[slot].0 == k {
+            return Ok(self.recent[slot].1);
+        }
+        let source = self.source(k);
+        let p = self.points.point(source);
+        if !p.iter().all(|v| v.is_finite()) || norm(&p) == T::ZERO {
+            return Err(Error::NonFinitePose { pose: source });
+        }
+        self.recent[slot] = (k, p);
+        Ok(p)
     }
     fn knot(&self, k: usize) -> T {
-        match self.inserted {
-            Some((_, t)) if k == self.points.len() - 1 => t,
-            Some(_) if k == self.points.len() => self.knots[k - 1],
-            _ => self.knots[k],
+        match (self.inserted_at(), self.inserted_knot) {
+            (Some(at), Some(t)) if k == at => t,
+            _ => self.knots[self.source(k)],
         }
+    }
+    /// `(t_a + t_b) / 2`.
+    fn midpoint(&self, a: usize, b: usize) -> T {
+        (self.knot(a) + self.knot(b)) * T::HALF
     }
     fn origin(&self, k: usize) -> Point {
-        match self.inserted {
-            Some(_) if k == self.points.len() - 1 => Point::Inserted,
-            Some(_) if k == self.points.len() => Point::Pose(k - 1),
-            _ => Point::Pose(k),
+        if self.inserted_at() == Some(k) {
+            Point::Inserted
+        } else {
+            Point::Pose(self.source(k))
         }
     }
-    /// The conic through the points `k, k + step, k + 2 step`.
-    fn conic<Q: Quadric<T, D>>(&self, q: &Q, k: usize, step: usize, tol: T) -> Result<Conic<T, D>> {
-        let idx = [k, k + step, k + 2 * step];
-        Conic::new(
-            q,
-            idx.map(|i| self.point(i)),
-            idx.map(|i| self.knot(i)),
-            tol,
-        )
-        .map_err(|e| match e {
+    /// The conic through the data points `idx`.
+    fn conic<Q: Quadric<T, D>>(&mut self, q: &Q, idx: [usize; 3], tol: T) -> Result<Conic<T, D>> {
+        let points = [
+            self.point(idx[0])?,
+            self.point(idx[1])?,
+            self.point(idx[2])?,
+        ];
+        Conic::new(q, points, idx.map(|i| self.knot(i)), tol).map_err(|e| match e {
             Error::Conjugate {
                 first,
                 second,
@@ -257,24 +289,22 @@ pub fn algorithm1<T: Real, Q: Quadric<T, D>, P: PointSequence<T, D> + ?Sized, co
         });
     }
     check_parameters(knots, points.len())?;
-    for i in 0..points.len() {
-        let p = points.point(i);
-        if !p.iter().all(|v| v.is_finite()) || norm(&p) == T::ZERO {
-            return Err(Error::NonFinitePose { pose: i });
+    if let Some(e) = end_points {
+        for (k, p) in e.iter().enumerate() {
+            if !p.iter().all(|v| v.is_finite()) || norm(p) == T::ZERO {
+                return Err(Error::NonFinitePose { pose: k });
+            }
         }
     }
     let tol = options.tolerance;
+    let n0 = points.len() - 1;
     let mut data = Data {
         points,
         knots,
+        inserted_knot: (n0 % 2 == 1).then(|| (knots[n0 - 1] + knots[n0]) * T::HALF),
         inserted: None,
+        recent: [(usize::MAX, [T::ZERO; D]); RECENT],
     };
-    let n0 = points.len() - 1;
-    if n0 % 2 == 1 {
-        let conic = data.conic(quadric, n0 - 2, 1, tol)?;
-        let t = (knots[n0 - 1] + knots[n0]) * T::HALF;
-        data.inserted = Some((conic.eval(t), t));
-    }
     let n = data.len() - 1;
     let segments = n / 2;
     let joints = segments - 1;
@@ -287,7 +317,7 @@ pub fn algorithm1<T: Real, Q: Quadric<T, D>, P: PointSequence<T, D> + ?Sized, co
             got: dp.len(),
         });
     }
-    let design = |j: usize| -> Result<[T; 2]> {
+    let design = |data: &Data<'_, T, P, D>, j: usize| -> Result<[T; 2]> {
         let k = |m: usize| data.knot(2 * j + m);
         let s = match options.design_parameters {
             Some(dp) => dp[j],
@@ -322,67 +352,55 @@ pub fn algorithm1<T: Real, Q: Quadric<T, D>, P: PointSequence<T, D> + ?Sized, co
         }
         Ok(s)
     };
-    // Step 1 and conditions (17)(i): every conic must be regular.
-    if segments == 1 {
-        data.conic(quadric, 0, 1, tol)?;
-    } else {
-        for i in 0..joints {
-            data.conic(quadric, 2 * i, 2, tol)?;
-        }
-    }
-    for j in 0..joints {
-        design(j)?;
-    }
-    if let Some(e) = end_points {
-        for (k, p) in e.iter().enumerate() {
-            if !p.iter().all(|v| v.is_finite()) || norm(p) == T::ZERO {
-                return Err(Error::NonFinitePose { pose: k });
-            }
-        }
-    }
-    // Steps 2-4, one segment at a time.
-    // The conic of joint i serves segment i (A_{i,3}) and segment i + 1 (A_{i+1,1}).
-    let mut joint_conic: Option<Conic<T, D>> = None;
+    // Steps 1-4 in one pass, one segment at a time: the conic of joint i (step 1, checked
+    // for regularity: conditions (17) (i)) gives A_{i,3} of segment i and A_{i+1,1} of
+    // segment i + 1 (step 2); the end conics give A_{0,1} and A_{n/2-1,3} (step 3).
+    let mut previous: Option<(Conic<T, D>, T)> = None;
     for i in 0..segments {
-        let a1 = match (i, end_points) {
-            (0, Some(e)) => e[0],
-            (0, None) => {
-                let step = if segments == 1 { 1 } else { 2 };
-                data.conic(quadric, 0, step, tol)?
-                    .eval((data.knot(0) + data.knot(1)) * T::HALF)
-            }
-            _ => {
-                let conic = match joint_conic {
-                    Some(c) => c,
-                    None => data.conic(quadric, 2 * i - 2, 2, tol)?,
-                };
-                conic.eval(design(i - 1)?[1])
-            }
-        };
-        let a3 = if i == segments - 1 {
+        let last = i + 1 == segments;
+        if last && data.inserted_knot.is_some() {
+            // Odd count: the point at t* on the conic through the last three given points.
+            let conic = data.conic(quadric, [n - 3, n - 2, n], tol)?;
+            data.inserted = Some(conic.eval(data.knot(n - 1)));
+        }
+        let (a1, a3) = if segments == 1 {
+            let conic = data.conic(quadric, [0, 1, 2], tol)?;
             match end_points {
-                Some(e) => e[1],
-                None => {
-                    let conic = if segments == 1 {
-                        data.conic(quadric, 0, 1, tol)?
-                    } else {
-                        data.conic(quadric, n - 4, 2, tol)?
-                    };
-                    conic.eval((data.knot(n - 1) + data.knot(n)) * T::HALF)
-                }
+                Some(e) => (e[0], e[1]),
+                None => (
+                    conic.eval(data.midpoint(0, 1)),
+                    conic.eval(data.midpoint(1, 2)),
+                ),
             }
         } else {
-            let conic = data.conic(quadric, 2 * i, 2, tol)?;
-            joint_conic = Some(conic);
-            conic.eval(design(i)?[0])
+            let next = if last {
+                None
+            } else {
+                let conic = data.conic(quadric, [2 * i, 2 * i + 2, 2 * i + 4], tol)?;
+                Some((conic, design(&data, i)?))
+            };
+            let a1 = match (end_points, &previous, &next) {
+                (Some(e), _, _) if i == 0 => e[0],
+                (_, Some((conic, s1)), _) => conic.eval(*s1),
+                (_, None, Some((conic, _))) => conic.eval(data.midpoint(0, 1)),
+                _ => unreachable_segment()?,
+            };
+            let a3 = match (end_points, &previous, &next) {
+                (_, _, Some((conic, s))) => conic.eval(s[0]),
+                (Some(e), _, None) => e[1],
+                (None, Some((conic, _)), None) => conic.eval(data.midpoint(n - 1, n)),
+                _ => unreachable_segment()?,
+            };
+            previous = next.map(|(conic, s)| (conic, s[1]));
+            (a1, a3)
         };
         let idx = [2 * i, 2 * i + 1, 2 * i + 2];
         let pts = [
-            data.point(idx[0]),
+            data.point(idx[0])?,
             a1,
-            data.point(idx[1]),
+            data.point(idx[1])?,
             a3,
-            data.point(idx[2]),
+            data.point(idx[2])?,
         ];
         let curve =
             QbCurve::new(quadric, pts, idx.map(|k| data.knot(k)), tol).map_err(|e| match e {
@@ -406,4 +424,12 @@ pub fn algorithm1<T: Real, Q: Quadric<T, D>, P: PointSequence<T, D> + ?Sized, co
         emit(i, curve)?;
     }
     Ok(segments)
+}
+
+/// A case the structure of Algorithm 1 rules out (every segment but the first has a
+/// previous joint, every segment but the last a next one): an error rather than a panic.
+fn unreachable_segment<T>() -> Result<T> {
+    Err(Error::InvalidData {
+        reason: "internal: a segment of Algorithm 1 without its conic",
+    })
 }
