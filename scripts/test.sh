@@ -23,6 +23,12 @@ step "cargo test: unit tests, proptest laws, test vectors, doc-tests, benchmarks
 cargo test --workspace --exclude study-py --features study-core/serde
 cargo test -p study-benches --benches
 
+step "cargo test --release: the integration tests again as users build the core (optimised)"
+# Optimised code is what users run; an LLVM miscompile of the batch path in rustc 1.95
+# showed in release builds only (branch repro/slp-miscompile). The bit-for-bit batch and
+# pipeline tests catch that class of error.
+cargo test --release -p study-core --features serde --tests --quiet
+
 step "no_std: the core for thumbv7em-none-eabihf (no std; with and without alloc)"
 cargo build -p study-core --no-default-features --features libm --target thumbv7em-none-eabihf --quiet
 cargo build -p study-core --no-default-features --features libm,alloc --target thumbv7em-none-eabihf --quiet

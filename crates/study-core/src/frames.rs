@@ -8,7 +8,7 @@
 //! direct similarity: `<τx, τy> = |b_p|² |c_p|² <x, y>`.
 
 use crate::study::bilinear;
-use crate::{Biquaternion, Displacement, Real};
+use crate::{Biquaternion, Displacement, Quaternion, Real};
 
 /// The collineation `x ↦ left · x · right` of eq. (11) induced by a change of the fixed and
 /// the moving frame.
@@ -57,7 +57,13 @@ impl<T: Real> FrameChange<T> {
         // the product would give the same values.
         let one = Biquaternion::one();
         let y = if self.left == one { *x } else { self.left * *x };
-        if self.right == one { y } else { y * self.right }
+        if self.right == one {
+            y
+        } else if self.right.primal == one.primal && self.right.dual.w == T::ZERO {
+            times_translation(&y, &self.right.dual)
+        } else {
+            y * self.right
+        }
     }
 
     /// `τ` on raw coordinates.
@@ -97,6 +103,21 @@ impl<T: Real> FrameChange<T> {
             right: self.right.try_inverse()?,
         })
     }
+}
+
+/// `y · (1 + e v)` for a pure quaternion `v` (the Study point of a translation): the primal
+/// part stays, the dual part gains `p v`. The same values as the full product, whose other
+/// terms are products with 0 and 1, without computing them.
+#[inline]
+fn times_translation<T: Real>(y: &Biquaternion<T>, v: &Quaternion<T>) -> Biquaternion<T> {
+    let (p, d) = (y.primal, y.dual);
+    let pv = Quaternion::new(
+        -(p.x * v.x) - p.y * v.y - p.z * v.z,
+        p.w * v.x + p.y * v.z - p.z * v.y,
+        p.w * v.y - p.x * v.z + p.z * v.x,
+        p.w * v.z + p.x * v.y - p.y * v.x,
+    );
+    Biquaternion::new(p, pv + d)
 }
 
 /// The Study point of `F T G` from the Study point `a` of `T`: `𝔖(G) · a · 𝔖(F)`.

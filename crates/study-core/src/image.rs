@@ -74,10 +74,9 @@ fn then<T: Real>(a: &Displacement<T>, b: &Displacement<T>) -> Displacement<T> {
 #[must_use]
 pub fn length_scale<T: Real>(poses: &[Displacement<T>]) -> T {
     let mean = mean_translation(poses);
-    poses.iter().fold(T::ZERO, |m, p| {
-        let t = p.translation();
-        m.max(dist(&t, &mean))
-    })
+    poses
+        .iter()
+        .fold(T::ZERO, |m, p| m.max(dist(&p.translation(), &mean)))
 }
 
 fn mean_translation<T: Real>(poses: &[Displacement<T>]) -> [T; 3] {
@@ -98,6 +97,48 @@ fn dist<T: Real>(a: &[T; 3], b: &[T; 3]) -> T {
 }
 
 type M3<T> = [[T; 3]; 3];
+
+/// What the fits need of the poses, computed once (two passes).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PoseStatistics<T> {
+    /// The mean position `p̄`.
+    mean_p: [T; 3],
+    /// The [`length_scale`].
+    length_scale: T,
+    /// The mean rotation matrix `R̄`.
+    mean_r: M3<T>,
+    /// The spread `A = Σ (R_i - R̄)ᵀ (R_i - R̄)`.
+    spread: M3<T>,
+}
+
+impl<T: Real> PoseStatistics<T> {
+    pub(crate) fn new(poses: &[Displacement<T>]) -> Self {
+        let mean_p = mean_translation(poses);
+        let (spread, mean_r) = rotation_spread(poses);
+        Self {
+            mean_p,
+            length_scale: poses
+                .iter()
+                .fold(T::ZERO, |m, p| m.max(dist(&p.translation(), &mean_p))),
+            mean_r,
+            spread,
+        }
+    }
+    /// `|R_i - R̄|_F ≤ tol` for all i, in the sum.
+    fn same_orientation(&self, tol: T) -> bool {
+        let a = &self.spread;
+        a[0][0] + a[1][1] + a[2][2] <= tol * tol
+    }
+    /// The [`length_scale`], or 1 if the positions coincide.
+    pub(crate) fn unit_of_length(&self) -> T {
+        let l = self.length_scale;
+        if l > T::ZERO && l.is_finite() {
+            l
+        } else {
+            T::ONE
+        }
+    }
+}
 
 /// `A = Σ (R_i - R̄)ᵀ (R_i - R̄)` and `R̄`.
 fn rotation_spread<T: Real>(poses: &[Displacement<T>]) -> (M3<T>, M3<T>) {
@@ -188,8 +229,7 @@ fn mat_vec<T: Real>(m: &M3<T>, x: &[T; 3]) -> [T; 3] {
 /// `true` if all poses have (nearly) the same orientation: `|R_i - R̄|_F ≤ tol` for all i.
 #[must_use]
 pub fn all_same_orientation<T: Real>(poses: &[Displacement<T>], tol: T) -> bool {
-    let (a, _) = rotation_spread(poses);
-    a[0][0] + a[1][1] + a[2][2] <= tol * tol
+    PoseStatistics::new(poses).same_orientation(tol)
 }
 
 /// Fit a spherical motion: a body point `X` and a space point `Y` with `T_i X = Y` for every
@@ -199,11 +239,19 @@ pub fn all_same_orientation<T: Real>(poses: &[Displacement<T>], tol: T) -> bool 
 /// [`Error::PureTranslations`] if all orientations coincide; [`Error::ImageMismatch`] naming
 /// the worst pose if the poses do not turn about a common point.
 pub fn fit_sphere<T: Real>(poses: &[Displacement<T>], tol: T) -> Result<CanonicalFrame<T>> {
-    if all_same_orientation(poses, tol) {
+    fit_sphere_with(poses, tol, &PoseStatistics::new(poses))
+}
+
+/// [`fit_sphere`] with the statistics of `poses`.
+pub(crate) fn fit_sphere_with<T: Real>(
+    poses: &[Displacement<T>],
+    tol: T,
+    stats: &PoseStatistics<T>,
+) -> Result<CanonicalFrame<T>> {
+    if stats.same_orientation(tol) {
         return Err(Error::PureTranslations);
     }
-    let (a, mean_r) = rotation_spread(poses);
-    let mean_p = mean_translation(poses);
+    let (a, mean_r, mean_p) = (stats.spread, stats.mean_r, stats.mean_p);
     // b = -Σ (R_i - R̄)ᵀ (p_i - p̄)
     let mut b = [T::ZERO; 3];
     for p in poses {
@@ -235,7 +283,7 @@ pub fn fit_sphere<T: Real>(poses: &[Displacement<T>], tol: T) -> Result<Canonica
             y[k] += q[k] * inv;
         }
     }
-    let scale = length_scale(poses);
+    let scale = stats.length_scale;
     let floor = T::EPSILON * T::from_f64(1e3) * (T::ONE + dist(&mean_p, &[T::ZERO; 3]));
     let (mut worst, mut worst_pose) = (T::ZERO, 0);
     for (i, p) in poses.iter().enumerate() {
@@ -290,11 +338,19 @@ fn rotation_to<T: Real>(n: [T; 3]) -> Displacement<T> {
 /// # Errors
 /// [`Error::PureTranslations`], or [`Error::ImageMismatch`] naming the worst pose.
 pub fn fit_plane<T: Real>(poses: &[Displacement<T>], tol: T) -> Result<CanonicalFrame<T>> {
-    if all_same_orientation(poses, tol) {
+    fit_plane_with(poses, tol, &PoseStatistics::new(poses))
+}
+
+/// [`fit_plane`] with the statistics of `poses`.
+pub(crate) fn fit_plane_with<T: Real>(
+    poses: &[Displacement<T>],
+    tol: T,
+    stats: &PoseStatistics<T>,
+) -> Result<CanonicalFrame<T>> {
+    if stats.same_orientation(tol) {
         return Err(Error::PureTranslations);
     }
-    let (a, _) = rotation_spread(poses);
-    let (_, v) = symmetric_eigen(a);
+    let (_, v) = symmetric_eigen(stats.spread);
     let mut nb = [v[0][0], v[1][0], v[2][0]];
     // Deterministic sign: largest component positive.
     let mut k = 0;
@@ -312,7 +368,7 @@ pub fn fit_plane<T: Real>(poses: &[Displacement<T>], tol: T) -> Result<Canonical
         let t = p.translation();
         h += (ns[0] * t[0] + ns[1] * t[1] + ns[2] * t[2]) / T::from_usize(poses.len());
     }
-    let scale = length_scale(poses);
+    let scale = stats.length_scale;
     let floor = T::EPSILON * T::from_f64(1e3) * (T::ONE + h.abs());
     let (mut worst, mut worst_pose) = (T::ZERO, 0);
     for (i, p) in poses.iter().enumerate() {
@@ -339,7 +395,7 @@ pub fn fit_plane<T: Real>(poses: &[Displacement<T>], tol: T) -> Result<Canonical
     // F = (Q_sᵀ, -Q_sᵀ h n_s): P_i = F T_i G, G = (Q_b, 0).
     let fixed = qs.inverse() * Displacement::from_translation(ns.map(|x| -x * h));
     Ok(CanonicalFrame {
-        scale: unit_of_length(poses),
+        scale: stats.unit_of_length(),
         kind: ImageKind::Cylinder,
         fixed,
         moving: qb,
@@ -353,25 +409,24 @@ pub fn fit_plane<T: Real>(poses: &[Displacement<T>], tol: T) -> Result<Canonical
 /// tolerances do not depend on where the data lie or on their unit of length.
 #[must_use]
 pub fn study_frame<T: Real>(poses: &[Displacement<T>]) -> CanonicalFrame<T> {
-    let mean = mean_translation(poses);
+    study_frame_with(&PoseStatistics::new(poses))
+}
+
+/// [`study_frame`] from the statistics of the poses.
+pub(crate) fn study_frame_with<T: Real>(stats: &PoseStatistics<T>) -> CanonicalFrame<T> {
     CanonicalFrame {
         kind: ImageKind::Study,
-        fixed: Displacement::from_translation(mean.map(|v| -v)),
+        fixed: Displacement::from_translation(stats.mean_p.map(|v| -v)),
         moving: Displacement::identity(),
         residual: T::ZERO,
         worst_pose: 0,
-        scale: unit_of_length(poses),
+        scale: stats.unit_of_length(),
     }
 }
 
 /// The [`length_scale`], or 1 if the positions coincide.
 pub(crate) fn unit_of_length<T: Real>(poses: &[Displacement<T>]) -> T {
-    let l = length_scale(poses);
-    if l > T::ZERO && l.is_finite() {
-        l
-    } else {
-        T::ONE
-    }
+    PoseStatistics::new(poses).unit_of_length()
 }
 
 /// Choose the image automatically: the sphere if the poses turn about a common point, else
@@ -380,14 +435,23 @@ pub(crate) fn unit_of_length<T: Real>(poses: &[Displacement<T>]) -> T {
 /// # Errors
 /// [`Error::PureTranslations`] if all orientations coincide.
 pub fn detect<T: Real>(poses: &[Displacement<T>], tol: T) -> Result<CanonicalFrame<T>> {
-    match fit_sphere(poses, tol) {
+    detect_with(poses, tol, &PoseStatistics::new(poses))
+}
+
+/// [`detect`] with the statistics of `poses`.
+pub(crate) fn detect_with<T: Real>(
+    poses: &[Displacement<T>],
+    tol: T,
+    stats: &PoseStatistics<T>,
+) -> Result<CanonicalFrame<T>> {
+    match fit_sphere_with(poses, tol, stats) {
         Ok(f) => return Ok(f),
         Err(Error::PureTranslations) => return Err(Error::PureTranslations),
         Err(_) => {}
     }
-    match fit_plane(poses, tol) {
+    match fit_plane_with(poses, tol, stats) {
         Ok(f) => Ok(f),
-        Err(_) => Ok(study_frame(poses)),
+        Err(_) => Ok(study_frame_with(stats)),
     }
 }
 

@@ -74,6 +74,8 @@ pub mod motion;
 mod motion_spline;
 mod nalgebra_interop;
 pub mod parameters;
+#[cfg(feature = "std")]
+mod pipeline;
 pub mod qb_curve;
 pub mod quadric;
 pub mod quality;

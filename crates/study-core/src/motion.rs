@@ -12,7 +12,8 @@
 //! of the poses `F T_i G` is `F γ(t) G`: only the projective structure of the quadric is used.
 
 use crate::image::{
-    CanonicalFrame, detect, fit_plane, fit_sphere, length_scale, study_frame, unit_of_length,
+    CanonicalFrame, PoseStatistics, detect_with, fit_plane_with, fit_sphere_with, length_scale,
+    study_frame_with,
 };
 use crate::quadric::{Cylinder, KinematicImage, Sphere, StudyQuadric};
 use crate::quartic::Quartic;
@@ -552,10 +553,11 @@ pub(crate) fn matrix_into<T: Real>(c: &[T; 8], out: &mut [[T; 4]; 4]) -> Result<
 pub(crate) fn translation_part<T: Real>(c: &[T; 8], two_over_m00: T) -> [T; 3] {
     let [a0, a1, a2, a3, a4, a5, a6, a7] = *c;
     let t = two_over_m00;
+    // Each entry as (a_i a4 - a0 a_{i+4}) + (cross term), the terms paired.
     [
-        t * (a2 * a7 - a3 * a6 - a0 * a5 + a1 * a4),
-        t * (a3 * a5 - a1 * a7 - a0 * a6 + a2 * a4),
-        t * (a1 * a6 - a2 * a5 - a0 * a7 + a3 * a4),
+        t * ((a1 * a4 - a0 * a5) + (a2 * a7 - a3 * a6)),
+        t * ((a2 * a4 - a0 * a6) + (a3 * a5 - a1 * a7)),
+        t * ((a3 * a4 - a0 * a7) + (a1 * a6 - a2 * a5)),
     ]
 }
 
@@ -710,40 +712,58 @@ pub fn build_motion<T: Real>(
     }
     check_parameters(params, poses.len())?;
     let tol = options.image_tolerance;
+    let stats = PoseStatistics::new(poses);
+    let length = stats.unit_of_length();
     let frame = match options.image {
-        ImageChoice::Auto => detect(poses, tol)?,
-        ImageChoice::Study => study_frame(poses),
-        ImageChoice::Sphere => fit_sphere(poses, tol)?,
-        ImageChoice::Cylinder => fit_plane(poses, tol)?,
+        ImageChoice::Auto => detect_with(poses, tol, &stats)?,
+        ImageChoice::Study => study_frame_with(&stats),
+        ImageChoice::Sphere => fit_sphere_with(poses, tol, &stats)?,
+        ImageChoice::Cylinder => fit_plane_with(poses, tol, &stats)?,
     };
     let spline = SplineOptions {
         continuity: options.continuity,
         design_parameters: options.design_parameters,
         tolerance: options.tolerance,
     };
-    let back = FrameChange::new(&frame.fixed.inverse(), &frame.moving.inverse());
+    let setting = Setting {
+        frame,
+        back: FrameChange::new(&frame.fixed.inverse(), &frame.moving.inverse()),
+        length,
+    };
     let result = match frame.kind {
         ImageKind::Sphere => {
-            run::<T, Sphere, 5>(poses, params, frame, &spline, options, &back, &mut emit)
+            run::<T, Sphere, 5>(poses, params, &setting, &spline, options, &mut emit)
         }
         ImageKind::Cylinder => {
-            run::<T, Cylinder, 5>(poses, params, frame, &spline, options, &back, &mut emit)
+            run::<T, Cylinder, 5>(poses, params, &setting, &spline, options, &mut emit)
         }
-        _ => run::<T, StudyQuadric, 8>(poses, params, frame, &spline, options, &back, &mut emit),
+        _ => run::<T, StudyQuadric, 8>(poses, params, &setting, &spline, options, &mut emit),
     };
     let segments = result.map_err(|e| classify(e, poses, frame.kind))?;
     Ok((frame.kind, segments))
 }
 
+/// Where the construction runs: the canonical frame, the way back from it, and the unit of
+/// length of the quality check.
+struct Setting<T> {
+    frame: CanonicalFrame<T>,
+    back: FrameChange<T>,
+    length: T,
+}
+
 fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
     poses: &[Displacement<T>],
     params: &[T],
-    frame: CanonicalFrame<T>,
+    setting: &Setting<T>,
     spline: &SplineOptions<'_, T>,
     options: &MotionOptions<'_, T>,
-    back: &FrameChange<T>,
     emit: &mut impl FnMut(usize, Segment<T>) -> Result<()>,
 ) -> Result<usize> {
+    let Setting {
+        frame,
+        ref back,
+        length,
+    } = *setting;
     let points = ImagePoints::<T, I, D>::new(poses, frame);
     let ends = options.end_poses.map(|e| {
         let lift = |t: &Displacement<T>| {
@@ -763,7 +783,6 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
         [a, b]
     });
     let scale = frame.scale;
-    let length = unit_of_length(poses);
     let quadric = I::default();
     let to_study = |x: &[T; D]| -> [T; 8] {
         let mut s = I::to_study(x);
@@ -785,12 +804,14 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
             // exact arithmetic (Theorem 3 (b)); on data too ill-conditioned for the scalar
             // type it does not, and the motion would be wrong there.
             let cp = qb.control_points();
-            for (j, t) in [(0usize, knots[0]), (2, knots[1]), (4, knots[2])] {
-                if !reproduces(&qb.eval(t), &cp[j]) {
+            let [p0, p1] = qb.pieces();
+            // The curve at the knots: the end points of the pieces (what `qb.eval` gives there).
+            let at_knots = [&p0.weighted[0], &p1.weighted[0], &p1.weighted[4]];
+            for (g, a) in at_knots.into_iter().zip([&cp[0], &cp[2], &cp[4]]) {
+                if !reproduces(g, a) {
                     return Err(Error::LostPrecision { segment: i });
                 }
             }
-            let [p0, p1] = qb.pieces();
             let pieces: [Quartic<T, 8>; 2] = [p0.map(to_study), p1.map(to_study)];
             let control_points = cp.map(|x| to_study(&x));
             let segment = Segment {
@@ -799,15 +820,16 @@ fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
                 control_points,
             };
             if let Some(limit) = options.max_speed_ratio {
-                let q = segment
-                    .quality(QUALITY_SAMPLES, length)
-                    .map_err(|_| Error::CurveMeetsExceptionalSpace { segment: i })?;
-                if !(q.speed_ratio <= limit) {
-                    return Err(Error::MotionSwings {
-                        segment: i,
-                        ratio: q.speed_ratio.to_f64(),
-                        handedness_changes: handedness_changes(&quadric, cp),
-                    });
+                match check_quality(&segment, limit, length) {
+                    Ok(()) => {}
+                    Err(None) => return Err(Error::CurveMeetsExceptionalSpace { segment: i }),
+                    Err(Some(ratio)) => {
+                        return Err(Error::MotionSwings {
+                            segment: i,
+                            ratio: ratio.to_f64(),
+                            handedness_changes: handedness_changes(&quadric, cp),
+                        });
+                    }
                 }
             }
             emit(i, segment)
@@ -842,6 +864,21 @@ fn reproduces<T: Real, const D: usize>(g: &[T; D], a: &[T; D]) -> bool {
 
 /// Samples per knot interval of the quality check in [`build_motion`].
 const QUALITY_SAMPLES: usize = 16;
+
+/// The quality check of [`MotionOptions::max_speed_ratio`] on one segment: `Err(None)` if the
+/// curve meets `G^u`, `Err(Some(ratio))` if its speed ratio exceeds `limit` (or is NaN).
+pub(crate) fn check_quality<T: Real>(
+    segment: &Segment<T>,
+    limit: T,
+    length: T,
+) -> core::result::Result<(), Option<T>> {
+    let q = segment.quality(QUALITY_SAMPLES, length).map_err(|_| None)?;
+    if q.speed_ratio <= limit {
+        Ok(())
+    } else {
+        Err(Some(q.speed_ratio))
+    }
+}
 
 /// `true` if the weights `<a_j, a_k>` among the three interpolated points of a QB-curve
 /// (representatives aligned by their primal parts) do not all have one sign: the relative
