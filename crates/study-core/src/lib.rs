@@ -63,6 +63,8 @@
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
+#[cfg(feature = "std")]
+mod batch_threads;
 mod biquaternion;
 pub mod conic;
 mod displacement;
@@ -74,8 +76,6 @@ pub mod motion;
 mod motion_spline;
 mod nalgebra_interop;
 pub mod parameters;
-#[cfg(feature = "std")]
-mod pipeline;
 pub mod qb_curve;
 pub mod quadric;
 pub mod quality;
@@ -89,6 +89,8 @@ pub mod spline;
 pub mod study;
 mod twist;
 
+#[cfg(feature = "std")]
+pub use batch_threads::{MIN_PER_THREAD, matrices_into_threads};
 pub use biquaternion::Biquaternion;
 pub use conic::Conic;
 pub use displacement::{Displacement, Screw, default_rigidity_tolerance};

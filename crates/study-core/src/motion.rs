@@ -872,6 +872,10 @@ pub(crate) fn check_quality<T: Real>(
     limit: T,
     length: T,
 ) -> core::result::Result<(), Option<T>> {
+    // A bound settles most well-behaved segments without sampling (the same verdict).
+    if segment.speed_ratio_within(limit, length) {
+        return Ok(());
+    }
     let q = segment.quality(QUALITY_SAMPLES, length).map_err(|_| None)?;
     if q.speed_ratio <= limit {
         Ok(())

@@ -8,25 +8,6 @@ use crate::{
 };
 use alloc::vec::Vec;
 
-/// The segments of the motion through `poses`: with the feature `std`, long inputs have
-/// their quality check run on a second thread ([`crate::pipeline`]; the same result).
-fn build_segments<T: Real>(
-    poses: &[Displacement<T>],
-    params: &[T],
-    options: &MotionOptions<'_, T>,
-) -> Result<(ImageKind, Vec<Segment<T>>)> {
-    #[cfg(feature = "std")]
-    if let Some(built) = crate::pipeline::build_checked_in_parallel(poses, params, options) {
-        return Ok(built);
-    }
-    let mut segments = Vec::with_capacity(crate::spline::segment_count(poses.len()));
-    let (image, _) = build_motion(poses, params, options, |_, s| {
-        segments.push(s);
-        Ok(())
-    })?;
-    Ok((image, segments))
-}
-
 /// The spline motion through given poses (the MIP of section 4 with Algorithm 1), owning its
 /// segments.
 ///
@@ -112,7 +93,11 @@ impl<T: Real> MotionSpline<T> {
                 p
             }
         };
-        let (image, segments) = build_segments(poses, &params, options)?;
+        let mut segments = Vec::with_capacity(crate::spline::segment_count(poses.len()));
+        let (image, _) = build_motion(poses, &params, options, |_, s| {
+            segments.push(s);
+            Ok(())
+        })?;
         Ok(Self {
             segments,
             params,

@@ -98,6 +98,86 @@ impl<T: Real> Segment<T> {
     }
 }
 
+impl<T: Real> Segment<T> {
+    /// `true` if a bound shows that every piece's speed ratio is at most `limit`, so that
+    /// [`Segment::quality`] would find it so too without sampling; `false` if the bound is
+    /// not that low (the check must sample) or cannot be formed.
+    ///
+    /// In a piece's local parameter `s` the curve is `c(s) = Σ B_i(s) b_i` (Bernstein, degree
+    /// 4) and its derivative `Σ B_j(s) 4 Δb_j` (degree 3). The numerators of the body twist,
+    /// `ċ c̄ = Σ_{i,j} B_j B_i 4 Δb_j b̄_i`, are polynomials of degree 7 whose Bernstein
+    /// coefficients bound them (convex hull): `|vec(ṗ p̄)| ≤ W_p`, `|vec(ṗ d̄ + ḋ p̄)| ≤ W_d`.
+    /// With `|p(s)| ≥ m`, where `m = min_i b_i·u > 0` for a unit `u` (all control points'
+    /// primal parts lie beyond the plane `x·u = m`), the squared speed
+    /// `4 (|vec(ṗ p̄)|² + |vec(ṗ d̄ + ḋ p̄)|² / L²) / |p|⁴` is at most
+    /// `4 (W_p² + W_d² / L²) / m⁴`. Accepted with a margin of 5/4 for rounding, and only far
+    /// from `G^u` (where no sample can fail).
+    pub(crate) fn speed_ratio_within(&self, limit: T, length: T) -> bool {
+        let len = if length > T::ZERO { length } else { T::ONE };
+        let floor = T::EPSILON * T::from_f64(1e3);
+        let tiny = T::EPSILON * T::from_f64(64.0);
+        let sq4 = |v: [T; 4]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3];
+        let sq3 = |v: [T; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        self.pieces.iter().all(|piece| {
+            let w = &piece.weighted;
+            let b: [Biquaternion<T>; 5] = core::array::from_fn(|i| {
+                Biquaternion::from_array(w[i].map(|v| v / T::from_f64(BINOM4[i])))
+            });
+            // The lower bound m of |p(s)|.
+            let mut u = b[0].primal;
+            for bi in &b[1..] {
+                u = u + bi.primal;
+            }
+            let nu = u.norm();
+            if !(nu > T::ZERO && nu.is_finite()) {
+                return false;
+            }
+            let u = u.scale(T::ONE / nu);
+            let m = b
+                .iter()
+                .fold(T::from_f64(f64::INFINITY), |m, bi| m.min(bi.primal.dot(u)));
+            let big = b.iter().fold(T::ZERO, |x, bi| {
+                x.max(sq4(bi.primal.to_array()) + sq4(bi.dual.to_array()))
+            });
+            if !(m > T::ZERO && m * m > T::from_f64(4.0) * tiny * tiny * big) {
+                return false;
+            }
+            // The Bernstein coefficients of 4 Σ B_j B_i Δb_j b̄_i (degree 7), vector parts.
+            let mut wp = [[T::ZERO; 3]; 8];
+            let mut wd = [[T::ZERO; 3]; 8];
+            for j in 0..4 {
+                let db = b[j + 1] - b[j];
+                for i in 0..5 {
+                    let y = db * b[i].conjugate();
+                    let f = T::from_f64(4.0 * BINOM4[i] * BINOM3[j] / BINOM7[i + j]);
+                    let (vp, vd) = (y.primal.vector(), y.dual.vector());
+                    for k in 0..3 {
+                        wp[i + j][k] += f * vp[k];
+                        wd[i + j][k] += f * vd[k];
+                    }
+                }
+            }
+            let wp2 = wp.iter().fold(T::ZERO, |x, v| x.max(sq3(*v)));
+            let wd2 = wd.iter().fold(T::ZERO, |x, v| x.max(sq3(*v)));
+            let m2 = m * m;
+            let speed = T::TWO * (wp2 + wd2 / (len * len)).sqrt() / m2;
+            let (Ok(ma), Ok(mb)) = (matrix_of(&w[0]), matrix_of(&w[4])) else {
+                return false;
+            };
+            let bound = speed / chord(&ma, &mb, len).max(floor);
+            bound.is_finite() && bound * T::from_f64(1.25) <= limit
+        })
+    }
+}
+
+/// `C(3, j)`.
+const BINOM3: [f64; 4] = [1.0, 3.0, 3.0, 1.0];
+/// `C(7, k)`.
+const BINOM7: [f64; 8] = [1.0, 7.0, 21.0, 35.0, 35.0, 21.0, 7.0, 1.0];
+
+/// `C(4, i)`.
+const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
+
 /// The power-basis coefficients `P_k` of a quartic in Bernstein form with weighted control
 /// points `w_i = C(4, i) b_i`: `Σ_i w_i (1 - s)^{4-i} s^i = Σ_k P_k s^k`, so that samples cost
 /// no division.
@@ -196,4 +276,83 @@ pub fn motion_quality<T: Real>(
         }
     }
     Ok(worst)
+}
+#[cfg(test)]
+mod tests {
+    use crate::{Displacement, ImageChoice, MotionCurve, MotionOptions, MotionSpline};
+    use alloc::vec::Vec;
+
+    /// The rifled path (5 cm and 0.25 rad per step, a slowly turning axis), then every
+    /// `wild`-th pose turned by a random large rotation (loops, near-`G^u` passes).
+    fn poses(n: usize, seed: u64, wild: usize) -> Vec<Displacement<f64>> {
+        let mut state = seed;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut pose = Displacement::identity();
+        (0..n)
+            .map(|i| {
+                let s = i as f64;
+                let current = pose;
+                let step = [1.0, 0.1 * s.sin(), 0.1 * s.cos()];
+                pose = pose * Displacement::from_axis_angle(step, 0.25, [0.05, 0.0, 0.0]).unwrap();
+                if wild > 0 && i % wild == 0 {
+                    let axis = [next(), next(), next()];
+                    current
+                        * Displacement::from_axis_angle(
+                            axis,
+                            3.0 * next(),
+                            [0.1 * next(), 0.0, 0.0],
+                        )
+                        .unwrap()
+                } else {
+                    current
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_bound_never_passes_a_segment_that_sampling_rejects() {
+        let options = MotionOptions {
+            image: ImageChoice::Study,
+            max_speed_ratio: None,
+            ..MotionOptions::default()
+        };
+        let (mut checked, mut passed) = (0, 0);
+        for seed in 0..40 {
+            for wild in [0, 2, 3, 5] {
+                let Ok(m) = MotionSpline::new(&poses(21, seed, wild), None, &options) else {
+                    continue;
+                };
+                let l = m.length_scale();
+                for s in m.segments() {
+                    // Densely sampled: the bound must hold for the curve, not only the samples.
+                    let Ok(q) = s.quality(512, l) else { continue };
+                    for limit in [1.5, 2.0, 3.0, 5.0, 25.0, 100.0, 1e4] {
+                        checked += 1;
+                        if s.speed_ratio_within(limit, l) {
+                            passed += 1;
+                            assert!(q.speed_ratio <= limit, "{} > {limit}", q.speed_ratio);
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            checked > 1000 && passed > 100,
+            "{checked} checked, {passed} passed"
+        );
+    }
+
+    #[test]
+    fn the_bound_settles_well_behaved_motions() {
+        // What makes the default check cheap: smooth data need no samples.
+        let m = MotionSpline::new(&poses(101, 0, 0), None, &MotionOptions::default()).unwrap();
+        let l = m.length_scale();
+        assert!(m.segments().iter().all(|s| s.speed_ratio_within(25.0, l)));
+    }
 }

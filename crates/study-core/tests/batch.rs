@@ -142,3 +142,32 @@ fn bad_input_is_an_error_not_a_panic() {
     let _ = r.twists_into(&ts, true, &mut tw);
     let _ = r.study_into(&ts, &mut st);
 }
+
+#[test]
+fn threads_give_the_one_thread_results_and_errors() {
+    use study_core::{MIN_PER_THREAD, matrices_into_threads};
+    let data = poses::<f64>(61);
+    let m = MotionSpline::new(&data, None, &MotionOptions::default()).unwrap();
+    let (lo, hi) = m.parameter_range();
+    let n = 3 * MIN_PER_THREAD + 17;
+    let mut ts: Vec<f64> = (0..n)
+        .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
+        .collect();
+    let mut one = vec![[[0.0; 4]; 4]; n];
+    m.matrices_into(&ts, &mut one).unwrap();
+    for threads in [0, 1, 2, 3, 5] {
+        let mut many = vec![[[0.0; 4]; 4]; n];
+        matrices_into_threads(&m, &ts, &mut many, threads).unwrap();
+        assert_eq!(one, many, "{threads} threads");
+    }
+    // Out of range in the last part and in the second: the first in order is reported.
+    ts[n - 5] = hi + 1.0;
+    ts[MIN_PER_THREAD + 3] = lo - 2.0;
+    let mut many = vec![[[0.0; 4]; 4]; n];
+    let e = matrices_into_threads(&m, &ts, &mut many, 3).unwrap_err();
+    assert_eq!(e, m.matrices_into(&ts, &mut one).unwrap_err());
+    assert_eq!(e, Error::ParameterOutOfRange { value: lo - 2.0 });
+    // A length mismatch.
+    let e = matrices_into_threads(&m, &ts, &mut many[1..], 2).unwrap_err();
+    assert!(matches!(e, Error::LengthMismatch { .. }));
+}

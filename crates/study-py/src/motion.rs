@@ -114,7 +114,8 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
         let ts = &t.data;
         let res = write_result(py, &with_core(&t.shape, &[4, 4]), out, |out| {
             let out = chunks_mut::<_, 4>(chunks_mut::<_, 4>(out));
-            self.curve.matrices_into(ts, out)
+            // Long batches on every core (the same results and errors).
+            study_core::matrices_into_threads(self.curve, ts, out, 0)
         })?;
         res.map_err(|e| self.fail(py, t, e, |x| self.curve.matrix(x).map(|_| ())))
     }
@@ -421,6 +422,9 @@ impl PyMotionSpline {
     /// ``S + (4, 4)``. At a joint the right-hand segment is used.
     ///
     /// Parameters outside ``[t_0, t_n]`` raise ``ParameterError`` naming the index.
+    ///
+    /// Batches of 32,768 parameters and more are split over the machine's cores (the GIL
+    /// released); the numbers are the same as on one thread.
     ///
     /// ``out``: a C-contiguous, writeable float64 array of the result's shape to write the
     /// result into (and return) instead of a new array, e.g. to reuse one buffer over many
