@@ -627,6 +627,7 @@ def parse_rust_summary(text: str) -> dict[str, float]:
 RUST_CMD = ["cargo", "bench", "-p", "study-benches", "--bench"]
 RUST_BATCH = "study-core matrices_into f64, sorted"
 RUST_FLOOR = "floor: Horner R^8 + eq. (7), f64"
+RUST_THREADS = "study-core matrices_into_threads f64, sorted (all cores)"
 
 
 def build_rust() -> None:
@@ -742,7 +743,8 @@ def report(
     add("")
     add(
         "\"ours faster by\" is the row's time over that of `matrices(ts)`. The wheel writes the "
-        "result straight into the numpy array it returns (no copy, the GIL released); a new "
+        "result straight into the numpy array it returns (no copy, the GIL released, batches "
+        "of 32,768 parameters and more split over all cores); a new "
         "array of 1M poses is 128 MB of fresh pages that the OS must hand out zeroed, which "
         "the reference row times alone, without a motion. `matrices(ts, out=buf)` writes "
         "into one buffer reused over the calls, which is how the Rust batch below is timed."
@@ -759,6 +761,17 @@ def report(
             f"touched buffer (floor loop {floor_ns:.1f} ns/pose); each run's value: "
             + ", ".join(f"{r[RUST_BATCH]:.1f}" for r in rust)
             + "."
+        )
+        threads_ns = statistics.median(r.get(RUST_THREADS, math.nan) for r in rust)
+        add("")
+        add(
+            f"The same batch split over all cores (`matrices_into_threads`, what the wheel "
+            f"calls): {threads_ns:.1f} ns/pose; Python `matrices(ts, out=buf)` / this: "
+            + (
+                f"{evaluation['ours_out']['s_per_pose'] * 1e9 / threads_ns:.2f}."
+                if "ours_out" in evaluation
+                else "–."
+            )
         )
         add("")
     add("### Construction (per pose)")

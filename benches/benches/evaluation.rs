@@ -5,7 +5,8 @@
 //! parameters into a buffer of the same size.
 //!
 //! After criterion's own report, a summary times the batch paths again, interleaved, with
-//! `std::time` and prints our cost as a ratio to the floor and to nalgebra.
+//! `std::time` and prints our cost as a ratio to the floor and to nalgebra (and the batch
+//! split over all cores, `matrices_into_threads`, which the Python binding uses).
 
 use criterion::{Criterion, Throughput};
 use nalgebra::Matrix4;
@@ -15,7 +16,7 @@ use study_benches::{
     SEED, dual_quaternions, floor_coefficients, floor_loop, isometries, lerp_slerp_into, motion,
     motion_parameters, sclerp_into,
 };
-use study_core::{MotionCurve, MotionSpline, Real, Segment};
+use study_core::{MotionCurve, MotionSpline, Real, Segment, matrices_into_threads};
 
 /// Poses of the benchmarked motion.
 const POSES: usize = 1_001;
@@ -168,6 +169,15 @@ fn summary(n: usize, rounds: usize) {
             )
             .expect("in range")
     };
+    let mut ours_threads = || {
+        matrices_into_threads(
+            &r.motion,
+            black_box(&r.ts),
+            black_box(&mut out_ptr.borrow_mut()[..]),
+            0,
+        )
+        .expect("in range")
+    };
     let mut ours32 = || {
         m32.matrices_into(black_box(&ts32), black_box(&mut out32.borrow_mut()[..]))
             .expect("in range")
@@ -212,6 +222,7 @@ fn summary(n: usize, rounds: usize) {
             &mut floor,
             &mut sclerp,
             &mut lerp,
+            &mut ours_threads,
         ],
     );
     let ns = |d: Duration| d.as_secs_f64() * 1e9 / n as f64;
@@ -223,6 +234,7 @@ fn summary(n: usize, rounds: usize) {
         "floor: Horner R^8 + eq. (7), f64",
         "nalgebra UnitDualQuaternion::sclerp + to_homogeneous",
         "nalgebra Isometry3::lerp_slerp + to_homogeneous",
+        "study-core matrices_into_threads f64, sorted (all cores)",
     ];
     let ours_ns = ns(t[0]);
     let (floor_ns, sclerp_ns, lerp_ns) = (ns(t[4]), ns(t[5]), ns(t[6]));
