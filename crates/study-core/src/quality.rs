@@ -5,7 +5,7 @@
 //! where the translation of the motion grows without bound: the motion swings far away
 //! between the poses. Both figures below detect that.
 
-use crate::motion::matrix_of;
+use crate::motion::{matrix_of, translation_part};
 use crate::{Biquaternion, Error, Real, Result, Segment};
 
 /// The quality of one segment (or, aggregated, of a motion).
@@ -121,7 +121,8 @@ impl<T: Real> Segment<T> {
         self.pieces.iter().all(|piece| {
             let w = &piece.weighted;
             let b: [Biquaternion<T>; 5] = core::array::from_fn(|i| {
-                Biquaternion::from_array(w[i].map(|v| v / T::from_f64(BINOM4[i])))
+                let inv = T::from_f64(1.0 / BINOM4[i]);
+                Biquaternion::from_array(w[i].map(|v| v * inv))
             });
             // The lower bound m of |p(s)|.
             let mut u = b[0].primal;
@@ -139,7 +140,12 @@ impl<T: Real> Segment<T> {
             let big = b.iter().fold(T::ZERO, |x, bi| {
                 x.max(sq4(bi.primal.to_array()) + sq4(bi.dual.to_array()))
             });
-            if !(m > T::ZERO && m * m > T::from_f64(4.0) * tiny * tiny * big) {
+            // Far from G^u (matrix_of succeeds at every s, the knots included).
+            let m2 = m * m;
+            if !(m > T::ZERO
+                && m2 > T::from_f64(4.0) * tiny * tiny * big
+                && m2 > T::MIN_POSITIVE / T::EPSILON)
+            {
                 return false;
             }
             // The Bernstein coefficients of 4 Σ B_j B_i Δb_j b̄_i (degree 7), vector parts.
@@ -159,15 +165,35 @@ impl<T: Real> Segment<T> {
             }
             let wp2 = wp.iter().fold(T::ZERO, |x, v| x.max(sq3(*v)));
             let wd2 = wd.iter().fold(T::ZERO, |x, v| x.max(sq3(*v)));
-            let m2 = m * m;
             let speed = T::TWO * (wp2 + wd2 / (len * len)).sqrt() / m2;
-            let (Ok(ma), Ok(mb)) = (matrix_of(&w[0]), matrix_of(&w[4])) else {
-                return false;
-            };
-            let bound = speed / chord(&ma, &mb, len).max(floor);
+            let bound = speed / chord_at_least(&w[0], &w[4], len).max(floor);
             bound.is_finite() && bound * T::from_f64(1.25) <= limit
         })
     }
+}
+
+/// A lower bound of [`chord`] between the poses of two Study points (with `|p| > 0`): the
+/// rotation angle `θ ≥ 4 sin(θ/4) = 2 |q̂_a - q̂_b|` for the unit primal parts, signs aligned,
+/// and the distance of the positions of eq. (7).
+fn chord_at_least<T: Real>(a: &[T; 8], b: &[T; 8], len: T) -> T {
+    let pa = a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3];
+    let pb = b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3];
+    let (ia, ib) = (T::ONE / pa.sqrt(), T::ONE / pb.sqrt());
+    let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+    let ib = if dot < T::ZERO { -ib } else { ib };
+    let mut dq = T::ZERO;
+    for k in 0..4 {
+        let d = a[k] * ia - b[k] * ib;
+        dq += d * d;
+    }
+    let theta = T::TWO * dq.sqrt();
+    let (ta, tb) = (
+        translation_part(a, T::TWO / pa),
+        translation_part(b, T::TWO / pb),
+    );
+    let d = [ta[0] - tb[0], ta[1] - tb[1], ta[2] - tb[2]];
+    let dist2 = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) / (len * len);
+    (theta * theta + dist2).sqrt()
 }
 
 /// `C(3, j)`.
