@@ -148,21 +148,31 @@ impl<T: Real> Segment<T> {
             {
                 return false;
             }
-            // The Bernstein coefficients of 4 Σ B_j B_i Δb_j b̄_i (degree 7), vector parts.
-            let mut wp = [[T::ZERO; 3]; 8];
-            let mut wd = [[T::ZERO; 3]; 8];
-            for j in 0..4 {
-                let db = b[j + 1] - b[j];
-                for i in 0..5 {
-                    let y = db * b[i].conjugate();
-                    let f = T::from_f64(4.0 * BINOM4[i] * BINOM3[j] / BINOM7[i + j]);
+            // The vector parts of b_k b̄_i: antisymmetric in (i, k) and 0 for i = k (the
+            // scalar parts are dropped), so ten products give all of them.
+            let mut pair = [[[T::ZERO; 6]; 5]; 5];
+            for i in 0..5 {
+                for k in i + 1..5 {
+                    let y = b[k] * b[i].conjugate();
                     let (vp, vd) = (y.primal.vector(), y.dual.vector());
-                    for k in 0..3 {
-                        wp[i + j][k] += f * vp[k];
-                        wd[i + j][k] += f * vd[k];
+                    let v = [vp[0], vp[1], vp[2], vd[0], vd[1], vd[2]];
+                    pair[i][k] = v;
+                    pair[k][i] = v.map(|x| -x);
+                }
+            }
+            // The Bernstein coefficients of 4 Σ B_j B_i Δb_j b̄_i (degree 7): Δb_j b̄_i has
+            // the vector parts pair[i][j + 1] - pair[i][j].
+            let mut wv = [[T::ZERO; 6]; 8];
+            for j in 0..4 {
+                for i in 0..5 {
+                    let f = T::from_f64(4.0 * BINOM4[i] * BINOM3[j] / BINOM7[i + j]);
+                    for k in 0..6 {
+                        wv[i + j][k] += f * (pair[i][j + 1][k] - pair[i][j][k]);
                     }
                 }
             }
+            let wp = wv.map(|v| [v[0], v[1], v[2]]);
+            let wd = wv.map(|v| [v[3], v[4], v[5]]);
             let wp2 = wp.iter().fold(T::ZERO, |x, v| x.max(sq3(*v)));
             let wd2 = wd.iter().fold(T::ZERO, |x, v| x.max(sq3(*v)));
             let speed = T::TWO * (wp2 + wd2 / (len * len)).sqrt() / m2;
