@@ -69,6 +69,10 @@ pub struct MotionOptions<'a, T> {
     /// where the relative screws of consecutive poses change handedness, because the
     /// weights `<a_i, a_j>` change sign there; the conditions (17) only exclude their
     /// vanishing. This limit catches it.
+    ///
+    /// The check costs little on well-behaved data: a bound from each piece's Bernstein
+    /// coefficients settles most segments, and only the others are sampled (16 samples per
+    /// knot interval, [`Segment::quality`]); the verdict is that of the samples either way.
     pub max_speed_ratio: Option<T>,
 }
 
