@@ -35,10 +35,52 @@ impl<T: Real> CanonicalFrame<T> {
     /// projected exactly onto the subgroup (SO(3) or planar SE(2)).
     #[must_use]
     pub fn canonical(&self, t: &Displacement<T>) -> Displacement<T> {
-        let p = then(&self.fixed, &then(t, &self.moving));
-        let inv = T::ONE / self.scale;
+        Canonicalizer::new(*self).apply(t)
+    }
+}
+
+/// [`CanonicalFrame::canonical`] for many poses: what does not depend on the pose is found
+/// once (the reciprocal of the scale; whether the moving frame is unchanged and the fixed
+/// frame only translated, as for general data, so that the 3x3 products can be skipped with
+/// the same values).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Canonicalizer<T> {
+    frame: CanonicalFrame<T>,
+    inv_scale: T,
+    moving_is_identity: bool,
+    fixed_is_translation: bool,
+}
+
+impl<T: Real> Canonicalizer<T> {
+    pub(crate) fn new(frame: CanonicalFrame<T>) -> Self {
+        let id = Displacement::<T>::identity();
+        Self {
+            frame,
+            inv_scale: T::ONE / frame.scale,
+            moving_is_identity: frame.moving == id,
+            fixed_is_translation: frame.fixed.rotation() == id.rotation(),
+        }
+    }
+
+    pub(crate) fn apply(&self, t: &Displacement<T>) -> Displacement<T> {
+        let f = &self.frame;
+        let tg = if self.moving_is_identity {
+            *t
+        } else {
+            *t * f.moving
+        };
+        let p = if self.fixed_is_translation {
+            let (p, q) = (tg.translation(), f.fixed.translation());
+            Displacement::from_parts_unchecked(
+                tg.rotation(),
+                [p[0] + q[0], p[1] + q[1], p[2] + q[2]],
+            )
+        } else {
+            f.fixed * tg
+        };
+        let inv = self.inv_scale;
         let p = Displacement::from_parts_unchecked(p.rotation(), p.translation().map(|v| v * inv));
-        match self.kind {
+        match f.kind {
             ImageKind::Sphere => Displacement::from_parts_unchecked(p.rotation(), [T::ZERO; 3]),
             ImageKind::Cylinder => {
                 let r = p.rotation();
@@ -52,20 +94,6 @@ impl<T: Real> CanonicalFrame<T> {
             }
             _ => p,
         }
-    }
-}
-
-/// `a * b`, skipping the product where `b` is the identity or `a` a pure translation (the
-/// frames of general data): the same values, without the 3x3 products.
-fn then<T: Real>(a: &Displacement<T>, b: &Displacement<T>) -> Displacement<T> {
-    let id = Displacement::<T>::identity();
-    if *b == id {
-        *a
-    } else if a.rotation() == id.rotation() {
-        let (p, q) = (b.translation(), a.translation());
-        Displacement::from_parts_unchecked(b.rotation(), [p[0] + q[0], p[1] + q[1], p[2] + q[2]])
-    } else {
-        *a * *b
     }
 }
 

@@ -12,8 +12,8 @@
 //! of the poses `F T_i G` is `F γ(t) G`: only the projective structure of the quadric is used.
 
 use crate::image::{
-    CanonicalFrame, PoseStatistics, detect_with, fit_plane_with, fit_sphere_with, length_scale,
-    study_frame_with,
+    CanonicalFrame, Canonicalizer, PoseStatistics, detect_with, fit_plane_with, fit_sphere_with,
+    length_scale, study_frame_with,
 };
 use crate::quadric::{Cylinder, KinematicImage, Sphere, StudyQuadric};
 use crate::quartic::Quartic;
@@ -633,7 +633,7 @@ impl<T: Real> MotionCurve<T> for Motion<'_, T> {
 /// walks from it (or from the first point) to the point asked for.
 struct ImagePoints<'a, T, I, const D: usize> {
     poses: &'a [Displacement<T>],
-    frame: CanonicalFrame<T>,
+    frame: Canonicalizer<T>,
     /// The last point handed out, aligned, and its index (`usize::MAX`: none yet).
     last: Cell<(usize, [T; D])>,
     _image: core::marker::PhantomData<I>,
@@ -643,7 +643,7 @@ impl<'a, T: Real, I: KinematicImage<T, D>, const D: usize> ImagePoints<'a, T, I,
     fn new(poses: &'a [Displacement<T>], frame: CanonicalFrame<T>) -> Self {
         Self {
             poses,
-            frame,
+            frame: Canonicalizer::new(frame),
             last: Cell::new((usize::MAX, [T::ZERO; D])),
             _image: core::marker::PhantomData,
         }
@@ -652,7 +652,7 @@ impl<'a, T: Real, I: KinematicImage<T, D>, const D: usize> ImagePoints<'a, T, I,
     /// The image point of pose `k` as computed, either representative.
     fn raw(&self, k: usize) -> [T; D] {
         I::from_study(&Biquaternion::from_displacement(
-            &self.frame.canonical(&self.poses[k]),
+            &self.frame.apply(&self.poses[k]),
         ))
     }
 }
