@@ -15,7 +15,12 @@ fn cases(default: u32) -> ProptestConfig {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(default);
-    ProptestConfig::with_cases(n)
+    // Some laws reject degenerate draws; at large case counts the default budget of
+    // rejections (1024) would end the run, not a failure.
+    ProptestConfig {
+        max_global_rejects: n.max(1024),
+        ..ProptestConfig::with_cases(n)
+    }
 }
 
 /// A rigid motion: rotation by `angle ∈ [0, π]` about a random axis, translation up to
