@@ -1,23 +1,29 @@
 //! Batch evaluation split over the machine's cores (feature `std`).
 //!
 //! Evaluating a million poses into a fresh array is bound as much by the operating system
-//! handing out the array's pages as by the arithmetic; both split cleanly over threads, each
-//! filling its own contiguous part of the output. The results are those of
-//! [`MotionCurve::matrices_into`] bit for bit (each part runs it), and so is the error: the
-//! one of the first failing parameter in order.
+//! handing out the array's pages as by the arithmetic; both split over threads. The batch is
+//! cut into chunks that the threads take in turn from a shared queue, so that a thread slowed
+//! down by other work on its core does less of it instead of holding up the end. Each chunk
+//! is [`MotionCurve::matrices_into`] on its part of `ts` and `out`: the results are the same
+//! bit for bit, and so is the error (that of the first failing parameter in order).
 
-use crate::{MotionCurve, Real, Result};
+use crate::{Error, MotionCurve, Real, Result};
+use std::sync::Mutex;
 
-/// The fewest parameters a thread is given: below that, starting it costs more than it saves.
+/// The fewest parameters for a second thread: below that, starting it costs more than it
+/// saves.
 pub const MIN_PER_THREAD: usize = 32_768;
 
+/// Parameters per chunk of work (2 MiB of f64 output).
+const CHUNK: usize = 16_384;
+
 /// [`MotionCurve::matrices_into`] on up to `threads` threads (`0`: as many as the machine
-/// has cores), each evaluating a contiguous part of `ts` into the same part of `out`.
-/// Short batches, and a system that refuses a thread, run on the calling thread.
+/// has cores; never more than one per [`MIN_PER_THREAD`] parameters). Short batches, and a
+/// system that refuses a thread, run on the calling thread alone.
 ///
 /// # Errors
-/// As [`MotionCurve::matrices_into`]: [`crate::Error::LengthMismatch`], or the error of the
-/// first parameter that fails (then `out` is partly written).
+/// As [`MotionCurve::matrices_into`]: [`Error::LengthMismatch`], or the error of the first
+/// parameter that fails (then `out` is partly written).
 ///
 /// ```
 /// use study_core::{Displacement, MotionCurve, MotionOptions, MotionSpline, matrices_into_threads};
@@ -36,57 +42,50 @@ pub fn matrices_into_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
     out: &mut [[[T; 4]; 4]],
     threads: usize,
 ) -> Result<()> {
-    if ts.len() != out.len() {
-        return motion.matrices_into(ts, out);
-    }
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
     let wanted = if threads == 0 { cores } else { threads };
-    let parts = wanted.min(ts.len() / MIN_PER_THREAD).max(1);
-    if parts == 1 {
+    let workers = wanted.min(ts.len() / MIN_PER_THREAD);
+    if workers < 2 || ts.len() != out.len() {
         return motion.matrices_into(ts, out);
     }
-    let size = ts.len().div_ceil(parts);
-    std::thread::scope(|scope| {
-        let mut jobs = ts.chunks(size).zip(out.chunks_mut(size));
-        let first = jobs.next();
-        // The other parts, each on a thread of its own if the system gives one (its work is
-        // sent once it runs), else kept to be evaluated here.
-        let parts: alloc::vec::Vec<_> = jobs
-            .map(|job| {
-                let (send, receive) = std::sync::mpsc::channel::<(&[T], &mut [[[T; 4]; 4]])>();
-                let worker = std::thread::Builder::new().spawn_scoped(scope, move || {
-                    receive
-                        .recv()
-                        .map_or(Ok(()), |(t, o)| motion.matrices_into(t, o))
-                });
-                match worker {
-                    Ok(handle) => match send.send(job) {
-                        Ok(()) => Part::Thread(handle),
-                        Err(back) => Part::Here(back.0),
-                    },
-                    Err(_) => Part::Here(job),
-                }
-            })
-            .collect();
-        let mut result = first.map_or(Ok(()), |(t, o)| motion.matrices_into(t, o));
-        for part in parts {
-            let r = match part {
-                Part::Here((t, o)) => motion.matrices_into(t, o),
-                Part::Thread(handle) => handle.join().unwrap_or(Err(crate::Error::InvalidData {
-                    reason: "a batch thread panicked",
-                })),
+    let queue = Mutex::new(ts.chunks(CHUNK).zip(out.chunks_mut(CHUNK)).enumerate());
+    // Take chunks until none is left; the first failing chunk (by index) and its error.
+    let work = || -> core::result::Result<(), (usize, Error)> {
+        let mut first: core::result::Result<(), (usize, Error)> = Ok(());
+        loop {
+            let Some((k, (t, o))) = queue.lock().ok().and_then(|mut q| q.next()) else {
+                return first;
             };
-            // The first error in the order of the parameters.
-            if result.is_ok() {
-                result = r;
+            // A thread takes chunks in increasing order: its first error is its earliest.
+            if let Err(e) = motion.matrices_into(t, o)
+                && first.is_ok()
+            {
+                first = Err((k, e));
             }
         }
-        result
-    })
-}
-
-/// A part of the batch: on its own thread, or still to be evaluated on this one.
-enum Part<'scope, R, J> {
-    Thread(std::thread::ScopedJoinHandle<'scope, R>),
-    Here(J),
+    };
+    let results = std::thread::scope(|scope| {
+        // Helpers the system refuses are simply missing: the queue is served by the rest.
+        let helpers: alloc::vec::Vec<_> = (1..workers)
+            .filter_map(|_| std::thread::Builder::new().spawn_scoped(scope, work).ok())
+            .collect();
+        let mut results = alloc::vec![work()];
+        for h in helpers {
+            results.push(h.join().unwrap_or(Err((
+                usize::MAX,
+                Error::InvalidData {
+                    reason: "a batch thread panicked",
+                },
+            ))));
+        }
+        results
+    });
+    match results
+        .into_iter()
+        .filter_map(|r| r.err())
+        .min_by_key(|(k, _)| *k)
+    {
+        Some((_, e)) => Err(e),
+        None => Ok(()),
+    }
 }
