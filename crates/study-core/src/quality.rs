@@ -351,8 +351,10 @@ mod tests {
             .collect()
     }
 
-    #[test]
-    fn the_bound_never_passes_a_segment_that_sampling_rejects() {
+    /// For every segment of motions through `poses(21, seed, wild)` in `T` and every limit:
+    /// if the bound passes, 512 samples per interval stay within the limit. Returns how many
+    /// (segment, limit) pairs were checked and how many the bound passed.
+    fn bound_holds<T: crate::Real>() -> (usize, usize) {
         let options = MotionOptions {
             image: ImageChoice::Study,
             max_speed_ratio: None,
@@ -361,7 +363,12 @@ mod tests {
         let (mut checked, mut passed) = (0, 0);
         for seed in 0..40 {
             for wild in [0, 2, 3, 5] {
-                let Ok(m) = MotionSpline::new(&poses(21, seed, wild), None, &options) else {
+                let data: Vec<Displacement<T>> = poses(21, seed, wild)
+                    .iter()
+                    .map(|p| Displacement::from_matrix(&p.to_matrix().map(|r| r.map(T::from_f64))))
+                    .collect::<crate::Result<_>>()
+                    .unwrap();
+                let Ok(m) = MotionSpline::new(&data, None, &options) else {
                     continue;
                 };
                 let l = m.length_scale();
@@ -370,18 +377,26 @@ mod tests {
                     let Ok(q) = s.quality(512, l) else { continue };
                     for limit in [1.5, 2.0, 3.0, 5.0, 25.0, 100.0, 1e4] {
                         checked += 1;
-                        if s.speed_ratio_within(limit, l) {
+                        if s.speed_ratio_within(T::from_f64(limit), l) {
                             passed += 1;
-                            assert!(q.speed_ratio <= limit, "{} > {limit}", q.speed_ratio);
+                            let r = q.speed_ratio.to_f64();
+                            assert!(r <= limit, "{r} > {limit}");
                         }
                     }
                 }
             }
         }
-        assert!(
-            checked > 1000 && passed > 100,
-            "{checked} checked, {passed} passed"
-        );
+        (checked, passed)
+    }
+
+    #[test]
+    fn the_bound_never_passes_a_segment_that_sampling_rejects() {
+        for (checked, passed) in [bound_holds::<f64>(), bound_holds::<f32>()] {
+            assert!(
+                checked > 1000 && passed > 100,
+                "{checked} checked, {passed} passed"
+            );
+        }
     }
 
     #[test]
