@@ -938,7 +938,9 @@ fn classify<T: Real>(e: Error, poses: &[Displacement<T>], kind: ImageKind) -> Er
 }
 
 /// Build the motion into the caller's storage, without allocating: `out` needs
-/// [`crate::spline::segment_count`]`(poses.len())` segments. The motion borrows them.
+/// [`crate::spline::segment_count`]`(poses.len())` segments. The motion borrows them. On an
+/// error, `out` may hold the segments built before it (Algorithm 1 checks each joint as it
+/// reaches it).
 ///
 /// # Errors
 /// [`Error::CapacityExceeded`] if `out` is too small, and everything [`build_motion`] reports.
