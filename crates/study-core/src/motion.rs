@@ -557,7 +557,9 @@ pub(crate) fn matrix_into<T: Real>(c: &[T; 8], out: &mut [[T; 4]; 4]) -> Result<
 pub(crate) fn translation_part<T: Real>(c: &[T; 8], two_over_m00: T) -> [T; 3] {
     let [a0, a1, a2, a3, a4, a5, a6, a7] = *c;
     let t = two_over_m00;
-    // Each entry as (a_i a4 - a0 a_{i+4}) + (cross term), the terms paired.
+    // Each entry as (a_i a4 - a0 a_{i+4}) + (cross term), the terms paired. (The unpaired
+    // sum was miscompiled in one release build by rustc 1.95's SLP vectoriser: BENCHMARKS.md,
+    // branch repro/slp-miscompile; tests/batch.rs in release catches it.)
     [
         t * ((a1 * a4 - a0 * a5) + (a2 * a7 - a3 * a6)),
         t * ((a2 * a4 - a0 * a6) + (a3 * a5 - a1 * a7)),
@@ -871,7 +873,7 @@ const QUALITY_SAMPLES: usize = 16;
 
 /// The quality check of [`MotionOptions::max_speed_ratio`] on one segment: `Err(None)` if the
 /// curve meets `G^u`, `Err(Some(ratio))` if its speed ratio exceeds `limit` (or is NaN).
-pub(crate) fn check_quality<T: Real>(
+fn check_quality<T: Real>(
     segment: &Segment<T>,
     limit: T,
     length: T,
