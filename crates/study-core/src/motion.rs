@@ -124,8 +124,17 @@ pub trait MotionCurve<T: Real> {
         if !(t >= t0 - slack && t <= tn + slack) || s.is_empty() {
             return Err(Error::ParameterOutOfRange { value: t.to_f64() });
         }
+        // The segment at t's place in the range (right at once for uniform knots) if it
+        // serves t, else the binary search; both select the same segment.
+        let n = s.len();
+        let guess = (((t - t0) * (T::from_usize(n) / (tn - t0))).to_f64() as usize).min(n - 1);
+        let serves =
+            |i: usize| (i == 0 || s[i - 1].knots[2] <= t) && (i + 1 == n || t < s[i].knots[2]);
+        if serves(guess) {
+            return Ok(guess);
+        }
         let i = s.partition_point(|seg| seg.knots[2] <= t);
-        Ok(i.min(s.len() - 1))
+        Ok(i.min(n - 1))
     }
 
     /// The homogeneous Study point `c(t)` (any scale).
