@@ -744,7 +744,7 @@ def report(
     add(
         "\"ours faster by\" is the row's time over that of `matrices(ts)`. The wheel writes the "
         "result straight into the numpy array it returns (no copy, the GIL released, batches "
-        "of 32,768 parameters and more split over all cores); a new "
+        "of 65,536 parameters and more split over all cores); a new "
         "array of 1M poses is 128 MB of fresh pages that the OS must hand out zeroed, which "
         "the reference row times alone, without a motion. `matrices(ts, out=buf)` writes "
         "into one buffer reused over the calls, which is how the Rust batch below is timed."

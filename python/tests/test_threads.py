@@ -81,3 +81,25 @@ def test_batch_evaluation_releases_the_gil() -> None:
     inside = np.array([start] + [t for t in ticks if start < t < end] + [end])
     gap = float(np.max(np.diff(inside)))
     assert gap < 0.5 * (end - start), f"longest pause {gap:.4f} s of a {end - start:.4f} s call"
+
+
+def test_long_batches_on_all_cores_equal_short_ones() -> None:
+    """Batches of 65,536 parameters and more are split over the cores; the numbers are those of
+    short batches (which run on one thread), bit for bit, and errors name the same index."""
+    m = motion()
+    t0, t1 = m.parameter_range
+    ts = np.random.default_rng(3).uniform(t0, t1, size=140_000)
+    X = np.array([[0.1, 0.0, 0.2], [0.0, 0.4, 0.0]])
+    parts = np.array_split(ts, 4)  # 35,000 each: one thread
+    for f in (m.matrices, m.study, m.twists, lambda t: m.twists(t, frame="body"), lambda t: m.points(t, X)):
+        np.testing.assert_array_equal(f(ts), np.concatenate([f(p) for p in parts]))
+    bad = ts.copy()
+    bad[100_001] = t1 + 1.0
+    bad[120_000] = np.nan
+    for f in (m.matrices, m.study, m.twists, lambda t: m.points(t, X)):
+        try:
+            f(bad)
+        except sk.ParameterError as e:
+            assert e.index == 100_001, e
+        else:
+            raise AssertionError("out of range not reported")

@@ -1,4 +1,5 @@
-//! Batch evaluation split over the machine's cores (feature `std`).
+//! Batch evaluation split over the machine's cores (feature `std`): [`matrices_into_threads`],
+//! and [`batch_on_threads`] for any of the batch functions.
 //!
 //! Evaluating a million poses into a fresh array is bound as much by the operating system
 //! handing out the array's pages as by the arithmetic; both split over threads. The batch is
@@ -42,13 +43,53 @@ pub fn matrices_into_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
     out: &mut [[[T; 4]; 4]],
     threads: usize,
 ) -> Result<()> {
+    if ts.len() != out.len() {
+        return motion.matrices_into(ts, out);
+    }
+    batch_on_threads(ts, out, 1, threads, |t, o| motion.matrices_into(t, o))
+}
+
+/// Any batch evaluation on up to `threads` threads (`0`: as many as the machine has cores;
+/// never more than one per [`MIN_PER_THREAD`] parameters): `eval(ts_part, out_part)` on
+/// contiguous parts, `out` holding `stride` results per parameter (`out.len()` must be
+/// `ts.len() * stride`, else `eval` gets the whole batch, which reports the mismatch). The
+/// error is that of the earliest failing part, which for the batch functions of
+/// [`MotionCurve`] is the error of the first failing parameter.
+///
+/// ```
+/// use study_core::{batch_on_threads, Displacement, MotionCurve, MotionOptions, MotionSpline};
+/// let poses: Vec<_> = (0..9)
+///     .map(|i| Displacement::from_axis_angle([1.0, 0.2, 0.1], 0.3 * i as f64, [i as f64, 0.0, 0.1]).unwrap())
+///     .collect();
+/// let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+/// let ts: Vec<f64> = (0..100_000).map(|k| 8.0 * k as f64 / 99_999.0).collect();
+/// // The paths of two body points: two results per parameter.
+/// let xs = [[0.0, 0.0, 0.1], [0.2, 0.0, 0.0]];
+/// let mut out = vec![[0.0; 3]; 2 * ts.len()];
+/// batch_on_threads(&ts, &mut out, 2, 0, |t, o| m.points_into(t, &xs, o)).unwrap();
+/// assert_eq!(out[2 * 777 + 1], m.point(ts[777], xs[1]).unwrap());
+/// ```
+///
+/// # Errors
+/// Whatever `eval` returns for the earliest failing part.
+pub fn batch_on_threads<T: Sync, O: Send>(
+    ts: &[T],
+    out: &mut [O],
+    stride: usize,
+    threads: usize,
+    eval: impl Fn(&[T], &mut [O]) -> Result<()> + Sync,
+) -> Result<()> {
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
     let wanted = if threads == 0 { cores } else { threads };
     let workers = wanted.min(ts.len() / MIN_PER_THREAD);
-    if workers < 2 || ts.len() != out.len() {
-        return motion.matrices_into(ts, out);
+    if workers < 2 || stride == 0 || ts.len().checked_mul(stride) != Some(out.len()) {
+        return eval(ts, out);
     }
-    let queue = Mutex::new(ts.chunks(CHUNK).zip(out.chunks_mut(CHUNK)).enumerate());
+    let queue = Mutex::new(
+        ts.chunks(CHUNK)
+            .zip(out.chunks_mut(CHUNK * stride))
+            .enumerate(),
+    );
     // Take chunks until none is left; the first failing chunk (by index) and its error.
     let work = || -> core::result::Result<(), (usize, Error)> {
         let mut first: core::result::Result<(), (usize, Error)> = Ok(());
@@ -57,7 +98,7 @@ pub fn matrices_into_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
                 return first;
             };
             // A thread takes chunks in increasing order: its first error is its earliest.
-            if let Err(e) = motion.matrices_into(t, o)
+            if let Err(e) = eval(t, o)
                 && first.is_ok()
             {
                 first = Err((k, e));

@@ -90,7 +90,7 @@ pub mod study;
 mod twist;
 
 #[cfg(feature = "std")]
-pub use batch_threads::{MIN_PER_THREAD, matrices_into_threads};
+pub use batch_threads::{MIN_PER_THREAD, batch_on_threads, matrices_into_threads};
 pub use biquaternion::Biquaternion;
 pub use conic::Conic;
 pub use displacement::{Displacement, Screw, default_rigidity_tolerance};

@@ -171,3 +171,40 @@ fn threads_give_the_one_thread_results_and_errors() {
     let e = matrices_into_threads(&m, &ts, &mut many[1..], 2).unwrap_err();
     assert!(matches!(e, Error::LengthMismatch { .. }));
 }
+
+#[test]
+fn any_batch_function_on_threads_gives_its_one_thread_results() {
+    use study_core::{MIN_PER_THREAD, batch_on_threads};
+    let data = poses::<f64>(61);
+    let m = MotionSpline::new(&data, None, &MotionOptions::default()).unwrap();
+    let (lo, hi) = m.parameter_range();
+    let n = 2 * MIN_PER_THREAD + 5;
+    let mut ts: Vec<f64> = (0..n)
+        .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
+        .collect();
+    // Study points (one per parameter), point paths (two), body twists (one).
+    let mut one = vec![[0.0; 8]; n];
+    let mut many = vec![[0.0; 8]; n];
+    m.study_into(&ts, &mut one).unwrap();
+    batch_on_threads(&ts, &mut many, 1, 2, |t, o| m.study_into(t, o)).unwrap();
+    assert_eq!(one, many);
+    let xs = [[0.1, 0.0, 0.0], [0.0, 0.3, 0.2]];
+    let mut one = vec![[0.0; 3]; 2 * n];
+    let mut many = vec![[0.0; 3]; 2 * n];
+    m.points_into(&ts, &xs, &mut one).unwrap();
+    batch_on_threads(&ts, &mut many, 2, 2, |t, o| m.points_into(t, &xs, o)).unwrap();
+    assert_eq!(one, many);
+    let mut one = vec![Twist::default(); n];
+    let mut many = vec![Twist::default(); n];
+    m.twists_into(&ts, true, &mut one).unwrap();
+    batch_on_threads(&ts, &mut many, 1, 2, |t, o| m.twists_into(t, true, o)).unwrap();
+    assert_eq!(one, many);
+    // The first error in order, and a mismatched output handed whole to the function.
+    ts[n - 2] = f64::NAN;
+    ts[MIN_PER_THREAD + 1] = hi + 3.0;
+    let e = batch_on_threads(&ts, &mut many, 1, 2, |t, o| m.twists_into(t, true, o)).unwrap_err();
+    assert_eq!(e, Error::ParameterOutOfRange { value: hi + 3.0 });
+    let e =
+        batch_on_threads(&ts, &mut many[1..], 1, 2, |t, o| m.twists_into(t, true, o)).unwrap_err();
+    assert!(matches!(e, Error::LengthMismatch { .. }), "{e:?}");
+}

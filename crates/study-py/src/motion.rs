@@ -15,7 +15,7 @@ use study_core::quality::DEFAULT_MAX_SPEED_RATIO;
 use study_core::serde_forms::MotionForm;
 use study_core::{
     Continuity, Displacement, Error, ImageChoice, ImageKind, Motion, MotionCurve, MotionOptions,
-    MotionSpline, ParameterRule, Segment, Twist,
+    MotionSpline, ParameterRule, Segment, Twist, batch_on_threads, matrices_into_threads,
 };
 
 fn image_name(kind: ImageKind) -> &'static str {
@@ -115,7 +115,7 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
         let res = write_result(py, &with_core(&t.shape, &[4, 4]), out, |out| {
             let out = chunks_mut::<_, 4>(chunks_mut::<_, 4>(out));
             // Long batches on every core (the same results and errors).
-            study_core::matrices_into_threads(self.curve, ts, out, 0)
+            matrices_into_threads(self.curve, ts, out, 0)
         })?;
         res.map_err(|e| self.fail(py, t, e, |x| self.curve.matrix(x).map(|_| ())))
     }
@@ -128,7 +128,9 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let ts = &t.data;
         let res = write_result(py, &with_core(&t.shape, &[8]), out, |out| {
-            self.curve.study_into(ts, chunks_mut::<_, 8>(out))
+            batch_on_threads(ts, chunks_mut::<_, 8>(out), 1, 0, |t, o| {
+                self.curve.study_into(t, o)
+            })
         })?;
         res.map_err(|e| self.fail(py, t, e, |x| self.curve.study(x).map(|_| ())))
     }
@@ -142,9 +144,10 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
         let ts = &t.data;
         let mut out = filled(Twist::default(), ts.len())?;
         let res = py.detach(|| {
-            self.curve
-                .twists_into(ts, body, &mut out)
-                .map(|()| out.iter().map(Twist::to_array).collect::<Vec<_>>())
+            batch_on_threads(ts, &mut out, 1, 0, |t, o| {
+                self.curve.twists_into(t, body, o)
+            })
+            .map(|()| out.iter().map(Twist::to_array).collect::<Vec<_>>())
         });
         match res {
             Ok(v) => to_numpy(py, with_core(&t.shape, &[6]), flat(v)),
@@ -171,7 +174,9 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
         let mut shape = t.shape.clone();
         shape.extend_from_slice(&lead);
         let res = write_result(py, &with_core(&shape, &[3]), out, |out| {
-            self.curve.points_into(ts, xs, chunks_mut::<_, 3>(out))
+            batch_on_threads(ts, chunks_mut::<_, 3>(out), xs.len(), 0, |t, o| {
+                self.curve.points_into(t, xs, o)
+            })
         })?;
         res.map_err(|e| self.fail(py, t, e, |s| self.curve.matrix(s).map(|_| ())))
     }
@@ -423,8 +428,9 @@ impl PyMotionSpline {
     ///
     /// Parameters outside ``[t_0, t_n]`` raise ``ParameterError`` naming the index.
     ///
-    /// Batches of 32,768 parameters and more are split over the machine's cores (the GIL
-    /// released); the numbers are the same as on one thread.
+    /// Batches of 65,536 parameters and more are split over the machine's cores (the GIL
+    /// released), as are those of ``study``, ``twists`` and ``points``; the numbers are the
+    /// same as on one thread.
     ///
     /// ``out``: a C-contiguous, writeable float64 array of the result's shape to write the
     /// result into (and return) instead of a new array, e.g. to reuse one buffer over many
