@@ -37,6 +37,10 @@ cargo build -p study-core --no-default-features --features libm,serde --target t
 step "bare metal: a no_main binary with no global allocator links"
 (cd examples/bare-metal && CARGO_TARGET_DIR=../../target/bare-metal cargo build --release --target thumbv7em-none-eabihf --quiet)
 (cd examples/bare-metal && CARGO_TARGET_DIR=../../target/bare-metal cargo clippy --release --target thumbv7em-none-eabihf --quiet -- -D warnings)
+(cd examples/bare-metal && CARGO_TARGET_DIR=../../target/bare-metal cargo clippy --release --target thumbv7em-none-eabihf --features qemu --quiet -- -D warnings)
+
+step "bare metal: the same program run on an emulated Cortex-M4F (QEMU mps2-an386)"
+bash scripts/run-bare-metal.sh
 
 if [ -f scripts/test-python.sh ]; then
     step "Python: build the wheel, pytest, stubtest"

@@ -453,6 +453,7 @@ pub(crate) fn study_frame_with<T: Real>(stats: &PoseStatistics<T>) -> CanonicalF
 }
 
 /// The [`length_scale`], or 1 if the positions coincide.
+#[cfg(feature = "alloc")]
 pub(crate) fn unit_of_length<T: Real>(poses: &[Displacement<T>]) -> T {
     PoseStatistics::new(poses).unit_of_length()
 }

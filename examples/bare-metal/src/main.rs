@@ -4,7 +4,8 @@
 //!
 //! If anything in the core needed `std` or an allocator, this would not link.
 //! Build: `cargo build --release --target thumbv7em-none-eabihf`
-//! (in `examples/bare-metal`).
+//! (in `examples/bare-metal`). Run on QEMU's Cortex-M4F board, with the feature `qemu`
+//! (vector table, FPU, semihosting): `scripts/run-bare-metal.sh`.
 #![no_std]
 #![no_main]
 // The poses are copied digit for digit from the f64 data file.
@@ -274,14 +275,100 @@ pub fn run_stored() -> f32 {
     worst
 }
 
-/// The reset entry point.
+/// The reset entry point. It touches no floating-point register itself (with the feature
+/// `qemu` the FPU is off until `qemu::enable_fpu`).
 #[unsafe(no_mangle)]
 pub extern "C" fn _start() -> ! {
+    #[cfg(feature = "qemu")]
+    qemu::enable_fpu();
+    main_loop()
+}
+
+/// The reset vector, for the vector table of `qemu.x`.
+#[cfg(feature = "qemu")]
+#[unsafe(link_section = ".vector_table.reset_vector")]
+#[used]
+static RESET_VECTOR: extern "C" fn() -> ! = _start;
+
+#[inline(never)]
+fn main_loop() -> ! {
     let worst = run();
     let stored = run_stored();
-    core::hint::black_box((worst, stored));
-    loop {
-        core::hint::spin_loop();
+    #[cfg(feature = "qemu")]
+    qemu::report(worst, stored);
+    #[cfg(not(feature = "qemu"))]
+    {
+        core::hint::black_box((worst, stored));
+        loop {
+            core::hint::spin_loop();
+        }
+    }
+}
+
+/// What runs on QEMU's Cortex-M4F (mps2-an386) needs beyond the library: the FPU switched
+/// on, and semihosting to print the results and end the run with an exit status.
+#[cfg(feature = "qemu")]
+mod qemu {
+    use core::arch::asm;
+    use core::fmt::Write;
+
+    /// Full access to coprocessors 10 and 11 (the FPU) in CPACR; the FPU is off after reset.
+    pub fn enable_fpu() {
+        const CPACR: *mut u32 = 0xE000_ED88 as *mut u32;
+        // SAFETY: CPACR is a valid, aligned system register on every Cortex-M4F.
+        unsafe {
+            CPACR.write_volatile(CPACR.read_volatile() | (0xF << 20));
+            asm!("dsb", "isb", options(nostack));
+        }
+    }
+
+    /// An ARM semihosting call (`bkpt 0xAB`).
+    fn call(op: usize, arg: usize) {
+        // SAFETY: QEMU's `-semihosting` serves the call; `arg` is what `op` expects.
+        unsafe { asm!("bkpt #0xAB", inout("r0") op => _, in("r1") arg, options(nostack)) };
+    }
+
+    /// Text for `SYS_WRITE0`, NUL-terminated.
+    struct Line {
+        bytes: [u8; 160],
+        len: usize,
+    }
+
+    impl Write for Line {
+        fn write_str(&mut self, s: &str) -> core::fmt::Result {
+            let end = self.len + s.len();
+            if end >= self.bytes.len() {
+                return Err(core::fmt::Error);
+            }
+            self.bytes[self.len..end].copy_from_slice(s.as_bytes());
+            self.len = end;
+            Ok(())
+        }
+    }
+
+    /// Print both errors and exit: status 0 if both motions reproduce the poses to 1e-5.
+    pub fn report(worst: f32, stored: f32) -> ! {
+        let ok = (0.0..1e-5).contains(&worst) && (0.0..1e-5).contains(&stored);
+        let mut line = Line {
+            bytes: [0; 160],
+            len: 0,
+        };
+        let _ = writeln!(
+            line,
+            "study-core on Cortex-M4F: built motion {worst:e}, stored motion {stored:e} (largest \
+             error at the poses, f32): {}",
+            if ok { "ok" } else { "FAILED" }
+        );
+        line.bytes[line.len] = 0;
+        const SYS_WRITE0: usize = 0x04;
+        const SYS_EXIT: usize = 0x18;
+        const APPLICATION_EXIT: usize = 0x2_0026;
+        const RUN_TIME_ERROR: usize = 0x2_0023;
+        call(SYS_WRITE0, line.bytes.as_ptr() as usize);
+        call(SYS_EXIT, if ok { APPLICATION_EXIT } else { RUN_TIME_ERROR });
+        loop {
+            core::hint::spin_loop();
+        }
     }
 }
 
