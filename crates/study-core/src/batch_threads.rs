@@ -79,10 +79,17 @@ pub fn batch_on_threads<T: Sync, O: Send>(
     threads: usize,
     eval: impl Fn(&[T], &mut [O]) -> Result<()> + Sync,
 ) -> Result<()> {
-    let cores = std::thread::available_parallelism().map_or(1, usize::from);
-    let wanted = if threads == 0 { cores } else { threads };
-    let workers = wanted.min(ts.len() / MIN_PER_THREAD);
-    if workers < 2 || stride == 0 || ts.len().checked_mul(stride) != Some(out.len()) {
+    let most = ts.len() / MIN_PER_THREAD;
+    if most < 2 || threads == 1 || stride == 0 || ts.len().checked_mul(stride) != Some(out.len()) {
+        return eval(ts, out);
+    }
+    // Asked only for long batches: the count of cores can cost a few system calls.
+    let wanted = match threads {
+        0 => std::thread::available_parallelism().map_or(1, usize::from),
+        n => n,
+    };
+    let workers = wanted.min(most);
+    if workers < 2 {
         return eval(ts, out);
     }
     let queue = Mutex::new(

@@ -101,10 +101,14 @@ impl<T: Real> Canonicalizer<T> {
 /// (0 if all positions coincide).
 #[must_use]
 pub fn length_scale<T: Real>(poses: &[Displacement<T>]) -> T {
-    let mean = mean_translation(poses);
+    largest_distance(poses, &mean_translation(poses))
+}
+
+/// The largest distance of a position from `centre`.
+fn largest_distance<T: Real>(poses: &[Displacement<T>], centre: &[T; 3]) -> T {
     poses
         .iter()
-        .fold(T::ZERO, |m, p| m.max(dist(&p.translation(), &mean)))
+        .fold(T::ZERO, |m, p| m.max(dist(&p.translation(), centre)))
 }
 
 fn mean_translation<T: Real>(poses: &[Displacement<T>]) -> [T; 3] {
@@ -145,9 +149,7 @@ impl<T: Real> PoseStatistics<T> {
         let (spread, mean_r) = rotation_spread(poses);
         Self {
             mean_p,
-            length_scale: poses
-                .iter()
-                .fold(T::ZERO, |m, p| m.max(dist(&p.translation(), &mean_p))),
+            length_scale: largest_distance(poses, &mean_p),
             mean_r,
             spread,
         }

@@ -521,10 +521,9 @@ pub(crate) fn matrix_into<T: Real>(c: &[T; 8], out: &mut [[T; 4]; 4]) -> Result<
     let [a0, a1, a2, a3, a4, a5, a6, a7] = *c;
     let m00 = a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3;
     let dd = a4 * a4 + a5 * a5 + a6 * a6 + a7 * a7;
-    let tiny = T::EPSILON * T::from_f64(64.0);
     // This also rejects an infinite or NaN `m00` (`∞ > ∞` and comparisons with NaN are
     // false; `m00, dd ≥ 0`), so `m00` needs no separate finiteness test.
-    if !(m00 > tiny * tiny * (m00 + dd)) {
+    if !clear_of_gu(m00, dd) {
         return Err(Error::OnExceptionalSpace);
     }
     // Segment coefficients are normalised to magnitude 1; a point whose squares are not
@@ -561,6 +560,14 @@ pub(crate) fn matrix_into<T: Real>(c: &[T; 8], out: &mut [[T; 4]; 4]) -> Result<
     Ok(())
 }
 
+/// `true` if a Study point with `|p|² = pp`, `|d|² = dd` is clearly off `G^u` (`p = 0`):
+/// `|p| > 64 ε |c|`. False for NaN and infinite `pp`.
+#[inline(always)]
+pub(crate) fn clear_of_gu<T: Real>(pp: T, dd: T) -> bool {
+    let tiny = T::EPSILON * T::from_f64(64.0);
+    pp > tiny * tiny * (pp + dd)
+}
+
 /// The translation column `(m10, m20, m30) / m00` of eq. (7), given `two_over_m00 = 2/m00`.
 #[inline(always)]
 pub(crate) fn translation_part<T: Real>(c: &[T; 8], two_over_m00: T) -> [T; 3] {
@@ -581,8 +588,7 @@ pub(crate) fn spatial_twist<T: Real>(c: &[T; 8], dc: &[T; 8]) -> Result<Twist<T>
     let a = Biquaternion::from_array(*c);
     let da = Biquaternion::from_array(*dc);
     let n = a.primal.norm_squared();
-    let tiny = T::EPSILON * T::from_f64(64.0);
-    if !(n > tiny * tiny * (n + a.dual.norm_squared())) {
+    if !clear_of_gu(n, a.dual.norm_squared()) {
         return Err(Error::OnExceptionalSpace);
     }
     let x = da.conjugate() * a;

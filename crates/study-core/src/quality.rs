@@ -5,7 +5,8 @@
 //! where the translation of the motion grows without bound: the motion swings far away
 //! between the poses. Both figures below detect that.
 
-use crate::motion::{matrix_of, translation_part};
+use crate::motion::{clear_of_gu, matrix_of, translation_part};
+use crate::quartic::BINOM4;
 use crate::{Biquaternion, Error, Real, Result, Segment};
 
 /// The quality of one segment (or, aggregated, of a motion).
@@ -115,15 +116,11 @@ impl<T: Real> Segment<T> {
     pub(crate) fn speed_ratio_within(&self, limit: T, length: T) -> bool {
         let len = if length > T::ZERO { length } else { T::ONE };
         let floor = T::EPSILON * T::from_f64(1e3);
-        let tiny = T::EPSILON * T::from_f64(64.0);
         let sq4 = |v: [T; 4]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3];
         let sq3 = |v: [T; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
         self.pieces.iter().all(|piece| {
             let w = &piece.weighted;
-            let b: [Biquaternion<T>; 5] = core::array::from_fn(|i| {
-                let inv = T::from_f64(1.0 / BINOM4[i]);
-                Biquaternion::from_array(w[i].map(|v| v * inv))
-            });
+            let b = piece.bezier_points().map(Biquaternion::from_array);
             // The lower bound m of |p(s)|.
             let mut u = b[0].primal;
             for bi in &b[1..] {
@@ -143,7 +140,7 @@ impl<T: Real> Segment<T> {
             // Far from G^u (matrix_of succeeds at every s, the knots included).
             let m2 = m * m;
             if !(m > T::ZERO
-                && m2 > T::from_f64(4.0) * tiny * tiny * big
+                && clear_of_gu(m2, T::from_f64(4.0) * big)
                 && m2 > T::MIN_POSITIVE / T::EPSILON)
             {
                 return false;
@@ -211,9 +208,6 @@ const BINOM3: [f64; 4] = [1.0, 3.0, 3.0, 1.0];
 /// `C(7, k)`.
 const BINOM7: [f64; 8] = [1.0, 7.0, 21.0, 35.0, 35.0, 21.0, 7.0, 1.0];
 
-/// `C(4, i)`.
-const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
-
 /// The power-basis coefficients `P_k` of a quartic in Bernstein form with weighted control
 /// points `w_i = C(4, i) b_i`: `Σ_i w_i (1 - s)^{4-i} s^i = Σ_k P_k s^k`, so that samples cost
 /// no division.
@@ -252,8 +246,7 @@ fn squared_speed<T: Real>(c: &[T; 8], dc: &[T; 8], inv_len2: T) -> Option<(T, T)
     let da = Biquaternion::from_array(*dc);
     let pp = a.primal.norm_squared();
     let dd = a.dual.norm_squared();
-    let tiny = T::EPSILON * T::from_f64(64.0);
-    if !(pp > tiny * tiny * (pp + dd)) {
+    if !clear_of_gu(pp, dd) {
         return None;
     }
     let y = da * a.conjugate();

@@ -18,7 +18,8 @@
 use crate::Real;
 use core::hint::select_unpredictable;
 
-const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
+/// `C(4, k)`.
+pub(crate) const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
 
 /// A polynomial of degree ≤ 2 in Bernstein form over the segment.
 pub(crate) type Bern2<T> = [T; 3];

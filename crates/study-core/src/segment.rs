@@ -1,7 +1,7 @@
 //! One piece of a spline motion: a quartic QB-curve in Study coordinates, with its exact
 //! rational forms for CAGD export.
 
-use crate::quartic::Quartic;
+use crate::quartic::{BINOM4, Quartic};
 use crate::{Biquaternion, Real};
 
 /// One segment of a spline motion: the QB-curve `C_i` over `[t_{2i}, t_{2i+2}]`, carried to
@@ -29,8 +29,6 @@ pub struct Segment<T> {
 
 /// `C(8, k)`.
 const BINOM8: [f64; 9] = [1.0, 8.0, 28.0, 56.0, 70.0, 56.0, 28.0, 8.0, 1.0];
-/// `C(4, k)`.
-const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
 
 impl<T: Real> Segment<T> {
     /// The length of [`Segment::to_flat`]: 127 scalars.
