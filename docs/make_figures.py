@@ -28,6 +28,7 @@ from scipy.interpolate import CubicSpline
 from scipy.spatial.transform import Rotation, RotationSpline
 
 import study_kinematics as sk
+from study_kinematics.plot import _set_equal as equal_3d  # the package's own equal-axes helper
 from study_kinematics.plot import draw_frames, plot_motion, plot_speed
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -47,15 +48,6 @@ def pose(axis: Any, angle: float, p: Any) -> np.ndarray:
     T[:3, :3] = Rotation.from_rotvec(angle * n / np.linalg.norm(n)).as_matrix()
     T[:3, 3] = p
     return T
-
-
-def equal_3d(ax: Any, points: np.ndarray) -> None:
-    lo, hi = points.min(axis=0), points.max(axis=0)
-    c, h = (lo + hi) / 2, max(float(np.max(hi - lo)) / 2, 1e-9) * 1.05
-    ax.set_xlim(c[0] - h, c[0] + h)
-    ax.set_ylim(c[1] - h, c[1] + h)
-    ax.set_zlim(c[2] - h, c[2] + h)
-    ax.set_box_aspect((1.0, 1.0, 1.0))
 
 
 # --- the figures -------------------------------------------------------------------------
