@@ -59,6 +59,7 @@
 //!   --features libm`). Without `alloc`, build motions into your own storage with
 //!   [`build_motion_into`].
 #![cfg_attr(not(feature = "std"), no_std)]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 #[cfg(feature = "alloc")]
 extern crate alloc;
