@@ -116,5 +116,5 @@ pub use twist::Twist;
 /// The Rust examples of the user guide, `docs/guide.md`, compiled and run as doc-tests
 /// (`cargo test -p study-core --features serde --doc`), so that the guide cannot go stale.
 #[cfg(all(doctest, feature = "serde", feature = "std"))]
-#[doc = include_str!("../../../docs/guide.md")]
+#[doc = include_str!("../docs/guide.md")]
 pub struct UserGuide;
