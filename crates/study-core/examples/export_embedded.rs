@@ -40,11 +40,11 @@ fn main() {
     let out = std::env::args().nth(1).unwrap_or_else(|| {
         concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../../examples/bare-metal/src/motion_data.rs"
+            "/examples/data/motion_data.rs"
         )
         .to_string()
     });
-    let json = include_str!("../../../tests/data/poses.json");
+    let json = include_str!("../tests/data/poses.json");
     match generate(json) {
         Ok(text) => {
             std::fs::write(&out, text).expect("write the output file");
@@ -59,8 +59,8 @@ fn main() {
 
 #[test]
 fn embedded_export_is_up_to_date() {
-    let json = include_str!("../../../tests/data/poses.json");
-    let committed = include_str!("../../../examples/bare-metal/src/motion_data.rs");
+    let json = include_str!("../tests/data/poses.json");
+    let committed = include_str!("data/motion_data.rs");
     assert_eq!(
         generate(json).unwrap(),
         committed,
@@ -70,7 +70,7 @@ fn embedded_export_is_up_to_date() {
 
 #[test]
 fn flat_segments_read_back_exactly() {
-    let json = include_str!("../../../tests/data/poses.json");
+    let json = include_str!("../tests/data/poses.json");
     let text = generate(json).unwrap();
     assert!(text.contains("pub static SEGMENTS"));
     let poses: Vec<study_core::Displacement<f32>> = (0..5)

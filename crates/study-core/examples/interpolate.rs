@@ -17,7 +17,7 @@ fn main() {
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
     let path = std::env::args().nth(1).unwrap_or_else(|| {
-        concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/poses.json").to_string()
+        concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/poses.json").to_string()
     });
     let file = common::parse::<f64>(&std::fs::read_to_string(&path)?, 1e-6)?;
     let (poses, params) = (file.poses, file.params);
@@ -100,7 +100,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     // Data on which the paper's construction loops: reported, not returned.
     let other = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/pick_and_place.json"
+        "/tests/data/pick_and_place.json"
     );
     if path.ends_with("poses.json") && std::path::Path::new(other).exists() {
         let file = common::parse::<f64>(&std::fs::read_to_string(other)?, 1e-6)?;

@@ -83,8 +83,8 @@ pub fn generate(poses_json: &str) -> Result<Vec<(&'static str, String)>> {
 fn main() {
     let dir = std::env::args()
         .nth(1)
-        .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/vectors").to_string());
-    let json = include_str!("../../../tests/data/poses.json");
+        .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/tests/vectors").to_string());
+    let json = include_str!("../tests/data/poses.json");
     match generate(json) {
         Ok(files) => {
             for (name, text) in files {
@@ -102,10 +102,10 @@ fn main() {
 
 #[test]
 fn saved_motions_are_up_to_date() {
-    let files = generate(include_str!("../../../tests/data/poses.json")).unwrap();
+    let files = generate(include_str!("../tests/data/poses.json")).unwrap();
     let committed = [
-        include_str!("../../../tests/vectors/motion_c1.json"),
-        include_str!("../../../tests/vectors/motion_sphere_gc1.json"),
+        include_str!("../tests/vectors/motion_c1.json"),
+        include_str!("../tests/vectors/motion_sphere_gc1.json"),
     ];
     assert_eq!(files.len(), committed.len());
     for ((name, text), c) in files.iter().zip(committed) {
@@ -118,13 +118,13 @@ fn saved_motions_are_up_to_date() {
 
 #[test]
 fn saved_motions_read_back_bit_for_bit() {
-    let files = generate(include_str!("../../../tests/data/poses.json")).unwrap();
+    let files = generate(include_str!("../tests/data/poses.json")).unwrap();
     for (name, text) in files {
         let m: MotionSpline<f64> = serde_json::from_str(&text).unwrap();
         let again = serde_json::to_string_pretty(&m).unwrap() + "\n";
         assert_eq!(again, text, "{name}");
     }
-    let files = generate(include_str!("../../../tests/data/poses.json")).unwrap();
+    let files = generate(include_str!("../tests/data/poses.json")).unwrap();
     let sphere: MotionSpline<f64> = serde_json::from_str(&files[1].1).unwrap();
     assert_eq!(sphere.image(), study_core::ImageKind::Sphere);
 }

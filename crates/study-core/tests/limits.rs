@@ -114,7 +114,7 @@ fn parameters_spanning_1e_minus_6_to_1e6() {
 
 #[test]
 fn f32_against_f64_on_the_shipped_poses() {
-    let text = include_str!("../../../tests/data/poses.json");
+    let text = include_str!("data/poses.json");
     let data: serde_json::Value = serde_json::from_str(text).unwrap();
     let mats: Vec<[[f64; 4]; 4]> = data["poses"]
         .as_array()

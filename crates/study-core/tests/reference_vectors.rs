@@ -8,7 +8,7 @@ use study_core::{
 };
 
 fn vectors() -> Value {
-    let text = include_str!("../../../tests/vectors/reference.json");
+    let text = include_str!("vectors/reference.json");
     serde_json::from_str(text).expect("reference.json parses")
 }
 

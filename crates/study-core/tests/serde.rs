@@ -121,10 +121,10 @@ fn value_types_round_trip_and_validate() {
 /// evaluates identically.
 #[test]
 fn shared_motion_file_loads_as_a_fresh_build() {
-    let text = include_str!("../../../tests/vectors/motion_c1.json");
+    let text = include_str!("vectors/motion_c1.json");
     let loaded: MotionSpline<f64> = serde_json::from_str(text).unwrap();
     let data: serde_json::Value =
-        serde_json::from_str(include_str!("../../../tests/data/poses.json")).unwrap();
+        serde_json::from_str(include_str!("data/poses.json")).unwrap();
     let matrices: Vec<[[f64; 4]; 4]> = serde_json::from_value(data["poses"].clone()).unwrap();
     let params: Vec<f64> = serde_json::from_value(data["params"].clone()).unwrap();
     let fresh =
@@ -139,7 +139,7 @@ fn shared_motion_file_loads_as_a_fresh_build() {
     // Written again, it is the same text.
     assert_eq!(serde_json::to_string_pretty(&loaded).unwrap() + "\n", text);
     // The vector with every option (sphere, GC1, design parameters, end poses).
-    let text = include_str!("../../../tests/vectors/motion_sphere_gc1.json");
+    let text = include_str!("vectors/motion_sphere_gc1.json");
     let m: MotionSpline<f64> = serde_json::from_str(text).unwrap();
     assert_eq!(m.image(), study_core::ImageKind::Sphere);
     assert_eq!(m.options().continuity, Continuity::Gc1);

@@ -1,0 +1,1 @@
+../../../../examples/bare-metal/src/motion_data.rs
