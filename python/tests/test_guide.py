@@ -24,6 +24,15 @@ pytestmark = pytest.mark.skipif(not (DOCS / "guide.md").exists(), reason="needs 
 
 FENCE = re.compile(r"^```(\w*)\n(.*?)^```", flags=re.S | re.M)
 IMAGE = re.compile(r"!\[[^\]]*\]\(([^)]+\.png)\)")
+# The README is also the long description on PyPI, where relative links break: it links to the
+# repository's files by these absolute addresses.
+BLOB = "https://github.com/study-kinematics/study/blob/main/"
+RAW = "https://raw.githubusercontent.com/study-kinematics/study/main/"
+
+
+def repo_relative(text: str) -> str:
+    """``text`` with the repository's absolute addresses written as paths from its root."""
+    return text.replace(BLOB, "").replace(RAW, "")
 
 
 def blocks(path: Path, lang: str) -> list[str]:
@@ -65,7 +74,10 @@ def test_readme_python_block_runs(monkeypatch: pytest.MonkeyPatch) -> None:
 
 def test_rust_blocks_of_the_guide_are_doctests() -> None:
     lib = (REPO / "crates" / "study-core" / "src" / "lib.rs").read_text(encoding="utf-8")
-    assert 'include_str!("../../../docs/guide.md")' in lib
+    assert 'include_str!("../docs/guide.md")' in lib
+    # A link inside the crate, so that the packaged crate carries the guide.
+    link = REPO / "crates" / "study-core" / "docs" / "guide.md"
+    assert link.resolve() == (DOCS / "guide.md").resolve()
 
 
 def test_referenced_examples_exist() -> None:
@@ -92,7 +104,7 @@ def test_every_picture_exists_and_comes_from_the_script() -> None:
         for link in IMAGE.findall(page.read_text(encoding="utf-8")):
             assert (page.parent / link).exists(), (page.name, link)
             used.add(Path(link).name)
-    readme_links = IMAGE.findall(README.read_text(encoding="utf-8"))
+    readme_links = IMAGE.findall(repo_relative(README.read_text(encoding="utf-8")))
     assert readme_links and all((REPO / link).exists() for link in readme_links)
     assert used == made, "every figure is shown in the guide"
 
@@ -125,6 +137,19 @@ def test_links_to_sections_resolve() -> None:
     }
     for page in [*pages(), README]:
         text = page.read_text(encoding="utf-8")
+        if page == README:
+            text = repo_relative(text)
         for target, anchor in re.findall(r"\]\(([\w./-]*)#([\w-]+)\)", text):
             name = Path(target).name if target else page.name
             assert anchor in anchors[name], (page.name, target, anchor)
+
+
+def test_readme_links_are_absolute() -> None:
+    """PyPI renders the README without the repository: every link and picture must be an
+    absolute address (or an anchor of the README), and the repository's files it names exist."""
+    text = FENCE.sub("", README.read_text(encoding="utf-8"))
+    for target in re.findall(r"\]\(([^)\s]+)\)", text):
+        assert target.startswith(("https://", "#")), f"relative link in README.md: {target}"
+        if target.startswith((BLOB, RAW)):
+            path = repo_relative(target).split("#")[0]
+            assert (REPO / path).exists(), f"README.md links to a missing file: {target}"
