@@ -38,11 +38,7 @@ pub fn generate(json: &str) -> Result<String, Box<dyn std::error::Error>> {
 
 fn main() {
     let out = std::env::args().nth(1).unwrap_or_else(|| {
-        concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/examples/data/motion_data.rs"
-        )
-        .to_string()
+        concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/motion_data.rs").to_string()
     });
     let json = include_str!("../tests/data/poses.json");
     match generate(json) {

@@ -16,7 +16,7 @@ pub enum Point {
         index: usize,
     },
     /// The pose inserted in the last interval when the number of intervals is odd
-    /// (see [`crate::spline`]).
+    /// (see [`crate::construct::algorithm1`]).
     Inserted,
 }
 

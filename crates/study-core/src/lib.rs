@@ -15,7 +15,7 @@
 //! - **Study coordinates** are in the paper's order `a = (a0, …, a7)`, scalar first, read as
 //!   the biquaternion `a = p + d e` with Hamilton quaternions `p = (a0, a1, a2, a3)`,
 //!   `d = (a4, a5, a6, a7)` ([`Biquaternion`]). The bilinear form of the quadric is
-//!   `<x, y> = ½ Σ_{i<4} (x_i y_{i+4} + x_{i+4} y_i)` ([`study::bilinear`]).
+//!   `<x, y> = ½ Σ_{i<4} (x_i y_{i+4} + x_{i+4} y_i)` ([`algebra::study::bilinear`]).
 //! - `p` is the **conjugate** of the usual rotation quaternion `q` (`R v = q v q̄`), and `a`
 //!   is the conjugate of the usual unit dual quaternion `q + ½ ε τ q` (nalgebra's
 //!   `UnitDualQuaternion`). The action on points is eq. (8), `y* = ā y a_e`.
@@ -54,7 +54,7 @@
 //! - `alloc`: [`MotionSpline`], which owns its segments.
 //! - `serde`: `Serialize`/`Deserialize` for the value types (no_std compatible); with
 //!   `alloc`, a [`MotionSpline`] saves with everything it was built from and is rebuilt and
-//!   checked on loading ([`serde_forms`]).
+//!   checked on loading ([`features::serde_forms`]).
 //! - `libm`: float functions from the `libm` crate, for bare metal (`--no-default-features
 //!   --features libm`). Without `alloc`, build motions into your own storage with
 //!   [`build_motion_into`].
@@ -64,54 +64,37 @@
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
-#[cfg(feature = "std")]
-mod batch_threads;
-mod biquaternion;
-pub mod conic;
-mod displacement;
+pub mod algebra;
+pub mod construct;
 mod error;
-pub mod frames;
-pub mod image;
+pub mod features;
+pub mod geometry;
 pub mod motion;
-#[cfg(feature = "alloc")]
-mod motion_spline;
-mod nalgebra_interop;
-pub mod parameters;
-pub mod qb_curve;
-pub mod quadric;
-pub mod quality;
-mod quartic;
-mod quaternion;
 mod scalar;
-mod segment;
-#[cfg(feature = "serde")]
-pub mod serde_forms;
-pub mod spline;
-pub mod study;
-mod twist;
 
-#[cfg(feature = "std")]
-pub use batch_threads::{MIN_PER_THREAD, batch_on_threads, matrices_into_threads};
-pub use biquaternion::Biquaternion;
-pub use conic::Conic;
-pub use displacement::{Displacement, Screw, default_rigidity_tolerance};
+pub use algebra::biquaternion::Biquaternion;
+pub use algebra::displacement::{Displacement, Screw, default_rigidity_tolerance};
+pub use algebra::frames::FrameChange;
+pub use algebra::quaternion::Quaternion;
+pub use algebra::twist::Twist;
+pub use construct::algorithm1::{Continuity, SplineOptions};
+pub use construct::parameters::ParameterRule;
+pub use construct::{ImageChoice, MotionOptions, build_motion, build_motion_into};
 pub use error::{Error, ImageKind, Point, Relation, Result};
-pub use frames::FrameChange;
-pub use motion::{
-    ImageChoice, Motion, MotionCurve, MotionOptions, build_motion, build_motion_into,
+#[cfg(feature = "std")]
+pub use features::batch_threads::{MIN_PER_THREAD, batch_on_threads, matrices_into_threads};
+pub use geometry::conic::Conic;
+pub use geometry::qb_curve::QbCurve;
+pub use geometry::quadric::{
+    Cylinder, KinematicImage, Quadric, Sphere, StudyQuadric, SymmetricForm,
 };
+pub use geometry::quartic::Quartic;
+pub use motion::curve::{Motion, MotionCurve};
 #[cfg(feature = "alloc")]
-pub use motion_spline::MotionSpline;
-pub use parameters::ParameterRule;
-pub use qb_curve::QbCurve;
-pub use quadric::{Cylinder, KinematicImage, Quadric, Sphere, StudyQuadric, SymmetricForm};
-pub use quality::Quality;
-pub use quartic::Quartic;
-pub use quaternion::Quaternion;
+pub use motion::motion_spline::MotionSpline;
+pub use motion::quality::Quality;
+pub use motion::segment::Segment;
 pub use scalar::Real;
-pub use segment::Segment;
-pub use spline::{Continuity, SplineOptions};
-pub use twist::Twist;
 
 /// The Rust examples of the user guide, `docs/guide.md`, compiled and run as doc-tests
 /// (`cargo test -p study-core --features serde --doc`), so that the guide cannot go stale.

@@ -362,6 +362,10 @@ fn study_point_functions_accept_any_scale() {
         );
         let n = a.scale(-s).normalized().unwrap();
         assert!((n.primal.norm() - 1.0).abs() < 1e-15);
-        assert!(study_core::study::is_conjugate(&a.scale(s), &a, 1e-12));
+        assert!(study_core::algebra::study::is_conjugate(
+            &a.scale(s),
+            &a,
+            1e-12
+        ));
     }
 }

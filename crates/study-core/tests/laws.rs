@@ -7,7 +7,7 @@
 use proptest::prelude::*;
 use study_core::{
     Biquaternion, Continuity, Displacement, Error, FrameChange, ImageChoice, ImageKind,
-    MotionCurve, MotionOptions, MotionSpline, QbCurve, Quadric, Real, StudyQuadric, study,
+    MotionCurve, MotionOptions, MotionSpline, QbCurve, Quadric, Real, StudyQuadric, algebra::study,
 };
 
 fn cases(default: u32) -> ProptestConfig {
@@ -231,7 +231,7 @@ macro_rules! algebra_laws {
                     // Theorem 1: <τx, τy> = factor <x, y> for arbitrary x, y.
                     let x = a.to_array();
                     let y = Biquaternion::from_displacement(&gg).to_array();
-                    prop_assert!(study_core::frames::automorphism_defect(&tau, &x, &y).to_f64() <= EPS * 64.0);
+                    prop_assert!(study_core::algebra::frames::automorphism_defect(&tau, &x, &y).to_f64() <= EPS * 64.0);
                     // and τ fixes G^u.
                     let gu: [T; 8] = core::array::from_fn(|k| if k < 4 { T::ZERO } else { T::from_f64((k as f64) - 5.5) });
                     let img = tau.apply_array(&gu);
@@ -474,7 +474,7 @@ fn sign_and_scale_of_representatives_do_not_matter() {
         .collect();
     let collect = |p: &[[f64; 8]]| {
         let mut out = Vec::new();
-        study_core::spline::algorithm1(
+        study_core::construct::algorithm1::algorithm1(
             &StudyQuadric,
             p,
             &params,
@@ -888,11 +888,15 @@ fn example_1_generators_and_their_recognition() {
     let g = Displacement::from_axis_angle([1.0, 0.5, 0.0], -0.7, [0.5, 0.5, -1.0]).unwrap();
     let moved = |s: &[Displacement<f64>]| s.iter().map(|p| f * *p * g).collect::<Vec<_>>();
     assert_eq!(
-        study_core::image::detect(&moved(&so3), 1e-9).unwrap().kind,
+        study_core::construct::image::detect(&moved(&so3), 1e-9)
+            .unwrap()
+            .kind,
         ImageKind::Sphere
     );
     assert_eq!(
-        study_core::image::detect(&moved(&se2), 1e-9).unwrap().kind,
+        study_core::construct::image::detect(&moved(&se2), 1e-9)
+            .unwrap()
+            .kind,
         ImageKind::Cylinder
     );
     let general: Vec<_> = (0..6)
@@ -906,7 +910,9 @@ fn example_1_generators_and_their_recognition() {
         })
         .collect();
     assert_eq!(
-        study_core::image::detect(&general, 1e-9).unwrap().kind,
+        study_core::construct::image::detect(&general, 1e-9)
+            .unwrap()
+            .kind,
         ImageKind::Study
     );
 }

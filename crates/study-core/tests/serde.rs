@@ -123,8 +123,7 @@ fn value_types_round_trip_and_validate() {
 fn shared_motion_file_loads_as_a_fresh_build() {
     let text = include_str!("vectors/motion_c1.json");
     let loaded: MotionSpline<f64> = serde_json::from_str(text).unwrap();
-    let data: serde_json::Value =
-        serde_json::from_str(include_str!("data/poses.json")).unwrap();
+    let data: serde_json::Value = serde_json::from_str(include_str!("data/poses.json")).unwrap();
     let matrices: Vec<[[f64; 4]; 4]> = serde_json::from_value(data["poses"].clone()).unwrap();
     let params: Vec<f64> = serde_json::from_value(data["params"].clone()).unwrap();
     let fresh =

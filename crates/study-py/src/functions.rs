@@ -14,7 +14,8 @@ use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use study_core::{
-    Biquaternion, Displacement, Error, FrameChange, Quaternion, default_rigidity_tolerance, study,
+    Biquaternion, Displacement, Error, FrameChange, Quaternion, algebra::study,
+    default_rigidity_tolerance,
 };
 
 /// A float64 numpy array.

@@ -11,8 +11,8 @@ use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
-use study_core::quality::DEFAULT_MAX_SPEED_RATIO;
-use study_core::serde_forms::MotionForm;
+use study_core::features::serde_forms::MotionForm;
+use study_core::motion::quality::DEFAULT_MAX_SPEED_RATIO;
 use study_core::{
     Continuity, Displacement, Error, ImageChoice, ImageKind, Motion, MotionCurve, MotionOptions,
     MotionSpline, ParameterRule, Segment, Twist, batch_on_threads, matrices_into_threads,
@@ -700,6 +700,6 @@ mod tests {
     #[test]
     /// The text signature of `MotionSpline` shows `max_speed_ratio=25.0`.
     fn the_signature_shows_the_core_default() {
-        assert_eq!(study_core::quality::DEFAULT_MAX_SPEED_RATIO, 25.0);
+        assert_eq!(study_core::motion::quality::DEFAULT_MAX_SPEED_RATIO, 25.0);
     }
 }

@@ -8,7 +8,7 @@ use core::ops::{Add, Mul, Neg, Sub};
 /// and `d = (a4, a5, a6, a7)` (dual part), `e² = 0`, `e` commuting with everything
 /// (section 1 of the paper).
 ///
-/// Every Study point is a biquaternion; see [`crate::study`] for the mapping.
+/// Every Study point is a biquaternion; see [`crate::algebra::study`] for the mapping.
 ///
 /// ```
 /// use study_core::Biquaternion;

@@ -36,8 +36,8 @@ pub fn default_rigidity_tolerance<T: Real>() -> T {
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
     serde(
-        try_from = "crate::serde_forms::PoseForm<T>",
-        into = "crate::serde_forms::PoseForm<T>",
+        try_from = "crate::features::serde_forms::PoseForm<T>",
+        into = "crate::features::serde_forms::PoseForm<T>",
         bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned"
     )
 )]
@@ -217,7 +217,7 @@ impl<T: Real> Displacement<T> {
     /// The unit rotation quaternion in the usual convention (`R v = q v q̄`), `w ≥ 0`.
     ///
     /// The paper's Euler parameters `(a0, a1, a2, a3)` are its conjugate (see
-    /// [`crate::study`]).
+    /// [`crate::algebra::study`]).
     #[must_use]
     pub fn rotation_quaternion(&self) -> Quaternion<T> {
         let q = quaternion_from_rotation(&self.rotation);

@@ -2,12 +2,12 @@
 //!
 //! Changing the fixed frame by `F` and the moving frame by `G` turns every pose `T` into
 //! `T' = F T G`. On Study points this is the collineation `τ: x ↦ b · x · c` of eq. (11)
-//! with `b = 𝔖(G)` and `c = 𝔖(F)` (the mapping reverses products, see [`crate::study`]).
+//! with `b = 𝔖(G)` and `c = 𝔖(F)` (the mapping reverses products, see [`crate::algebra::study`]).
 //! (The paper prints `x* = b x c` with `b` the conjugate of ours; both describe the same
 //! family, ERRATA E3.) Theorem 1: `τ` maps `M6` to itself, fixes `G^u` and acts on it as a
 //! direct similarity: `<τx, τy> = |b_p|² |c_p|² <x, y>`.
 
-use crate::study::bilinear;
+use crate::algebra::study::bilinear;
 use crate::{Biquaternion, Displacement, Quaternion, Real};
 
 /// The collineation `x ↦ left · x · right` of eq. (11) induced by a change of the fixed and

@@ -26,7 +26,7 @@ pub const DEFAULT_CONJUGACY_TOLERANCE: f64 = 1e-9;
 /// so that `<x, x>` is the left side of eq. (6).
 ///
 /// ```
-/// use study_core::{Biquaternion, Displacement, study};
+/// use study_core::{Biquaternion, Displacement, algebra::study};
 /// let t = Displacement::<f64>::from_axis_angle([1.0, 1.0, 0.0], 2.0, [3.0, -1.0, 2.0]).unwrap();
 /// let a = Biquaternion::from_displacement(&t).to_array();
 /// assert!(study::bilinear(&a, &a).abs() < 1e-15); // eq. (6)
@@ -54,7 +54,7 @@ pub fn bilinear<T: Real>(x: &[T; 8], y: &[T; 8]) -> T {
 /// along the axis of the relative screw.
 ///
 /// ```
-/// use study_core::{Biquaternion, Displacement, study};
+/// use study_core::{Biquaternion, Displacement, algebra::study};
 /// let a = Biquaternion::from_displacement(&Displacement::identity());
 /// let rot = Displacement::from_axis_angle([0.0, 0.0, 1.0], 1.0, [0.0; 3]).unwrap();
 /// let screw = Displacement::from_axis_angle([0.0, 0.0, 1.0], 1.0, [0.0, 0.0, 1.0]).unwrap();
@@ -214,7 +214,7 @@ impl<T: Real> Biquaternion<T> {
             return Err(Error::OnExceptionalSpace);
         }
         // Unit primal part, then eq. (7) normalised (the formula the motions evaluate).
-        let m = crate::motion::matrix_of(&a.scale(T::ONE / a.primal.norm()).to_array())?;
+        let m = crate::algebra::kernel::matrix_of(&a.scale(T::ONE / a.primal.norm()).to_array())?;
         Ok(Displacement::from_parts_unchecked(
             [
                 [m[0][0], m[0][1], m[0][2]],

@@ -29,7 +29,7 @@
 //!   extended sequence.
 
 use crate::error::{Point, Relation};
-use crate::quadric::norm;
+use crate::geometry::quadric::norm;
 use crate::{Conic, Error, QbCurve, Quadric, Real, Result};
 
 /// Which continuity the default design parameters give at the joints `A_{2i+2}`.
@@ -81,7 +81,7 @@ impl<T: Real> Default for SplineOptions<'_, T> {
 ///
 /// ```
 /// // Uniform parameters: the symmetric choice.
-/// let s = study_core::spline::c1_partner([0.0, 1.0, 2.0, 3.0, 4.0], 1.5);
+/// let s = study_core::construct::algorithm1::c1_partner([0.0, 1.0, 2.0, 3.0, 4.0], 1.5);
 /// assert!((s - 2.5f64).abs() < 1e-15);
 /// ```
 #[must_use]

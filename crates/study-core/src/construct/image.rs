@@ -6,7 +6,7 @@
 //! recognised here, brought to a canonical frame in which they are pure rotations (sphere
 //! `S^3`) or planar motions in the xy-plane (cylinder `Z^3`), and mapped back afterwards.
 
-use crate::displacement::rotation_from_unit_quaternion;
+use crate::algebra::displacement::rotation_from_unit_quaternion;
 use crate::{Displacement, Error, ImageKind, Quaternion, Real, Result};
 
 /// A canonical frame for data that lie in one generator: `P_i = fixed · T_i · moving` is a

@@ -32,7 +32,7 @@ pub enum ParameterRule<T> {
 /// if two consecutive poses coincide under the chord-length rule.
 ///
 /// ```
-/// use study_core::{Displacement, ParameterRule, parameters::fill_parameters};
+/// use study_core::{Displacement, ParameterRule, construct::parameters::fill_parameters};
 /// let poses = [
 ///     Displacement::identity(),
 ///     Displacement::from_translation([2.0, 0.0, 0.0]),

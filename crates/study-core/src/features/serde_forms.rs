@@ -9,7 +9,7 @@
 //! package's JSON schema, documented in `docs/motion-format.md`.
 
 #[cfg(feature = "alloc")]
-use crate::motion_spline::MotionSpline;
+use crate::motion::motion_spline::MotionSpline;
 #[cfg(feature = "alloc")]
 use crate::{Continuity, ImageChoice, ImageKind, MotionCurve};
 use crate::{Displacement, Error, Real, Segment};

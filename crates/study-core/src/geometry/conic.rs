@@ -1,7 +1,7 @@
 //! Definition 1: the conic through three points of a hyperquadric, eqs. (13), (14).
 
-use crate::quadric::norm;
-use crate::quartic::{Bern2, quadratic};
+use crate::geometry::quadric::norm;
+use crate::geometry::quartic::{Bern2, quadratic};
 use crate::{Error, Quadric, Real, Result, error::Point, error::Relation};
 
 /// The rational quadratic parametrisation (13) of the conic `C_{i0,i1,i2}` through three

@@ -1,9 +1,9 @@
 //! Definition 2 and Theorem 3: the quartic QB-curve of five control points on a hyperquadric,
 //! eqs. (15), (16).
 
-use crate::conic::basis_bernstein;
-use crate::quadric::norm;
-use crate::quartic::{Quartic, lincomb, mul22};
+use crate::geometry::conic::basis_bernstein;
+use crate::geometry::quadric::norm;
+use crate::geometry::quartic::{Quartic, lincomb, mul22};
 use crate::{Error, Quadric, Real, Result, error::Point, error::Relation};
 
 /// The quartic QB-curve `C_I` of Definition 2: control points `A_{i0} … A_{i4}` on a

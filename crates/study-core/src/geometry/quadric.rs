@@ -5,7 +5,7 @@
 //! Definitions 1 and 2 (conics and QB-curves) use nothing but the symmetric bilinear form
 //! `<·,·>` of the quadric, so they are written once over [`Quadric`].
 
-use crate::study::bilinear;
+use crate::algebra::study::bilinear;
 use crate::{Biquaternion, Quaternion, Real};
 
 /// A hyperquadric `<x, x> = 0` in `P^{D-1}` given by its symmetric bilinear form.

@@ -1,7 +1,7 @@
 //! [`MotionSpline`]: the owning, `Vec`-backed spline motion (feature `alloc`).
 
-use crate::motion::build_motion;
-use crate::parameters::fill_parameters;
+use crate::construct::build_motion;
+use crate::construct::parameters::fill_parameters;
 use crate::{
     Continuity, Displacement, ImageChoice, ImageKind, MotionCurve, MotionOptions, ParameterRule,
     Quality, Real, Result, Segment,
@@ -35,8 +35,8 @@ use alloc::vec::Vec;
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
     serde(
-        try_from = "crate::serde_forms::MotionForm<T>",
-        into = "crate::serde_forms::MotionForm<T>",
+        try_from = "crate::features::serde_forms::MotionForm<T>",
+        into = "crate::features::serde_forms::MotionForm<T>",
         bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned"
     )
 )]
@@ -65,7 +65,7 @@ impl<T: Real> MotionSpline<T> {
     /// [`ParameterRule::Uniform`] when `None`).
     ///
     /// # Errors
-    /// See [`crate::motion::build_motion`].
+    /// See [`crate::construct::build_motion`].
     pub fn new(
         poses: &[Displacement<T>],
         params: Option<&[T]>,
@@ -78,7 +78,7 @@ impl<T: Real> MotionSpline<T> {
     /// `None`.
     ///
     /// # Errors
-    /// See [`crate::motion::build_motion`] and [`crate::parameters::fill_parameters`].
+    /// See [`crate::construct::build_motion`] and [`crate::construct::parameters::fill_parameters`].
     pub fn with_rule(
         poses: &[Displacement<T>],
         params: Option<&[T]>,
@@ -93,7 +93,8 @@ impl<T: Real> MotionSpline<T> {
                 p
             }
         };
-        let mut segments = Vec::with_capacity(crate::spline::segment_count(poses.len()));
+        let mut segments =
+            Vec::with_capacity(crate::construct::algorithm1::segment_count(poses.len()));
         let (image, _) = build_motion(poses, &params, options, |_, s| {
             segments.push(s);
             Ok(())
@@ -173,7 +174,7 @@ impl<T: Real> MotionSpline<T> {
     /// they all coincide), which weighs translation against rotation in [`Quality`].
     #[must_use]
     pub fn length_scale(&self) -> T {
-        crate::image::unit_of_length(&self.spec.poses)
+        crate::construct::image::unit_of_length(&self.spec.poses)
     }
 
     /// The motion's [`Quality`] from `samples` samples per knot interval: how close it comes
@@ -182,7 +183,7 @@ impl<T: Real> MotionSpline<T> {
     /// # Errors
     /// [`crate::Error::CurveMeetsExceptionalSpace`].
     pub fn quality(&self, samples: usize) -> Result<Quality<T>> {
-        crate::quality::motion_quality(&self.segments, samples, self.length_scale())
+        crate::motion::quality::motion_quality(&self.segments, samples, self.length_scale())
     }
 }
 

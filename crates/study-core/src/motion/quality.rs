@@ -5,8 +5,8 @@
 //! where the translation of the motion grows without bound: the motion swings far away
 //! between the poses. Both figures below detect that.
 
-use crate::motion::{clear_of_gu, matrix_of, translation_part};
-use crate::quartic::BINOM4;
+use crate::algebra::kernel::{clear_of_gu, matrix_of, translation_part};
+use crate::geometry::quartic::BINOM4;
 use crate::{Biquaternion, Error, Real, Result, Segment};
 
 /// The quality of one segment (or, aggregated, of a motion).

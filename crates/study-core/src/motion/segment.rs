@@ -1,8 +1,9 @@
 //! One piece of a spline motion: a quartic QB-curve in Study coordinates, with its exact
 //! rational forms for CAGD export.
 
-use crate::quartic::{BINOM4, Quartic};
-use crate::{Biquaternion, Real};
+use crate::algebra::kernel::{matrix_of, spatial_twist};
+use crate::geometry::quartic::{BINOM4, Quartic};
+use crate::{Biquaternion, Real, Result, Twist};
 
 /// One segment of a spline motion: the QB-curve `C_i` over `[t_{2i}, t_{2i+2}]`, carried to
 /// Study coordinates (`P^7`) whatever kinematic image it was built on.
@@ -16,8 +17,8 @@ use crate::{Biquaternion, Real};
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
     serde(
-        try_from = "crate::serde_forms::SegmentForm<T>",
-        into = "crate::serde_forms::SegmentForm<T>",
+        try_from = "crate::features::serde_forms::SegmentForm<T>",
+        into = "crate::features::serde_forms::SegmentForm<T>",
         bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned"
     )
 )]
@@ -198,5 +199,40 @@ impl<T: Real> Segment<T> {
             }
         }
         out
+    }
+}
+impl<T: Real> Segment<T> {
+    /// The pose matrix of this segment's curve at `t` (also just outside its interval:
+    /// the one-sided limits at a joint are `segments[i].matrix(t)` and
+    /// `segments[i + 1].matrix(t)`).
+    ///
+    /// # Errors
+    /// [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
+    pub fn matrix(&self, t: T) -> Result<[[T; 4]; 4]> {
+        matrix_of(&self.study(t))
+    }
+
+    /// The spatial twist of this segment's motion at `t` (one-sided at the joints).
+    ///
+    /// # Errors
+    /// [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
+    pub fn twist(&self, t: T) -> Result<Twist<T>> {
+        let (c, dc) = self.study_with_derivative(t);
+        spatial_twist(&c, &dc)
+    }
+
+    /// An all-zero segment to fill storage for [`build_motion_into`](crate::build_motion_into) (not a valid segment).
+    #[must_use]
+    pub fn placeholder() -> Self {
+        Self {
+            knots: [T::ZERO; 3],
+            pieces: [Quartic {
+                start: T::ZERO,
+                end: T::ZERO,
+                inv_span: T::ZERO,
+                weighted: [[T::ZERO; 8]; 5],
+            }; 2],
+            control_points: [[T::ZERO; 8]; 5],
+        }
     }
 }

@@ -16,8 +16,8 @@
 
 use study_core::{
     Biquaternion, Continuity, Displacement, FrameChange, ImageChoice, MotionCurve, MotionOptions,
-    MotionSpline, ParameterRule, Real, Segment, build_motion_into, default_rigidity_tolerance,
-    spline::default_condition_tolerance, study,
+    MotionSpline, ParameterRule, Real, Segment, algebra::study, build_motion_into,
+    construct::algorithm1::default_condition_tolerance, default_rigidity_tolerance,
 };
 
 /// What the checks found: empty when all is well.
