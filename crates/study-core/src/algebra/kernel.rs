@@ -87,7 +87,13 @@ pub(crate) fn translation_part<T: Real>(c: &[T; 8], two_over_m00: T) -> [T; 3] {
     ]
 }
 
-/// `vec(2 c̄' c) / |c_p|²`: the spatial twist of the curve `c` with derivative `dc`.
+/// The spatial twist of the motion `t ↦ eq. (7)(c(t))` for a curve `c` of `P^7` with
+/// derivative `dc` (any scale, on `M6` or not).
+///
+/// On `M6` it is `vec(2 c̄' c) / |p|²` (ERRATA section 2). Off `M6` the pose is that of the
+/// projection `π(c) = (p, d - μ p)`, `μ = p·d / |p|²` ([`project_onto_quadric`]); putting
+/// `π(c)` and its derivative into the same formula adds `-2 μ ω` to the linear part (the terms
+/// with `μ'` are real and drop out of the vector part). On `M6`, `μ = 0`.
 pub(crate) fn spatial_twist<T: Real>(c: &[T; 8], dc: &[T; 8]) -> Result<Twist<T>> {
     let a = Biquaternion::from_array(*c);
     let da = Biquaternion::from_array(*dc);
@@ -97,15 +103,43 @@ pub(crate) fn spatial_twist<T: Real>(c: &[T; 8], dc: &[T; 8]) -> Result<Twist<T>
     }
     let x = da.conjugate() * a;
     let s = T::TWO / n;
+    let mu2 = T::TWO * a.primal.dot(a.dual) / n;
+    let angular = x.primal.vector().map(|v| v * s);
+    let dual = x.dual.vector();
     let xi = Twist {
-        angular: x.primal.vector().map(|v| v * s),
-        linear: x.dual.vector().map(|v| v * s),
+        angular,
+        linear: [0, 1, 2].map(|k| dual[k] * s - mu2 * angular[k]),
     };
     if xi.to_array().iter().all(|v| v.is_finite()) {
         Ok(xi)
     } else {
         Err(Error::Overflow)
     }
+}
+
+/// `π(c) = c - (p·d / |p|²) (0, p)`: the point of `M6` on the line through `c = p + d e` and
+/// the point `(0, p)` of `G^u` (ERRATA section 4), which has the same pose under eq. (7). The
+/// identity (up to rounding) for points of `M6`; written `|p|² c - (p·d)(0, p)` divided by
+/// `|p|²` so that a point of `M6` keeps its coordinates. `c` is returned unchanged when
+/// `p = 0` (on `G^u`, where every evaluation reports the error).
+#[inline(always)]
+pub(crate) fn project_onto_quadric<T: Real>(c: &[T; 8]) -> [T; 8] {
+    let pp = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3];
+    let pd = c[0] * c[4] + c[1] * c[5] + c[2] * c[6] + c[3] * c[7];
+    if !(pp > T::ZERO) {
+        return *c;
+    }
+    let mu = pd / pp;
+    [
+        c[0],
+        c[1],
+        c[2],
+        c[3],
+        c[4] - mu * c[0],
+        c[5] - mu * c[1],
+        c[6] - mu * c[2],
+        c[7] - mu * c[3],
+    ]
 }
 
 pub(crate) fn to_body<T: Real>(pose: &Displacement<T>, xi: &Twist<T>) -> Twist<T> {

@@ -10,6 +10,7 @@ use crate::construct::image::{CanonicalFrame, length_scale};
 use crate::construct::lift::{ImagePoints, antipode, reproduces};
 use crate::geometry::quadric::KinematicImage;
 use crate::geometry::quartic::Quartic;
+use crate::motion::quality::gate;
 use crate::{
     Biquaternion, Displacement, Error, FrameChange, ImageKind, MotionOptions, Point, QbCurve, Real,
     Relation, Result, Segment,
@@ -92,7 +93,7 @@ pub(crate) fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
                 control_points,
             };
             if let Some(limit) = options.max_speed_ratio {
-                match check_quality(&segment, limit, length) {
+                match gate(&segment, limit, length) {
                     Ok(()) => {}
                     Err(None) => return Err(Error::CurveMeetsExceptionalSpace { segment: i }),
                     Err(Some(ratio)) => {
@@ -107,28 +108,6 @@ pub(crate) fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
             emit(i, segment)
         },
     )
-}
-
-/// Samples per knot interval of the quality check in [`build_motion`].
-const QUALITY_SAMPLES: usize = 16;
-
-/// The quality check of [`MotionOptions::max_speed_ratio`] on one segment: `Err(None)` if the
-/// curve meets `G^u`, `Err(Some(ratio))` if its speed ratio exceeds `limit` (or is NaN).
-fn check_quality<T: Real>(
-    segment: &Segment<T>,
-    limit: T,
-    length: T,
-) -> core::result::Result<(), Option<T>> {
-    // A bound settles most well-behaved segments without sampling (the same verdict).
-    if segment.speed_ratio_within(limit, length) {
-        return Ok(());
-    }
-    let q = segment.quality(QUALITY_SAMPLES, length).map_err(|_| None)?;
-    if q.speed_ratio <= limit {
-        Ok(())
-    } else {
-        Err(Some(q.speed_ratio))
-    }
 }
 
 /// `true` if the weights `<a_j, a_k>` among the three interpolated points of a QB-curve

@@ -4,7 +4,9 @@
 //! The motion is `y* = c̄(t) · y · c(t)_e` (eq. (18), with the bar restored, ERRATA E2),
 //! evaluated as matrices by eq. (7) ([`crate::algebra::kernel`]).
 
-use crate::algebra::kernel::{matrix_into, matrix_of, spatial_twist, to_body};
+use crate::algebra::kernel::{
+    matrix_into, matrix_of, project_onto_quadric, spatial_twist, to_body,
+};
 use crate::motion::cursor::Cursor;
 use crate::{Biquaternion, Displacement, Error, ImageKind, Real, Result, Segment, Twist};
 
@@ -55,7 +57,7 @@ pub trait MotionCurve<T: Real> {
         Ok(i.min(n - 1))
     }
 
-    /// The homogeneous Study point `c(t)` (any scale).
+    /// The homogeneous Study point `c(t)` of the motion, on `M6` (any scale).
     ///
     /// # Errors
     /// [`Error::ParameterOutOfRange`].
@@ -77,7 +79,7 @@ pub trait MotionCurve<T: Real> {
     /// # Errors
     /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
     fn displacement(&self, t: T) -> Result<Displacement<T>> {
-        Biquaternion::from_array(self.study(t)?).to_displacement()
+        Biquaternion::from_array(curve_point(self, t)?).to_displacement()
     }
 
     /// The pose `γ(t)` as the usual matrix `[[R, p], [0, 0, 0, 1]]`.
@@ -85,7 +87,7 @@ pub trait MotionCurve<T: Real> {
     /// # Errors
     /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
     fn matrix(&self, t: T) -> Result<[[T; 4]; 4]> {
-        matrix_of(&self.study(t)?)
+        matrix_of(&curve_point(self, t)?)
     }
 
     /// The spatial twist at `t` from the exact derivative of `c`.
@@ -115,7 +117,7 @@ pub trait MotionCurve<T: Real> {
     /// # Errors
     /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
     fn point(&self, t: T, x: [T; 3]) -> Result<[T; 3]> {
-        Biquaternion::from_array(self.study(t)?).transform_point(x)
+        Biquaternion::from_array(curve_point(self, t)?).transform_point(x)
     }
 
     /// Evaluate the poses at every `ts[k]` into `out[k]` (sorted or not; sorted input skips
@@ -140,7 +142,7 @@ pub trait MotionCurve<T: Real> {
         Ok(())
     }
 
-    /// Evaluate the homogeneous Study points at every `ts[k]` into `out[k]`.
+    /// Evaluate the homogeneous Study points (on `M6`) at every `ts[k]` into `out[k]`.
     ///
     /// # Errors
     /// [`Error::LengthMismatch`], [`Error::ParameterOutOfRange`].
@@ -155,7 +157,7 @@ pub trait MotionCurve<T: Real> {
             return no_segments(ts);
         };
         for (t, o) in ts.iter().zip(out.iter_mut()) {
-            *o = cursor.eval(*t)?;
+            *o = project_onto_quadric(&cursor.eval(*t)?);
         }
         Ok(())
     }
@@ -221,6 +223,14 @@ pub trait MotionCurve<T: Real> {
         }
         Ok(())
     }
+}
+
+/// The point of the segments' curve at `t`, not projected onto `M6`: what the eq. (7) kernel
+/// reads (it gives the projection's pose), as the batch functions do.
+fn curve_point<T: Real, M: MotionCurve<T> + ?Sized>(m: &M, t: T) -> Result<[T; 8]> {
+    let i = m.segment_index(t)?;
+    let s = &m.segments()[i];
+    Ok(s.piece(t).eval_projective(t))
 }
 
 /// What the batch functions return for a motion without segments: every parameter is out of

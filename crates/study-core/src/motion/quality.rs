@@ -30,6 +30,28 @@ pub struct Quality<T> {
 /// segments measure 1 to 4 (a constant screw: 1.5); segments that loop measure 100 and more.
 pub const DEFAULT_MAX_SPEED_RATIO: f64 = 25.0;
 
+/// Samples per knot interval of the quality check in [`crate::build_motion`].
+const QUALITY_SAMPLES: usize = 16;
+
+/// The quality check of [`crate::MotionOptions::max_speed_ratio`] on one segment: `Err(None)` if the
+/// curve meets `G^u`, `Err(Some(ratio))` if its speed ratio exceeds `limit` (or is NaN).
+pub(crate) fn gate<T: Real>(
+    segment: &Segment<T>,
+    limit: T,
+    length: T,
+) -> core::result::Result<(), Option<T>> {
+    // A bound settles most well-behaved segments without sampling (the same verdict).
+    if segment.speed_ratio_within(limit, length) {
+        return Ok(());
+    }
+    let q = segment.quality(QUALITY_SAMPLES, length).map_err(|_| None)?;
+    if q.speed_ratio <= limit {
+        Ok(())
+    } else {
+        Err(Some(q.speed_ratio))
+    }
+}
+
 impl<T: Real> Segment<T> {
     /// The [`Quality`] of this segment from `samples + 1` evenly spaced samples per knot
     /// interval, both ends included (`samples` at least 2),

@@ -1,7 +1,7 @@
 //! One piece of a spline motion: a quartic QB-curve in Study coordinates, with its exact
 //! rational forms for CAGD export.
 
-use crate::algebra::kernel::{matrix_of, spatial_twist};
+use crate::algebra::kernel::{matrix_of, project_onto_quadric, spatial_twist};
 use crate::geometry::quartic::{BINOM4, Quartic};
 use crate::{Biquaternion, Real, Result, Twist};
 
@@ -125,14 +125,17 @@ impl<T: Real> Segment<T> {
         }
     }
 
-    /// The homogeneous Study point at `t` (up to a positive factor, see [`Quartic`]).
+    /// The homogeneous Study point of the motion at `t`, on `M6` (up to a positive factor, see
+    /// [`Quartic`]): the piece's point projected from `G^u` (the identity for pieces on `M6`).
     #[inline]
     #[must_use]
     pub fn study(&self, t: T) -> [T; 8] {
-        self.piece(t).eval_projective(t)
+        project_onto_quadric(&self.piece(t).eval_projective(t))
     }
 
-    /// The homogeneous Study point at `t` and its derivative, up to one positive factor.
+    /// The piece's homogeneous point at `t` and its derivative, up to one positive factor (for
+    /// a construction in the image space, not projected: poses and twists come from it through
+    /// the eq. (7) kernel all the same).
     #[inline]
     #[must_use]
     pub fn study_with_derivative(&self, t: T) -> ([T; 8], [T; 8]) {
@@ -209,7 +212,7 @@ impl<T: Real> Segment<T> {
     /// # Errors
     /// [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
     pub fn matrix(&self, t: T) -> Result<[[T; 4]; 4]> {
-        matrix_of(&self.study(t))
+        matrix_of(&self.piece(t).eval_projective(t))
     }
 
     /// The spatial twist of this segment's motion at `t` (one-sided at the joints).
