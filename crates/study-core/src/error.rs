@@ -225,6 +225,17 @@ pub enum Error {
         /// The segment concerned.
         segment: usize,
     },
+    /// A closed (periodic) motion was asked for, but the last pose is not the first: their
+    /// Study points (`|p| = 1`, in the data's unit of length) are `distance` apart.
+    NotClosed {
+        /// The distance of the two Study points.
+        distance: f64,
+    },
+    /// The options of a construction contradict each other or the data.
+    InvalidOptions {
+        /// What is wrong.
+        reason: &'static str,
+    },
 }
 
 impl fmt::Display for Relation {
@@ -328,7 +339,11 @@ impl fmt::Display for Error {
                         "; the relative screws of its poses change handedness (the weights <a_i, a_j> of Study's quadric change sign), where Algorithm 1 builds a loop",
                     )?;
                 }
-                f.write_str("; the paper's construction cannot avoid that loop (denser poses do not help where the handedness changes): accept it with a larger max_speed_ratio, or interpolate such data differently")
+                if handedness_changes {
+                    f.write_str("; the paper's construction cannot avoid that loop (denser poses do not help where the handedness changes): accept it with a larger max_speed_ratio, or use the cubic construction")
+                } else {
+                    f.write_str("; where consecutive poses turn by nearly a half turn the motion's curve comes close to G^u: add poses between them, or accept it with a larger max_speed_ratio")
+                }
             }
             Error::CurveVanishes => f.write_str(
                 "the motion's curve vanishes numerically at this parameter: its coefficients cancel and the pose is undefined",
@@ -342,6 +357,11 @@ impl fmt::Display for Error {
                 f,
                 "segment {segment} passes through the exceptional 3-space G^u: the motion escapes to infinity"
             ),
+            Error::NotClosed { distance } => write!(
+                f,
+                "a periodic motion needs the last pose equal to the first, but their Study points are {distance:.3e} apart: append the first pose, or choose other end conditions"
+            ),
+            Error::InvalidOptions { reason } => write!(f, "invalid options: {reason}"),
         }
     }
 }
