@@ -17,10 +17,10 @@ reversals), ``scara``, ``camera`` (orbit around a moving target; a dolly along a
 turning to look at a point), ``vehicle`` (planar, SE(2)), ``wrist`` (pure rotations about a
 fixed point), ``coarse`` (45-90 degree rotation steps) and ``long`` (10,000 poses).
 
-The 10,000-pose run is not stored: to keep git small its file holds only how it is made and a
-few of its poses as a check, and ``long_run()`` regenerates it (used by the tests through
-``load_case``). Everything is deterministic (fixed seeds, no clock). Needs numpy only; run from
-the repository root:
+Cases of more than 1,000 poses (the 2,001-pose motion and the 10,000-pose run) are not stored:
+to keep git small their files hold how they are made and a few of their poses as a check, and
+``load_case`` (what the tests and the report use) makes them again. Everything is
+deterministic (fixed seeds, no clock). Needs numpy only; run from the repository root:
 
     .venv/bin/python scripts/make_corpus.py            # rewrite tests/data/corpus/
     .venv/bin/python scripts/make_corpus.py --check    # regenerate in memory, compare
@@ -473,44 +473,43 @@ CASES: dict[str, Case] = {
     "coarse_5": ("coarse", "Coarse keyframes: 5 poses, 45-90 degree rotation steps, 2 s apart (seed 5).", lambda: coarse(5, 5, dt=2.0), False, False),
 }
 
-#: The generated (not stored) 10,000-pose case and the poses kept as its check.
+#: The 10,000-pose run (kind "long": the tests build it and check it sparsely).
 LONG_NAME = "long_10000"
-LONG_CHECK = [0, 1, 4_999, 9_998, 9_999]
+CASES[LONG_NAME] = ("long", "10,000 poses of a smooth random motion at 100 Hz (100 s, seed 10000).", long_run, False, False)
+
+#: Cases with more poses than this are not stored: their file says how to make them and keeps
+#: a few poses as a check (git stays small; the JSON of 2,001 poses alone would be 0.5 MB).
+STORE_LIMIT = 1_000
+
+
+def make_case(name: str) -> tuple[np.ndarray, np.ndarray]:
+    """The times and poses of a case, made by its generator."""
+    return CASES[name][2]()
 
 
 def case_record(name: str) -> dict[str, Any]:
-    """The JSON record of one stored case."""
-    kind, description, make, closed, qloop = CASES[name]
-    t, T = make()
+    """The JSON record of one case: its poses, or for a large case how to make it and a check."""
+    kind, description, _, closed, qloop = CASES[name]
+    t, T = make_case(name)
     check_case(name, t, T, closed)
-    return {
+    rec: dict[str, Any] = {
         "name": name,
         "kind": kind,
         "description": description,
         "closed": closed,
         "quaternion_loop": qloop,
-        "times": [float(x) for x in t],
-        "poses": np.asarray(T, dtype=np.float64).tolist(),
     }
-
-
-def long_record() -> dict[str, Any]:
-    """The JSON record of the generated 10,000-pose case: how to make it, and a check."""
-    t, T = long_run()
-    check_case(LONG_NAME, t, T, False)
-    return {
-        "name": LONG_NAME,
-        "kind": "long",
-        "description": "10,000 poses of a smooth random motion at 100 Hz (100 s); not stored: "
-        "made by scripts/make_corpus.py long_run() (the check poses below must match).",
-        "closed": False,
-        "quaternion_loop": False,
-        "generated": "scripts/make_corpus.py:long_run",
-        "count": len(t),
-        "check_indices": LONG_CHECK,
-        "check_times": [float(t[i]) for i in LONG_CHECK],
-        "check_poses": [T[i].tolist() for i in LONG_CHECK],
-    }
+    if len(t) <= STORE_LIMIT:
+        rec["times"] = [float(x) for x in t]
+        rec["poses"] = np.asarray(T, dtype=np.float64).tolist()
+        return rec
+    idx = sorted({0, 1, len(t) // 2, len(t) - 2, len(t) - 1})
+    rec["generated"] = f"scripts/make_corpus.py: make_case({name!r})"
+    rec["count"] = len(t)
+    rec["check_indices"] = idx
+    rec["check_times"] = [float(t[i]) for i in idx]
+    rec["check_poses"] = [T[i].tolist() for i in idx]
+    return rec
 
 
 def check_case(name: str, t: np.ndarray, T: np.ndarray, closed: bool) -> None:
@@ -526,11 +525,11 @@ def check_case(name: str, t: np.ndarray, T: np.ndarray, closed: bool) -> None:
 
 
 def load_case(path: Path) -> dict[str, Any]:
-    """A corpus file as arrays (``times`` (N,), ``poses`` (N, 4, 4)); the generated case is
+    """A corpus file as arrays (``times`` (N,), ``poses`` (N, 4, 4)); a generated case is
     made here and checked against its stored poses."""
     rec = json.loads(Path(path).read_text())
     if "generated" in rec:
-        t, T = long_run()
+        t, T = make_case(rec["name"])
         idx = rec["check_indices"]
         want = np.array(rec["check_poses"])
         if len(t) != rec["count"] or np.abs(T[idx] - want).max() > 1e-12 or np.abs(t[idx] - rec["check_times"]).max() > 1e-12:
@@ -552,7 +551,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--check", action="store_true", help="compare with the stored files, write nothing")
     args = ap.parse_args(argv)
     records = {name: case_record(name) for name in CASES}
-    records[LONG_NAME] = long_record()
     if args.check:
         bad = [n for n, r in records.items() if json.loads((CORPUS / f"{n}.json").read_text()) != r]
         stale = sorted({p.stem for p in CORPUS.glob("*.json")} - set(records))
@@ -564,7 +562,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         path = CORPUS / f"{name}.json"
         path.write_text(json.dumps(rec, separators=(",", ":")) + "\n")
         n = rec.get("count", len(rec.get("times", [])))
-        print(f"{path.relative_to(REPO)}: {n} poses, {path.stat().st_size / 1024:.0f} KB")
+        how = "made at load, a check stored" if "generated" in rec else "stored"
+        print(f"{path.relative_to(REPO)}: {n} poses ({how}), {path.stat().st_size / 1024:.0f} KB")
     return 0
 
 

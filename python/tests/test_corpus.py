@@ -103,17 +103,20 @@ def scipy_ratios(name: str) -> tuple[float, float]:
 def test_corpus_has_every_kind_and_matches_its_generator() -> None:
     kinds = {case(n)[2]["kind"] for n in NAMES}
     assert kinds >= {"smooth", "arm", "pick_and_place", "scara", "camera", "vehicle", "wrist", "coarse", "long"}
-    stored = set(NAMES)
-    assert stored == set(make_corpus.CASES) | {LONG}, "tests/data/corpus and scripts/make_corpus.py disagree"
+    assert set(NAMES) == set(make_corpus.CASES), "tests/data/corpus and scripts/make_corpus.py disagree"
     for name in make_corpus.CASES:
         t, T, rec = case(name)
         want = make_corpus.case_record(name)
+        assert {k: want[k] for k in ("kind", "closed", "quaternion_loop")} == {k: rec[k] for k in ("kind", "closed", "quaternion_loop")}
+        if "generated" in want:  # made at load: load_case compared it with the stored check
+            assert "generated" in rec and len(t) == want["count"] > make_corpus.STORE_LIMIT
+            continue
         assert np.array_equal(np.array(want["times"]), t), f"{name}: times differ from the generator's"
         # Bit for bit where the platform's libm agrees; to round-off anywhere.
         assert np.abs(np.array(want["poses"]) - T).max() <= 1e-13 * cm.size(T), f"{name}: poses differ"
-        assert want["closed"] == rec["closed"] and want["kind"] == rec["kind"]
     t, T, _ = case(LONG)
     assert len(t) == 10_000 and np.all(np.diff(t) > 0)
+    assert len(case("smooth_2001")[0]) == 2001
 
 
 @pytest.mark.parametrize("name", NAMES)
