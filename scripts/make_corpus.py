@@ -70,7 +70,8 @@ def exp_so3(r: np.ndarray) -> np.ndarray:
     safe = np.where(small, 1.0, theta)
     a = np.where(small, 1.0 - theta**2 / 6.0, np.sin(safe) / safe)
     b = np.where(small, 0.5 - theta**2 / 24.0, (1.0 - np.cos(safe)) / safe**2)
-    return np.eye(3) + a * k + b * (k @ k)
+    out: np.ndarray = np.eye(3) + a * k + b * (k @ k)
+    return out
 
 
 def rot_z(phi: np.ndarray | float) -> np.ndarray:
@@ -100,7 +101,8 @@ def orthonormalize(R: np.ndarray) -> np.ndarray:
     u, _, vt = np.linalg.svd(R)
     d = np.sign(np.linalg.det(u @ vt))
     u[..., :, 2] *= d[..., None]
-    return u @ vt
+    out: np.ndarray = u @ vt
+    return out
 
 
 def look_at(eye: np.ndarray, target: np.ndarray, up: Sequence[float] = (0.0, 0.0, 1.0)) -> np.ndarray:
@@ -118,7 +120,8 @@ def rest_to_rest(s: np.ndarray) -> np.ndarray:
     """The quintic rest-to-rest profile ``10 s^3 - 15 s^4 + 6 s^5`` on ``[0, 1]`` (zero velocity
     and acceleration at both ends), what point-to-point planners use."""
     s = np.clip(s, 0.0, 1.0)
-    return s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+    out: np.ndarray = s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+    return out
 
 
 def joint_moves(waypoints: np.ndarray, durations: Sequence[float], rate: float, dwell: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -527,7 +530,7 @@ def check_case(name: str, t: np.ndarray, T: np.ndarray, closed: bool) -> None:
 def load_case(path: Path) -> dict[str, Any]:
     """A corpus file as arrays (``times`` (N,), ``poses`` (N, 4, 4)); a generated case is
     made here and checked against its stored poses."""
-    rec = json.loads(Path(path).read_text())
+    rec: dict[str, Any] = json.loads(Path(path).read_text())
     if "generated" in rec:
         t, T = make_case(rec["name"])
         idx = rec["check_indices"]

@@ -58,7 +58,8 @@ def rotation_angles(Ra: F64, Rb: F64) -> F64:
         axis=-1,
     )
     c = 0.5 * (np.trace(rel, axis1=-2, axis2=-1) - 1.0)
-    return np.arctan2(s, c)
+    out: F64 = np.arctan2(s, c)
+    return out
 
 
 def chord_rates(poses: F64, t: F64) -> tuple[float, float]:

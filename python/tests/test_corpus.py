@@ -62,7 +62,7 @@ def _has_cubic() -> bool:
         sk.MotionSpline(np.stack([np.eye(4), np.eye(4)]), method="cubic")
     except TypeError:
         return False
-    except sk.StudyError:
+    except ValueError:  # any error of the construction itself: the keyword exists
         pass
     return True
 
