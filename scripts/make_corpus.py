@@ -355,6 +355,12 @@ def vehicle_parking(rate: float = 5.0) -> tuple[np.ndarray, np.ndarray]:
     return t, rigid(rot_z(a[:, 3]), np.stack([a[:, 1], a[:, 2], np.full(len(a), 0.5)], -1))
 
 
+#: The wrist's fixed centre (base frame) and the flange origin's offset from it (flange frame):
+#: the flange point ``-WRIST_OFFSET`` stays at ``WRIST_CENTRE``.
+WRIST_CENTRE = np.array([0.45, 0.1, 0.6])
+WRIST_OFFSET = np.array([0.0, 0.0, 0.1])
+
+
 def wrist(rate: float, seed: int, moves: int = 4) -> tuple[np.ndarray, np.ndarray]:
     """A spherical wrist (roll-pitch-roll about a fixed centre at (0.45, 0.1, 0.6) m) moving by
     rest-to-rest joint moves between random configurations; the flange origin is 0.1 m from
@@ -365,9 +371,7 @@ def wrist(rate: float, seed: int, moves: int = 4) -> tuple[np.ndarray, np.ndarra
     t, q = joint_moves(wp, durations.tolist(), rate)
     ex, ez = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0])
     R = exp_so3(q[:, 0:1] * ez) @ exp_so3(q[:, 1:2] * ex) @ exp_so3(q[:, 2:3] * ez)
-    centre = np.array([0.45, 0.1, 0.6])
-    offset = np.array([0.0, 0.0, 0.1])
-    return t, rigid(R, centre + R @ offset)
+    return t, rigid(R, WRIST_CENTRE + R @ WRIST_OFFSET)
 
 
 def coarse(n: int, seed: int, dt: float = 1.0) -> tuple[np.ndarray, np.ndarray]:

@@ -258,6 +258,24 @@ def test_corpus_agrees_with_the_numpy_reference(name: str) -> None:
     assert dxi[:, 3:].max() <= 1e-9 * max(cv + cw * scale, 1e-300), f"{name}: linear velocities differ"
 
 
+@needs_cubic
+@pytest.mark.parametrize("name", [n for n in DENSE if case(n)[2]["kind"] in ("wrist", "vehicle", "scara")])
+def test_corpus_spherical_and_planar_data_keep_their_kind(name: str) -> None:
+    """A wrist's motion keeps its centre fixed, a vehicle's stays in its plane, a SCARA's
+    turns about the vertical only, between the poses too."""
+    t, T, rec = case(name)
+    M = default_motion(name).matrices(cm.dense(t, 16))
+    scale = cm.size(T)
+    if rec["kind"] == "wrist":
+        centre = M[:, :3, :3] @ -make_corpus.WRIST_OFFSET + M[:, :3, 3]
+        assert np.abs(centre - make_corpus.WRIST_CENTRE).max() <= 1e-12 * scale
+    else:
+        axis = M[:, 2, :3]  # the image of the body's z axis, row 3 of R: (0, 0, ±1) throughout
+        assert np.abs(np.abs(axis) - [0.0, 0.0, 1.0]).max() <= 1e-12
+        if rec["kind"] == "vehicle":
+            assert np.abs(M[:, 2, 3] - T[0, 2, 3]).max() <= 1e-12 * scale
+
+
 # --------------------------------------------------------------------------------------------
 # End conditions
 # --------------------------------------------------------------------------------------------
