@@ -46,3 +46,6 @@ if [ -f scripts/test-python.sh ]; then
     step "Python: build the wheel, pytest, stubtest"
     bash scripts/test-python.sh
 fi
+
+step "packages: the crate, the sdist and the wheel build and pass from their own archives"
+bash scripts/check-packages.sh
