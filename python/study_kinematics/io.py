@@ -432,7 +432,7 @@ def _check_times(
         i = int(back[0]) + 1
         raise TrajectoryError(
             path,
-            f"time stamps must increase: {times[i]!r} follows {times[i - 1]!r} ({where(i - 1)})",
+            f"time stamps must increase: {float(times[i])!r} follows {float(times[i - 1])!r} ({where(i - 1)})",
             line=line_of(i),
             index=i,
         )
@@ -443,7 +443,7 @@ def _check_times(
             i = int(same[0])
             raise TrajectoryError(
                 path,
-                f"the time stamp {times[i]!r} repeats that of {where(i - 1)} (duplicates='drop' drops such poses)",
+                f"the time stamp {float(times[i])!r} repeats that of {where(i - 1)} (duplicates='drop' drops such poses)",
                 line=line_of(i),
                 index=i,
             )
@@ -651,23 +651,29 @@ def _split_header(header: str) -> tuple[str | None, list[str]]:
 
 def _read_csv(path: str, text: str, tolerance: float, duplicates: str, notes: _Notes, progress: Progress | None) -> Trajectory:
     lines = text.splitlines()
-    # The header is the last line of names before the first line of numbers; lines starting
-    # with "#" before it are comments, unless there is no other (EuRoC's "#timestamp,...").
-    header_no = hashed = None
+    # The header is the first line naming at least three known columns; lines before it are
+    # comments (it may itself start with "#" or "%", as EuRoC's and ROS's do).
+    header_no = None
     for no, line in enumerate(lines):
         s = line.strip()
         if not s:
             continue
-        if _is_number(re.split(r"[,;\t ]", s.lstrip("#%").strip())[0]):
-            break
-        if s[0] in "#%":
-            hashed = no
-        else:
+        fields = _split_header(s)[1]
+        if all(_is_number(f) for f in fields):
+            break  # data before any header
+        known = 0
+        for f in fields:
+            try:
+                known += _column_role(f)[0] is not None
+            except ValueError:
+                known += 1  # a time column with an unknown unit: reported below
+        if known >= 3:
             header_no = no
+            break
     if header_no is None:
-        header_no = hashed
-    if header_no is None:
-        raise TrajectoryError(path, "no header line naming the columns (x, y, z, qx, qy, qz, qw; t)", line=1)
+        raise TrajectoryError(
+            path, "no header line naming the columns (x, y, z, qx, qy, qz, qw and t; see study_kinematics.io)", line=1
+        )
     sep, names = _split_header(lines[header_no].strip())
     roles: dict[str, int] = {}
     scale = 1.0
