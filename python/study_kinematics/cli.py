@@ -278,6 +278,8 @@ def _verdict(q: dict[str, float]) -> str:
 
 def _import_plot() -> Any:
     try:
+        import matplotlib  # noqa: F401  (plot imports it only when drawing)
+
         from . import plot
     except ImportError as e:
         raise DataError(f"--plot needs matplotlib ({e}); install it with pip install 'study-kinematics[plot]'") from e
@@ -610,7 +612,11 @@ class _Formatter(argparse.HelpFormatter):
             if "\n" in para.strip():
                 paragraphs.append("\n".join(indent + line for line in para.splitlines()))
             else:
-                paragraphs.append(textwrap.fill(" ".join(para.split()), width, initial_indent=indent, subsequent_indent=indent))
+                paragraphs.append(
+                    textwrap.fill(
+                        " ".join(para.split()), width, initial_indent=indent, subsequent_indent=indent, break_on_hyphens=False
+                    )
+                )
         return "\n\n".join(paragraphs)
 
 
