@@ -203,6 +203,8 @@ pub enum Error {
         /// (the weights `<a_i, a_j>` have mixed signs), the usual cause; the loop is then a
         /// property of Algorithm 1 on these data, not of the sampling.
         handedness_changes: bool,
+        /// The parameter of the witness: a point where the speed ratio is `ratio`.
+        parameter: f64,
     },
     /// The motion's curve evaluates to (numerically) the zero vector at the parameter: its
     /// coefficients cancel there, and the pose is undefined.
@@ -235,6 +237,19 @@ pub enum Error {
     InvalidOptions {
         /// What is wrong.
         reason: &'static str,
+    },
+    /// The swing check ([`crate::MotionOptions`]' `max_speed_ratio`) could neither prove
+    /// that segment `segment`'s speed ratio stays within the limit nor find a point where it
+    /// exceeds it, within its depth and budget of subdivisions: the motion is rejected, never
+    /// accepted on an undecided verdict. Its speed ratio near `parameter` is at most `bound`
+    /// and within rounding of the limit (or the limit is NaN).
+    SpeedRatioUndecided {
+        /// The segment concerned.
+        segment: usize,
+        /// The middle of the subinterval left undecided.
+        parameter: f64,
+        /// The upper bound of the speed ratio left there.
+        bound: f64,
     },
 }
 
@@ -329,10 +344,10 @@ impl fmt::Display for Error {
                 f,
                 "storage too small: {needed} segments needed, room for {capacity}"
             ),
-            Error::MotionSwings { segment, ratio, handedness_changes } => {
+            Error::MotionSwings { segment, ratio, handedness_changes, parameter } => {
                 write!(
                     f,
-                    "segment {segment} of the motion swings away between the poses: its speed reaches {ratio:.1} times the chord"
+                    "segment {segment} of the motion swings away between the poses: its speed reaches {ratio:.1} times the chord (at t = {parameter})"
                 )?;
                 if handedness_changes {
                     f.write_str(
@@ -356,6 +371,10 @@ impl fmt::Display for Error {
             Error::CurveMeetsExceptionalSpace { segment } => write!(
                 f,
                 "segment {segment} passes through the exceptional 3-space G^u: the motion escapes to infinity"
+            ),
+            Error::SpeedRatioUndecided { segment, parameter, bound } => write!(
+                f,
+                "the swing check of segment {segment} is undecided: near t = {parameter} its speed ratio is at most {bound:.3}, but it could be proved neither within the limit nor above it (a ratio within rounding of max_speed_ratio): rejected; raise or lower max_speed_ratio slightly"
             ),
             Error::NotClosed { distance } => write!(
                 f,

@@ -2,6 +2,7 @@
 //! ([`MotionCurve`](crate::MotionCurve)), the owning [`MotionSpline`](crate::MotionSpline)
 //! and the [`quality`] of a motion.
 
+pub(crate) mod certificate;
 pub(crate) mod cursor;
 pub(crate) mod curve;
 #[cfg(feature = "alloc")]

@@ -1,0 +1,530 @@
+//! The certificate behind the swing gate and the quality report: upper bounds of a piece's
+//! speed and of its skew `|d|² / |p|²` from Bernstein coefficients, refined by subdividing the
+//! piece until they settle a question (branch and bound on a fixed-depth stack: no allocation).
+//!
+//! # The bound on one subinterval
+//! Take a piece's Bézier points restricted to `[s0, s1] ⊂ [0, 1]` (blossoming, §"Quartic" in
+//! [`crate::geometry::quartic`]), `q_0 … q_4`, in the local parameter `u ∈ [0, 1]`,
+//! `w = s1 - s0`. With `c = p + d e`, the body twist of the motion through eq. (7) is that of
+//! the projection `π(c) = (p, d - μ p)`, `μ = p·d / |p|²` (ERRATA section 4; the identity on
+//! `M6`):
+//!
+//! `ω = 2 vec(ṗ p̄) / |p|²`, `v = 2 [vec(ṗ d̄ + ḋ p̄) - 2 μ vec(ṗ p̄)] / |p|²`
+//!
+//! (put `π(c)` and its derivative into the on-`M6` formula `2 ċ c̄ / |p|²`; the terms with `μ'`
+//! are real and drop out of the vector part). The numerators `N_p = vec(ṗ p̄)` and
+//! `N_d = vec(ṗ d̄ + ḋ p̄)` are polynomials of degree 7 in `u`, `g = |p|²` and `h = p·d` of
+//! degree 8; their Bernstein coefficients are exact products of the `q_i` (ten biquaternion
+//! products, by antisymmetry of `vec(q_k q̄_i)`). A polynomial lies in the convex hull of its
+//! Bernstein coefficients, so with any constant `μ0`:
+//!
+//! - `|p(u)|² ≥ g_lo = max(min_k g_k, m²)`, where `m = min_i p_i·n` for the unit `n` along
+//!   `Σ p_i` (all primal parts beyond a plane through neither side of 0);
+//! - `|μ(u) - μ0| ≤ Δ = max_k |h_k - μ0 g_k| / g_lo`;
+//! - `|(N_p, (N_d - 2 μ N_p) / L)| ≤ max_k |V_k| + 2 Δ max_k |N_p,k| / L`, with the
+//!   degree-7 coefficients `V_k = (N_p,k, (N_d,k - 2 μ0 N_p,k) / L)`;
+//!
+//! and the speed `sqrt(|ω|² + |v|² / L²)` in `s` is at most
+//! `2 (max_k |V_k| + 2 Δ max_k |N_p,k| / L) / (g_lo w)`. `μ0 = Σ h_k / Σ g_k` (the means of
+//! `h` and `g`); on `M6`, `h ≡ 0` and `Δ` vanishes. Under subdivision the coefficients
+//! converge to the values (`O(w²)`) and `Δ → 0` (`O(w)`), so the bound tends to the speed
+//! itself: every question that is not exactly on the limit is settled at some depth.
+//!
+//! Rounding is paid for explicitly: every coefficient carries an absolute allowance of
+//! `ROUNDING ε` times the products of the control points' sizes it is made of (primal and
+//! dual parts separately, so that a change of the unit of length changes nothing); the
+//! allowance of the derivative grows like `1/w` (the differences of nearby control points),
+//! which is what ends the refinement in `f32` first.
+
+use crate::algebra::kernel::{clear_of_gu, matrix_of, translation_part};
+use crate::geometry::quartic::BINOM4;
+use crate::{Biquaternion, Real, Segment};
+
+/// `C(3, j)`.
+const BINOM3: [f64; 4] = [1.0, 3.0, 3.0, 1.0];
+/// `C(7, k)`.
+const BINOM7: [f64; 8] = [1.0, 7.0, 21.0, 35.0, 35.0, 21.0, 7.0, 1.0];
+/// `C(8, k)`.
+const BINOM8: [f64; 9] = [1.0, 8.0, 28.0, 56.0, 70.0, 56.0, 28.0, 8.0, 1.0];
+
+/// The rounding allowance, in units of `ε` times the size of the products a coefficient is
+/// made of (a few tens of roundings per coefficient, doubled).
+const ROUNDING: f64 = 128.0;
+
+/// The deepest subdivision: subintervals of `2^-depth` of a knot interval (`f64`: 2^-36,
+/// `f32`: 2^-18, where the derivative's rounding allowance already exceeds most speeds).
+pub(crate) fn max_depth<T: Real>() -> u32 {
+    if T::EPSILON.to_f64() > 1e-10 { 18 } else { 36 }
+}
+/// Room for the depth-first stack: at most `max_depth + 1` subintervals wait at once.
+const STACK: usize = 37;
+
+/// Subintervals examined per piece before the gate gives up (undecided, never accepted).
+pub(crate) const GATE_BUDGET: usize = 2048;
+/// Subintervals examined per piece by the quality report.
+pub(crate) const REPORT_BUDGET: usize = 4096;
+/// The report refines until its upper bounds are within this relative distance of the values
+/// found at points (1%), or the budget ends.
+pub(crate) const REPORT_TOLERANCE: f64 = 0.01;
+/// Samples per knot interval of the gate's first search for a witness (only on pieces whose
+/// depth-0 bound exceeds the limit).
+const WITNESS_SAMPLES: usize = 16;
+
+/// Upper bounds over one subinterval.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Bounds<T> {
+    /// Of the speed `sqrt(|ω|² + |v|²/L²)` in the piece's parameter `s ∈ [0, 1]`.
+    pub(crate) speed: T,
+    /// Of the skew `|d|² / |p|²` of the piece's point (zero unless asked for).
+    pub(crate) skew: T,
+}
+
+/// The Bézier points of the piece `b` (over `s ∈ [0, 1]`) restricted to `[s0, s1]`, by
+/// blossoming: `q_k = blossom(s0^{4-k}, s1^k)`.
+pub(crate) fn restrict<T: Real>(b: &[[T; 8]; 5], s0: T, s1: T) -> [[T; 8]; 5] {
+    core::array::from_fn(|k| {
+        let mut p = *b;
+        for level in 0..4 {
+            let u = if level < 4 - k { s0 } else { s1 };
+            for i in 0..4 - level {
+                for c in 0..8 {
+                    p[i][c] = p[i][c] + u * (p[i + 1][c] - p[i][c]);
+                }
+            }
+        }
+        p[0]
+    })
+}
+
+/// The point `c(s)` and derivative `dc/ds` of the quartic with Bézier points `b` (de Casteljau).
+pub(crate) fn eval<T: Real>(b: &[[T; 8]; 5], s: T) -> ([T; 8], [T; 8]) {
+    let mut p = *b;
+    for level in 0..3 {
+        for i in 0..4 - level {
+            for c in 0..8 {
+                p[i][c] = p[i][c] + s * (p[i + 1][c] - p[i][c]);
+            }
+        }
+    }
+    let four = T::from_f64(4.0);
+    let mut c = [T::ZERO; 8];
+    let mut dc = [T::ZERO; 8];
+    for k in 0..8 {
+        c[k] = p[0][k] + s * (p[1][k] - p[0][k]);
+        dc[k] = four * (p[1][k] - p[0][k]);
+    }
+    (c, dc)
+}
+
+fn sq3<T: Real>(v: [T; 3]) -> T {
+    v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+}
+
+fn dot4<T: Real>(a: &[T], b: &[T]) -> T {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+}
+
+/// The bounds over the subinterval with Bézier points `q` and width `w` (in `s`); `None` if
+/// `|p|` cannot be bounded away from 0 there (then the curve may come close to `G^u`).
+pub(crate) fn bound<T: Real>(
+    q: &[[T; 8]; 5],
+    w: T,
+    inv_len: T,
+    want_skew: bool,
+) -> Option<Bounds<T>> {
+    let eps = T::EPSILON * T::from_f64(ROUNDING);
+    // Sizes of the primal and dual parts.
+    let (mut pp2, mut dd2) = (T::ZERO, T::ZERO);
+    for qi in q {
+        pp2 = pp2.max(dot4(&qi[..4], &qi[..4]));
+        dd2 = dd2.max(dot4(&qi[4..], &qi[4..]));
+    }
+    let (pp, dd) = (pp2.sqrt(), dd2.sqrt());
+    if !(pp2.is_finite() && dd2.is_finite()) {
+        return None;
+    }
+    // g = |p|², h = p·d (and e = |d|² for the skew) in Bernstein form of degree 8.
+    let mut g = [T::ZERO; 9];
+    let mut h = [T::ZERO; 9];
+    let mut e = [T::ZERO; 9];
+    for i in 0..5 {
+        for j in 0..5 {
+            let f = T::from_f64(BINOM4[i] * BINOM4[j] / BINOM8[i + j]);
+            if j >= i {
+                let f2 = if j > i { f + f } else { f };
+                g[i + j] += f2 * dot4(&q[i][..4], &q[j][..4]);
+                if want_skew {
+                    e[i + j] += f2 * dot4(&q[i][4..], &q[j][4..]);
+                }
+            }
+            h[i + j] += f * dot4(&q[i][..4], &q[j][4..]);
+        }
+    }
+    // The lower bound of |p|²: the smallest coefficient, or the supporting plane.
+    let mut n = [T::ZERO; 4];
+    for qi in q {
+        for k in 0..4 {
+            n[k] += qi[k];
+        }
+    }
+    let nn = dot4(&n, &n).sqrt();
+    let plane = if nn > T::ZERO && nn.is_finite() {
+        let m = q.iter().fold(T::from_f64(f64::INFINITY), |m, qi| {
+            m.min(dot4(&qi[..4], &n) / nn)
+        });
+        if m > T::ZERO { m * m } else { T::ZERO }
+    } else {
+        T::ZERO
+    };
+    let gmin = g.iter().fold(T::from_f64(f64::INFINITY), |m, v| m.min(*v));
+    let g_lo = gmin.max(plane) - eps * pp2;
+    let tiny = T::EPSILON * T::from_f64(64.0);
+    if !(g_lo > tiny * tiny * (pp2 + dd2) && g_lo > T::MIN_POSITIVE / T::EPSILON) {
+        return None;
+    }
+    // μ0 and Δ.
+    let (sg, sh) = (
+        g.iter().fold(T::ZERO, |a, v| a + *v),
+        h.iter().fold(T::ZERO, |a, v| a + *v),
+    );
+    let mu0 = sh / sg;
+    let dev = (0..9).fold(T::ZERO, |m, k| m.max((h[k] - mu0 * g[k]).abs()));
+    let delta = (dev + eps * (pp * dd + mu0.abs() * pp2)) / g_lo;
+    // The vector parts of q_k q̄_i: antisymmetric in (i, k), 0 for i = k.
+    let mut pair = [[[T::ZERO; 6]; 5]; 5];
+    for i in 0..5 {
+        for k in i + 1..5 {
+            let y = Biquaternion::from_array(q[k]) * Biquaternion::from_array(q[i]).conjugate();
+            let (vp, vd) = (y.primal.vector(), y.dual.vector());
+            let v = [vp[0], vp[1], vp[2], vd[0], vd[1], vd[2]];
+            pair[i][k] = v;
+            pair[k][i] = v.map(|x| -x);
+        }
+    }
+    // N = vec(ċ c̄) in u (degree 7): 4 Σ B_j^3 B_i^4 (q_{j+1} - q_j) q̄_i.
+    let mut nv = [[T::ZERO; 6]; 8];
+    for j in 0..4 {
+        for i in 0..5 {
+            let f = T::from_f64(4.0 * BINOM4[i] * BINOM3[j] / BINOM7[i + j]);
+            for k in 0..6 {
+                nv[i + j][k] += f * (pair[i][j + 1][k] - pair[i][j][k]);
+            }
+        }
+    }
+    let (mut v2, mut wp2) = (T::ZERO, T::ZERO);
+    let mu2 = mu0 + mu0;
+    for c in &nv {
+        let np = [c[0], c[1], c[2]];
+        let nd = [
+            (c[3] - mu2 * c[0]) * inv_len,
+            (c[4] - mu2 * c[1]) * inv_len,
+            (c[5] - mu2 * c[2]) * inv_len,
+        ];
+        let a = sq3(np);
+        wp2 = wp2.max(a);
+        v2 = v2.max(a + sq3(nd));
+    }
+    let err = eps * (pp2 + (pp * dd + mu2.abs() * pp2) * inv_len);
+    let wp = wp2.sqrt() + eps * pp2;
+    let grow = T::ONE + T::from_f64(16.0) * T::EPSILON;
+    let speed = T::TWO * (v2.sqrt() + err + T::TWO * delta * wp * inv_len) / (g_lo * w) * grow;
+    let skew = if want_skew {
+        let emax = e.iter().fold(T::ZERO, |m, v| m.max(*v));
+        (emax + eps * dd2) / g_lo * grow
+    } else {
+        T::ZERO
+    };
+    if speed.is_finite() && skew.is_finite() {
+        Some(Bounds { speed, skew })
+    } else {
+        None
+    }
+}
+
+/// The squared speed `|ω|² + |v|² / L²` (`inv_len2 = 1 / L²`) of the motion through the curve
+/// point `c` with derivative `dc`, from the body twist of its projection onto `M6` (see the
+/// module documentation), and the skew `|d|² / |p|²`; `None` on `G^u` or on overflow.
+///
+/// Three quaternion products, no square root and no pose.
+#[inline]
+pub(crate) fn squared_speed<T: Real>(c: &[T; 8], dc: &[T; 8], inv_len2: T) -> Option<(T, T)> {
+    let a = Biquaternion::from_array(*c);
+    let da = Biquaternion::from_array(*dc);
+    let pp = a.primal.norm_squared();
+    let dd = a.dual.norm_squared();
+    if !clear_of_gu(pp, dd) {
+        return None;
+    }
+    let y = da * a.conjugate();
+    let ip = T::ONE / pp;
+    let mu2 = T::TWO * a.primal.dot(a.dual) * ip;
+    let (np, nd) = (y.primal.vector(), y.dual.vector());
+    let v = [0, 1, 2].map(|k| nd[k] - mu2 * np[k]);
+    let s2 = T::from_f64(4.0) * ip * ip * (sq3(np) + sq3(v) * inv_len2);
+    if s2.is_finite() {
+        Some((s2, dd * ip))
+    } else {
+        None
+    }
+}
+
+/// A lower bound of [`chord`] between the poses of two Study points (with `|p| > 0`): the
+/// rotation angle `θ ≥ 4 sin(θ/4) = 2 |q̂_a - q̂_b|` for the unit primal parts, signs aligned,
+/// and the distance of the positions of eq. (7), less an allowance for rounding.
+pub(crate) fn chord_at_least<T: Real>(a: &[T; 8], b: &[T; 8], len: T) -> T {
+    let pa = dot4(&a[..4], &a[..4]);
+    let pb = dot4(&b[..4], &b[..4]);
+    let (ia, ib) = (T::ONE / pa.sqrt(), T::ONE / pb.sqrt());
+    let dot = dot4(&a[..4], &b[..4]);
+    let ib = if dot < T::ZERO { -ib } else { ib };
+    let mut dq = T::ZERO;
+    for k in 0..4 {
+        let d = a[k] * ia - b[k] * ib;
+        dq += d * d;
+    }
+    let theta = T::TWO * dq.sqrt();
+    let (ta, tb) = (
+        translation_part(a, T::TWO / pa),
+        translation_part(b, T::TWO / pb),
+    );
+    let d = [ta[0] - tb[0], ta[1] - tb[1], ta[2] - tb[2]];
+    let dist2 = sq3(d) / (len * len);
+    let size = (sq3(ta).sqrt() + sq3(tb).sqrt()) / len;
+    (theta * theta + dist2).sqrt() - T::from_f64(16.0) * T::EPSILON * (T::ONE + size)
+}
+
+/// `sqrt(θ² + (|Δp| / L)²)` between two pose matrices.
+pub(crate) fn chord<T: Real>(a: &[[T; 4]; 4], b: &[[T; 4]; 4], len: T) -> T {
+    // cos θ = (tr(Aᵀ B) - 1) / 2, sin θ from the skew part: θ = atan2(|skew|, cos).
+    let mut tr = T::ZERO;
+    let mut m = [[T::ZERO; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            m[i][j] = a[0][i] * b[0][j] + a[1][i] * b[1][j] + a[2][i] * b[2][j];
+        }
+        tr += m[i][i];
+    }
+    let s = [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1]];
+    let sin2 = sq3(s).sqrt();
+    let theta = sin2.atan2(tr - T::ONE);
+    let d = [a[0][3] - b[0][3], a[1][3] - b[1][3], a[2][3] - b[2][3]];
+    let dist = sq3(d).sqrt() / len;
+    (theta * theta + dist * dist).sqrt()
+}
+
+/// The smallest chord of the definition of the speed ratio, `10³ ε`: poses closer than that
+/// count as that far apart.
+pub(crate) fn chord_floor<T: Real>() -> T {
+    T::EPSILON * T::from_f64(1e3)
+}
+
+/// One knot interval (a Bézier piece) prepared for bounds and point values.
+pub(crate) struct Piece<T> {
+    /// Bézier points over `s ∈ [0, 1]`.
+    pub(crate) b: [[T; 8]; 5],
+    start: T,
+    span: T,
+    inv_len: T,
+    inv_len2: T,
+    /// The chord between the end poses, floored at [`chord_floor`].
+    pub(crate) chord: T,
+    /// A lower bound of it (floored the same way).
+    chord_lo: T,
+}
+
+/// What the gate found on one piece.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Verdict<T> {
+    /// Proved: the speed ratio is at most the limit everywhere on the piece.
+    Accept,
+    /// A point (parameter `at`) whose speed ratio `ratio` exceeds the limit.
+    Swings { ratio: T, at: T },
+    /// A point on (numerically at) `G^u`.
+    MeetsGu { at: T },
+    /// Neither proved nor refuted within the depth and budget: `bound` is the upper bound of
+    /// the speed ratio left on the subinterval around `at`.
+    Undecided { bound: T, at: T },
+}
+
+/// The report on one piece: values at points (lower bounds of the maxima) and certified upper
+/// bounds.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Report<T> {
+    /// The largest speed ratio found at a point, and its parameter.
+    pub(crate) ratio: T,
+    pub(crate) at: T,
+    /// The certified upper bound of the speed ratio (`∞` if the budget ran out near `G^u`).
+    pub(crate) ratio_upper: T,
+    /// The largest skew found at a point, and its certified upper bound.
+    pub(crate) skew: T,
+    pub(crate) skew_upper: T,
+}
+
+/// The margin to `G^u` of a skew: `|p| / (|p| + |d|)`.
+pub(crate) fn margin_of_skew<T: Real>(skew: T) -> T {
+    T::ONE / (T::ONE + skew.sqrt())
+}
+
+impl<T: Real> Piece<T> {
+    /// The piece `k` of `segment` with the length scale `len`; `None` if an end lies on
+    /// `G^u`.
+    pub(crate) fn new(segment: &Segment<T>, k: usize, len: T) -> Option<Self> {
+        let q = &segment.pieces[k];
+        let w = &q.weighted;
+        let (ma, mb) = (matrix_of(&w[0]).ok()?, matrix_of(&w[4]).ok()?);
+        let floor = chord_floor::<T>();
+        Some(Self {
+            b: q.bezier_points(),
+            start: q.start,
+            span: q.end - q.start,
+            inv_len: T::ONE / len,
+            inv_len2: T::ONE / (len * len),
+            chord: chord(&ma, &mb, len).max(floor),
+            chord_lo: chord_at_least(&w[0], &w[4], len).max(floor),
+        })
+    }
+
+    /// The global parameter of the local `s`.
+    pub(crate) fn parameter(&self, s: T) -> T {
+        self.start + self.span * s
+    }
+
+    /// The speed ratio and skew at `s`; `None` on `G^u`.
+    pub(crate) fn at(&self, s: T) -> Option<(T, T)> {
+        let (c, dc) = eval(&self.b, s);
+        let (s2, skew) = squared_speed(&c, &dc, self.inv_len2)?;
+        Some((s2.sqrt() / self.chord, skew))
+    }
+
+    fn bounds(&self, s0: T, s1: T, want_skew: bool) -> Option<Bounds<T>> {
+        let q = if s0 == T::ZERO && s1 == T::ONE {
+            self.b
+        } else {
+            restrict(&self.b, s0, s1)
+        };
+        bound(&q, s1 - s0, self.inv_len, want_skew)
+    }
+
+    /// `true` if the bound over the whole piece proves the limit (the gate's cheap case).
+    #[cfg(test)]
+    pub(crate) fn settles_at_depth_zero(&self, limit: T) -> bool {
+        self.bounds(T::ZERO, T::ONE, false)
+            .is_some_and(|b| b.speed <= limit * self.chord_lo)
+    }
+
+    /// The gate on this piece: accept only what the bound proves (see [`Verdict`]).
+    pub(crate) fn certify(&self, limit: T) -> Verdict<T> {
+        let threshold = limit * self.chord_lo;
+        let mut stack = [(T::ZERO, T::ONE, 0u32); STACK];
+        let mut top = 1;
+        let mut budget = GATE_BUDGET;
+        let mut searched = false;
+        let depth_limit = max_depth::<T>();
+        while top > 0 {
+            top -= 1;
+            let (s0, s1, depth) = stack[top];
+            let b = self.bounds(s0, s1, false);
+            if let Some(b) = b
+                && b.speed <= threshold
+            {
+                continue;
+            }
+            let mid = (s0 + s1) * T::HALF;
+            let undecided = Verdict::Undecided {
+                bound: b.map_or(T::from_f64(f64::INFINITY), |b| b.speed / self.chord_lo),
+                at: self.parameter(mid),
+            };
+            // Look for a witness: first a few samples of the whole piece, then the midpoint
+            // of every subinterval the bound does not settle.
+            let check = |s: T| match self.at(s) {
+                None => Some(Verdict::MeetsGu {
+                    at: self.parameter(s),
+                }),
+                Some((r, _)) if r > limit => Some(Verdict::Swings {
+                    ratio: r,
+                    at: self.parameter(s),
+                }),
+                _ => None,
+            };
+            if !searched {
+                searched = true;
+                let inv = T::ONE / T::from_usize(WITNESS_SAMPLES);
+                for j in 0..=WITNESS_SAMPLES {
+                    if let Some(v) = check(T::from_usize(j) * inv) {
+                        return v;
+                    }
+                }
+            } else if let Some(v) = check(mid) {
+                return v;
+            }
+            if depth >= depth_limit || budget < 2 || top + 2 > STACK {
+                return undecided;
+            }
+            budget -= 2;
+            stack[top] = (mid, s1, depth + 1);
+            stack[top + 1] = (s0, mid, depth + 1);
+            top += 2;
+        }
+        Verdict::Accept
+    }
+
+    /// The report on this piece from `samples + 1` evenly spaced samples, refined by branch
+    /// and bound until the upper bounds are within [`REPORT_TOLERANCE`] of the values found
+    /// (or the budget ends: then the upper bounds are those left). `None` if a point examined
+    /// lies on `G^u`.
+    pub(crate) fn report(&self, samples: usize) -> Option<Report<T>> {
+        let samples = samples.max(2);
+        let inv = T::ONE / T::from_usize(samples);
+        let mut rep = Report {
+            ratio: T::ZERO,
+            at: self.start,
+            ratio_upper: T::ZERO,
+            skew: T::ZERO,
+            skew_upper: T::ZERO,
+        };
+        let found = |s: T, rep: &mut Report<T>| -> Option<()> {
+            let (r, skew) = self.at(s)?;
+            if r > rep.ratio {
+                rep.ratio = r;
+                rep.at = self.parameter(s);
+            }
+            rep.skew = rep.skew.max(skew);
+            Some(())
+        };
+        for j in 0..=samples {
+            found(T::from_usize(j) * inv, &mut rep)?;
+        }
+        let tol = T::from_f64(REPORT_TOLERANCE);
+        let inf = T::from_f64(f64::INFINITY);
+        let mut stack = [(T::ZERO, T::ONE, 0u32); STACK];
+        let mut top = 1;
+        let mut budget = REPORT_BUDGET;
+        let depth_limit = max_depth::<T>();
+        while top > 0 {
+            top -= 1;
+            let (s0, s1, depth) = stack[top];
+            let (ru, su) = match self.bounds(s0, s1, true) {
+                Some(b) => (b.speed / self.chord_lo, b.skew),
+                None => (inf, inf),
+            };
+            let ratio_settled = ru <= rep.ratio * (T::ONE + tol) + T::EPSILON;
+            let skew_settled = margin_of_skew(su) >= margin_of_skew(rep.skew) * (T::ONE - tol);
+            let exhausted = depth >= depth_limit || budget < 2 || top + 2 > STACK;
+            if (ratio_settled && skew_settled) || exhausted {
+                rep.ratio_upper = rep.ratio_upper.max(ru);
+                rep.skew_upper = rep.skew_upper.max(su);
+                continue;
+            }
+            let mid = (s0 + s1) * T::HALF;
+            found(mid, &mut rep)?;
+            budget -= 2;
+            stack[top] = (mid, s1, depth + 1);
+            stack[top + 1] = (s0, mid, depth + 1);
+            top += 2;
+        }
+        // A bound is never below a value it bounds (rounding aside).
+        rep.ratio_upper = rep.ratio_upper.max(rep.ratio);
+        rep.skew_upper = rep.skew_upper.max(rep.skew);
+        Some(rep)
+    }
+}
