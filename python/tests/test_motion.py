@@ -212,8 +212,14 @@ def test_poses_quality_and_pickling(ur5_poses: dict[str, object]) -> None:
     m = sk.MotionSpline(P, t, continuity="GC1", design_parameters=None)
     np.testing.assert_allclose(m.poses, P, atol=1e-12)
     q = m.quality()
-    assert set(q) == {"exceptional_margin", "speed_ratio", "worst_parameter"}
+    assert set(q) == {
+        "exceptional_margin", "speed_ratio", "worst_parameter", "speed_ratio_upper", "exceptional_margin_lower",
+    }
     assert 0 < q["exceptional_margin"] <= 1.0 + 1e-12 and 0 < q["speed_ratio"] <= 25.0
+    # Certified: the bounds enclose the values found at points, within 1% when refined.
+    assert q["speed_ratio"] <= q["speed_ratio_upper"] <= 1.01 * q["speed_ratio"] + 1e-12
+    assert 0 < q["exceptional_margin_lower"] <= q["exceptional_margin"]
+    assert m.quality(samples=256)["speed_ratio_upper"] >= m.quality(samples=4)["speed_ratio"]
     assert t[0] <= q["worst_parameter"] <= t[-1]
     back = pickle.loads(pickle.dumps(m))
     assert back.continuity == "GC1" and back.image == m.image

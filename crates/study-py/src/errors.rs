@@ -48,7 +48,7 @@ pyo3::create_exception!(
     study_kinematics,
     DegenerateError,
     StudyError,
-    "A degenerate configuration: conditions (17) fail (conjugate points on the quadric), the motion swings away between the poses (max_speed_ratio), or it meets G^u."
+    "A degenerate configuration: conditions (17) fail (conjugate points on the quadric), the motion swings away between the poses (max_speed_ratio; kind SpeedRatioUndecided when the certified check could not decide), or it meets G^u."
 );
 pyo3::create_exception!(
     study_kinematics,
@@ -116,6 +116,9 @@ pub fn classify(e: &Error) -> (Class, &'static str, Option<usize>) {
         ),
         Error::ImageMismatch { pose, .. } => (Class::Image, "ImageMismatch", Some(pose)),
         Error::MotionSwings { segment, .. } => (Class::Degenerate, "MotionSwings", Some(segment)),
+        Error::SpeedRatioUndecided { segment, .. } => {
+            (Class::Degenerate, "SpeedRatioUndecided", Some(segment))
+        }
         Error::InvalidData { .. } => (Class::Format, "InvalidData", None),
         Error::CapacityExceeded { .. } => (Class::Base, "CapacityExceeded", None),
         // The core's enum is non-exhaustive: a new variant is still a StudyError.
@@ -259,6 +262,14 @@ mod tests {
                     pose: 4,
                 },
                 Class::Image,
+            ),
+            (
+                Error::SpeedRatioUndecided {
+                    segment: 1,
+                    parameter: 2.5,
+                    bound: 25.0,
+                },
+                Class::Degenerate,
             ),
             (Error::InvalidData { reason: "tampered" }, Class::Format),
             (

@@ -500,11 +500,15 @@ impl PyMotionSpline {
         to_numpy(py, vec![m.len(), 4, 4], flat2(m))
     }
 
-    /// The motion's quality from ``samples`` samples per knot interval, as a dict:
-    /// ``exceptional_margin`` (smallest ``|p| / |c|`` along the curve relative to the knots:
-    /// about 1 when well behaved, towards 0 near ``G^u``), ``speed_ratio`` (largest speed times
-    /// interval length over the chord: about 1 to 2 when well behaved) and
-    /// ``worst_parameter`` (where ``speed_ratio`` is reached).
+    /// The motion's quality as a dict of certified figures: ``speed_ratio`` (the largest speed
+    /// times interval length over the chord found at a point: about 1 to 2 when well behaved),
+    /// ``worst_parameter`` (that point), ``speed_ratio_upper`` (a certified upper bound: no
+    /// point exceeds it; within 1% of ``speed_ratio`` unless the refinement's budget ran out),
+    /// ``exceptional_margin`` (the smallest ``|p| / (|p| + |d|)`` found, relative to the
+    /// knots: about 1 when well behaved, towards 0 near ``G^u``) and
+    /// ``exceptional_margin_lower`` (a certified lower bound of it). ``samples`` evenly spaced
+    /// samples per knot interval start the refinement; they change neither the bounds'
+    /// validity nor the construction's verdict.
     #[pyo3(signature = (samples = 16))]
     fn quality<'py>(&self, py: Python<'py>, samples: usize) -> PyResult<Bound<'py, PyDict>> {
         let q = py
@@ -514,6 +518,8 @@ impl PyMotionSpline {
         d.set_item("exceptional_margin", q.exceptional_margin)?;
         d.set_item("speed_ratio", q.speed_ratio)?;
         d.set_item("worst_parameter", q.worst_parameter)?;
+        d.set_item("speed_ratio_upper", q.speed_ratio_upper)?;
+        d.set_item("exceptional_margin_lower", q.exceptional_margin_lower)?;
         Ok(d)
     }
 
