@@ -347,6 +347,9 @@ def interpolate(args: argparse.Namespace) -> int:
     quality = motion.quality()
     unit = "s" if traj.times is not None else "parameter unit"
     method = getattr(motion, "method", None)
+    ends = getattr(motion, "ends", None)
+    if method is not None and ends is not None:
+        method += f", {ends[0]} ends" if ends[0] == ends[1] else f", ends {ends[0]} and {ends[1]}"
 
     span = f", {hi - lo:.6g} {unit}" + (_rate_text(traj.times) if traj.times is not None else "")
     print(f"read {inp} ({traj.format}): {n} poses{span}")
@@ -427,10 +430,16 @@ def _image(traj: tio.Trajectory) -> str:
     sphere, planar = _image_residuals(traj.poses)
     fits = f"residuals relative to the data's size: spherical {sphere:.2g}, planar {planar:.2g}"
     params = traj.times - traj.times[0] if traj.times is not None else None
+    qb: dict[str, Any] = {"method": "qb"}  # the construction that chooses an image
     try:
-        image = MotionSpline(traj.poses, params, max_speed_ratio=None).image
+        image = MotionSpline(traj.poses, params, max_speed_ratio=None, **qb).image
     except StudyError as e:
-        return f"{fits}; the library's choice is not known, the construction fails ({type(e).__name__}: {_one_line(str(e))})"
+        # Decided from the fits, with the library's tolerance of recognition (1e-9)
+        image = "sphere" if sphere < 1e-9 else "cylinder" if planar < 1e-9 else "study"
+        return (
+            f"{names[image]}; {fits} (the QB construction, which chooses the image, fails here: "
+            f"{type(e).__name__}: {_one_line(str(e))})"
+        )
     return f"{names.get(image, image)}; {fits}"
 
 
@@ -522,9 +531,11 @@ def demo(poses_path: str | None, out: str | None, speed: bool) -> int:
         print(f"cannot build the motion: {type(e).__name__}: {e}", file=sys.stderr)
         return 1
     built = time.perf_counter() - start
+    method = getattr(motion, "method", "qb")
+    shape = "quartic QB-curves" if method == "qb" else "cubic in Study coordinates"
     print(
-        f"\nC1 motion on the {motion.image} image: {len(motion.segments)} quartic segments, "
-        f"built in {built * 1e3:.2f} ms"
+        f"\n{motion.continuity} motion ({method} construction) on the {motion.image} image: "
+        f"{len(motion.segments)} segments ({shape}), built in {built * 1e3:.2f} ms"
     )
     ok = True
 

@@ -80,10 +80,11 @@ def test_tum_30_hz_resampled_to_200_hz_by_the_entry_point(tmp_path: Path) -> Non
     assert len(a) == 401  # 2 s at 200 Hz, both ends
     np.testing.assert_allclose(np.diff(a[:, 0]), 0.005, atol=1e-6)
     assert a[0, 0] == t[0]
-    # every 20th output time is every 3rd input time: the motion interpolates the poses
+    # every 20th output time is every 3rd input time: the motion interpolates the poses (to
+    # 1e-6: at a Unix time, float64 seconds resolve 2.4e-7 s, and the speeds are about 1)
     R_out = Rotation.from_quat(a[::20, 4:8]).as_matrix()
-    np.testing.assert_allclose(R_out, P[::3, :3, :3], atol=1e-9)
-    np.testing.assert_allclose(a[::20, 1:4], P[::3, :3, 3], atol=1e-9)
+    np.testing.assert_allclose(R_out, P[::3, :3, :3], atol=1e-6)
+    np.testing.assert_allclose(a[::20, 1:4], P[::3, :3, 3], atol=1e-6)
     report = r.stdout
     assert f"read {src} (tum): 61 poses, 2 s, 30 Hz" in report
     assert "401 poses at 200 Hz" in report
@@ -99,7 +100,7 @@ def test_python_m_study_kinematics_runs_the_same_command(tmp_path: Path) -> None
     assert r.returncode == 0, r.stderr
     back = tio.read(tmp_path / "b.csv")
     assert back.format == "csv" and len(back) == 50
-    np.testing.assert_allclose(back.poses[[0, -1]], P[[0, -1]], atol=1e-9)
+    np.testing.assert_allclose(back.poses[[0, -1]], P[[0, -1]], atol=1e-6)
     r = run("--version", module=True)
     assert r.returncode == 0 and r.stdout.strip() == f"python -m study_kinematics {sk.__version__}"
 
@@ -107,7 +108,7 @@ def test_python_m_study_kinematics_runs_the_same_command(tmp_path: Path) -> None
 def test_kitti_with_its_times_file(tmp_path: Path) -> None:
     t, P = screw_motion(41, 10.0)
     np.savetxt(tmp_path / "00.txt", P[:, :3, :].reshape(-1, 12), fmt="%.12e")
-    np.savetxt(tmp_path / "times.txt", t - t[0], fmt="%.6e")
+    np.savetxt(tmp_path / "times.txt", np.arange(41) / 10.0, fmt="%.6e")  # KITTI's: seconds from the start
     out = tmp_path / "00_dense.txt"
     r = run("interpolate", str(tmp_path / "00.txt"), "--input-times", str(tmp_path / "times.txt"), "-o", str(out), "--rate", "50")
     assert r.returncode == 0, r.stderr
@@ -132,7 +133,7 @@ def test_euroc_csv_and_npy_inputs(tmp_path: Path) -> None:
     assert r.returncode == 0, r.stderr
     out = tio.read(tmp_path / "out.csv")
     assert out.format == "euroc" and len(out) == 101  # the input's format, as -o's extension allows it
-    np.testing.assert_allclose(out.poses[::10], P[::3], atol=1e-8)
+    np.testing.assert_allclose(out.poses[::10], P[::3], atol=1e-6)  # times at a Unix time: 2.4e-7 s
 
     np.save(tmp_path / "poses.npy", P)
     r = run("interpolate", str(tmp_path / "poses.npy"), "-o", str(tmp_path / "dense.npy"), "--count", "91")
@@ -258,7 +259,7 @@ def test_times_file_for_the_output(tmp_path: Path, capsys: pytest.CaptureFixture
     assert f"4 poses at the 4 times of {stamps}" in out
     cam = tio.read(tmp_path / "cam.tum")
     np.testing.assert_allclose(cam.times, T0 + np.array([0.1, 0.25, 0.5, 0.9]), rtol=0, atol=1e-6)
-    np.testing.assert_allclose(cam.poses[[0, 2]], P[[3, 15]], atol=1e-9)  # 0.1 s and 0.5 s are input times
+    np.testing.assert_allclose(cam.poses[[0, 2]], P[[3, 15]], atol=1e-6)  # 0.1 s and 0.5 s are input times
     stamps.write_text(f"{T0 + 0.5!r}\n{T0 + 0.9!r}\n{T0 + 3.5!r}\n")
     status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "late.tum"), "--times", str(stamps))
     assert status == 1 and f"{stamps}, line 3: the time {T0 + 3.5!r} is outside the trajectory's span" in one_line_error(err)
