@@ -286,6 +286,63 @@ def _import_plot() -> Any:
     return plot
 
 
+def _figure(plot: Any, motion: MotionSpline, traj: tio.Trajectory, t_offset: float, title: str) -> Any:
+    """The ``--plot`` picture: the path of the moving origin with the moving frame along it and
+    the input poses (at most about 40 of them bold), above the angular speed and the speed of
+    the origin against time (with the input times ticked when there are few)."""
+    from matplotlib.figure import Figure
+
+    lo, hi = motion.parameter_range
+    n = len(traj)
+    ts = np.linspace(lo, hi, int(min(max(600, 8 * n), 20_000)))
+    dense = motion.matrices(ts)
+    origin = dense[:, :3, 3]
+    every = max(1, n // 40)
+    shown = traj.poses[::every]
+    points = np.concatenate([origin, traj.poses[:, :3, 3]])
+    size = 0.06 * max(float(np.max(np.ptp(points, axis=0))), 1e-9)
+
+    fig = Figure(figsize=(8.0, 10.0), layout="constrained")
+    grid = fig.add_gridspec(2, 1, height_ratios=(3.0, 1.0))
+    ax = fig.add_subplot(grid[0], projection="3d")
+    ax.plot(origin[:, 0], origin[:, 1], origin[:, 2], color="black", linewidth=1.0, label="path of the origin")
+    plot.draw_frames(ax, motion.matrices(np.linspace(lo, hi, 80)), size, linewidth=0.6, alpha=0.4)
+    plot.draw_frames(ax, shown, 1.3 * size, linewidth=2.2, alpha=1.0)
+    ax.scatter(
+        shown[:, 0, 3],
+        shown[:, 1, 3],
+        shown[:, 2, 3],
+        color="black",
+        s=12,
+        depthshade=False,
+        label="input poses" + (f" (every {every}th)" if every > 1 else ""),
+    )
+    plot._set_equal(ax, points)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.set_zlabel("z")
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title(title, fontsize=10)
+
+    body = motion.twists(ts, frame="body")  # |Rᵀω| = |ω|, |Rᵀṗ| = |ṗ|
+    unit = "s" if traj.times is not None else "parameter unit"
+    sp = fig.add_subplot(grid[1])
+    sp.plot(ts, np.linalg.norm(body[:, :3], axis=1), color="#9467bd", linewidth=0.8)
+    sp.set_ylabel(f"|ω| [rad/{unit}]", color="#9467bd")
+    sp.set_xlabel(f"t [{unit}]" + (f" - {_fmt_time(t_offset)}" if t_offset else ""))
+    sp2 = sp.twinx()
+    sp2.plot(ts, np.linalg.norm(body[:, 3:], axis=1), color="#ff7f0e", linewidth=0.8)
+    sp2.set_ylabel(f"speed of the origin [length units/{unit}]", color="#ff7f0e")
+    if n <= 60:
+        for t in motion.params:
+            sp.axvline(float(t), color="grey", linestyle=":", linewidth=0.6)
+    sp.set_xlim(lo, hi)
+    sp.set_ylim(bottom=0.0)
+    sp2.set_ylim(bottom=0.0)
+    sp.set_title("angular speed and speed of the moving origin" + (" (dotted: the input times)" if n <= 60 else ""), fontsize=9)
+    return fig
+
+
 def interpolate(args: argparse.Namespace) -> int:
     """The ``interpolate`` subcommand."""
     plot = _import_plot() if args.plot else None
@@ -359,10 +416,10 @@ def interpolate(args: argparse.Namespace) -> int:
     )
     files = " and ".join(str(p) for p in written)
     print(f"wrote {files} ({fmt}): {len(ts)} poses {phrase}, in {wrote:.2f} s")
-    print(f"  interpolation error at the input poses: {pos_err:.2g} (position), {rot_err:.2g} rad (orientation)")
+    print(f"  interpolation error at the input poses: position {pos_err:.2g}, orientation {rot_err:.2g} rad")
     print(
-        f"  peak angular speed {w:.4g} rad/{unit} at t = {_fmt_time(tw + t_offset)}, "
-        f"peak linear speed {v:.4g} /{unit} at t = {_fmt_time(tv + t_offset)}"
+        f"  peak angular speed {w:.4g} rad/{unit} (t = {_fmt_time(tw + t_offset)}), "
+        f"peak speed of the origin {v:.4g} length units/{unit} (t = {_fmt_time(tv + t_offset)})"
     )
     print(
         f"  quality: speed ratio {quality['speed_ratio']:.3g}, margin to G^u {quality['exceptional_margin']:.2g}: "
@@ -372,14 +429,8 @@ def interpolate(args: argparse.Namespace) -> int:
         print(f"  (the motion's parameter is the time minus {_fmt_time(t_offset)} s)")
     if plot is not None:
         start = time.perf_counter()
-        step = max(1, n // 40)
-        fig = plot.plot_motion(
-            motion,
-            poses=traj.poses[::step],
-            speed=True,
-            samples=int(min(max(600, 8 * n), 20_000)),
-            title=f"{inp.name}: {n} poses" + (f" (every {step}th drawn bold)" if step > 1 else ""),
-        )
+        kind = getattr(motion, "method", "qb")
+        fig = _figure(plot, motion, traj, t_offset, f"{inp.name}: {n} poses, {kind} motion on the {motion.image} image")
         with tio._atomic_files([Path(args.plot)]) as (f,):
             fig.savefig(f, format="png", dpi=120)
         print(f"picture written to {args.plot} ({time.perf_counter() - start:.1f} s)")

@@ -89,7 +89,7 @@ def test_tum_30_hz_resampled_to_200_hz_by_the_entry_point(tmp_path: Path) -> Non
     assert f"read {src} (tum): 61 poses, 2 s, 30 Hz" in report
     assert "401 poses at 200 Hz" in report
     assert "interpolation error at the input poses:" in report
-    assert "peak angular speed" in report and "peak linear speed" in report
+    assert "peak angular speed" in report and "peak speed of the origin" in report
     assert "quality: speed ratio" in report
 
 
