@@ -247,37 +247,40 @@ def _rotations_from_quaternions(q: NDArray[np.float64]) -> NDArray[np.float64]:
     )
 
 
+def _components(R: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``R`` ``(N, 3, 3)`` as ``(3, 3, N)``, contiguous: each entry's values side by side, so
+    that the elementwise arithmetic below runs on contiguous memory (several times faster for
+    many small matrices than strided views or stacked matrix products)."""
+    return np.ascontiguousarray(np.moveaxis(R, 0, -1))
+
+
 def _quaternions_from_rotations(R: NDArray[np.float64]) -> NDArray[np.float64]:
     """The unit quaternions ``(w, x, y, z)``, ``w >= 0``, of rotation matrices ``(N, 3, 3)``.
 
-    Shepperd's method: of ``4w², 4x², 4y², 4z²`` (from the diagonal) the largest is taken
-    from its square root and the other three from the off-diagonal sums, so that no component
-    is found by dividing by a small number.
+    Shepperd's method: of ``4w², 4x², 4y², 4z²`` (from the diagonal) the largest, ``4 q_j²``,
+    and the off-diagonal sums and differences give ``4 q_j (w, x, y, z)``, which is normalised;
+    no component is found from a small difference of squares or by dividing by a small number.
     """
-    m00, m11, m22 = R[:, 0, 0], R[:, 1, 1], R[:, 2, 2]
-    squares = np.stack([1 + m00 + m11 + m22, 1 + m00 - m11 - m22, 1 - m00 + m11 - m22, 1 - m00 - m11 + m22], axis=-1)
-    k = np.argmax(squares, axis=-1)[:, None]
-    s = np.sqrt(np.maximum(np.take_along_axis(squares, k, axis=-1), 0.0))  # 2 |q_k|, (N, 1)
-    zy, yz = R[:, 2, 1:2], R[:, 1, 2:3]
-    xz, zx = R[:, 0, 2:3], R[:, 2, 0:1]
-    yx, xy = R[:, 1, 0:1], R[:, 0, 1:2]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        q = np.where(
-            k == 0,
-            np.hstack([s, (zy - yz) / s, (xz - zx) / s, (yx - xy) / s]),
-            np.where(
-                k == 1,
-                np.hstack([(zy - yz) / s, s, (xy + yx) / s, (xz + zx) / s]),
-                np.where(
-                    k == 2,
-                    np.hstack([(xz - zx) / s, (xy + yx) / s, s, (yz + zy) / s]),
-                    np.hstack([(yx - xy) / s, (xz + zx) / s, (yz + zy) / s, s]),
-                ),
-            ),
-        )
-    q[q[:, 0] < 0] *= -1.0
-    q /= np.linalg.norm(q, axis=-1, keepdims=True)
-    return q
+    m = _components(R)
+    m00, m11, m22 = m[0, 0], m[1, 1], m[2, 2]
+    squares = np.stack([1 + m00 + m11 + m22, 1 + m00 - m11 - m22, 1 - m00 + m11 - m22, 1 - m00 - m11 + m22])
+    k = np.argmax(squares, axis=0)
+    zy_yz, xz_zx, yx_xy = m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]
+    xy, xz, yz = m[0, 1] + m[1, 0], m[0, 2] + m[2, 0], m[1, 2] + m[2, 1]
+    cases = (
+        (squares[0], zy_yz, xz_zx, yx_xy),  # 4w (w, x, y, z)
+        (zy_yz, squares[1], xy, xz),  # 4x (w, x, y, z)
+        (xz_zx, xy, squares[2], yz),  # 4y (w, x, y, z)
+        (yx_xy, xz, yz, squares[3]),  # 4z (w, x, y, z)
+    )
+    q = np.empty((4, len(R)))
+    for j, case in enumerate(cases):
+        rows = k == j
+        for c in range(4):
+            q[c, rows] = case[c][rows]
+    q *= np.where(q[0] < 0, -1.0, 1.0) / np.sqrt(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
+    out: NDArray[np.float64] = q.T
+    return out
 
 
 @dataclass
@@ -318,16 +321,30 @@ def _unit_quaternions(
     return unit
 
 
+def _gram_deviation(R: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``max |RᵀR - I|`` and ``det R`` of each block of ``R`` ``(N, 3, 3)``, from the columns."""
+    m = _components(R)
+    c0, c1, c2 = m[:, 0], m[:, 1], m[:, 2]  # the columns, (3, N) each
+
+    def dot(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+        d: NDArray[np.float64] = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+        return d
+
+    dev = np.abs(dot(c0, c0) - 1.0)
+    for d in (np.abs(dot(c1, c1) - 1.0), np.abs(dot(c2, c2) - 1.0), np.abs(dot(c0, c1)), np.abs(dot(c0, c2)), np.abs(dot(c1, c2))):
+        np.maximum(dev, d, out=dev)
+    cross = np.stack([c1[1] * c2[2] - c1[2] * c2[1], c1[2] * c2[0] - c1[0] * c2[2], c1[0] * c2[1] - c1[1] * c2[0]])
+    return dev, dot(c0, cross)
+
+
 def _nearest_rotations(
     path: str, R: NDArray[np.float64], where: Callable[[int], str], line_of: Callable[[int], int | None], tolerance: float, notes: _Notes
 ) -> NDArray[np.float64]:
     """``R`` ``(N, 3, 3)`` with every block replaced by the nearest rotation (SVD, ``U Vᵀ``)
     unless already orthonormal to round-off; further than ``tolerance`` a warning; a
     reflection or a singular block is an error."""
-    eye = np.eye(3)
-    dev = np.max(np.abs(np.einsum("nki,nkj->nij", R, R) - eye), axis=(1, 2))
+    dev, det = _gram_deviation(R)
     todo = np.flatnonzero(dev > 1e-12)
-    det = np.linalg.det(R)
     bad = np.flatnonzero(~(det > 0))
     if bad.size:
         i = int(bad[0])
@@ -370,6 +387,48 @@ def _text(path: Path) -> str:
         return path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError as e:
         raise TrajectoryError(path, f"not a text file (byte {e.start} is not UTF-8)") from None
+
+
+def _fast_numbers(
+    text: str,
+    *,
+    sep: str | None,
+    columns: int,
+    start: int = 0,
+    usecols: Sequence[int] | None = None,
+    dtype: type = np.float64,
+    at_least: bool = False,
+    progress: Progress | None = None,
+) -> tuple[NDArray[Any], list[int]] | None:
+    """The numbers of the data lines (after the first ``start`` lines; blank lines and lines
+    starting with ``#`` skipped) by numpy's C parser, with the lines' 1-based numbers, if every
+    line has ``columns`` fields (at least, with ``at_least``) of finite numbers in ``usecols``;
+    else ``None``, and the slow path (:func:`_data_lines`, :func:`_numbers`) names the line."""
+    lines = text.splitlines()
+    numbers = [no for no in range(start, len(lines)) if (s := lines[no].lstrip()) and s[0] != "#"]
+    data = [lines[no] for no in numbers]
+    if sep is not None:
+        counts = {line.rstrip().rstrip(sep).count(sep) + 1 for line in data}
+        if counts and (min(counts) < columns if at_least else counts != {columns}):
+            return None
+    width = len(usecols) if usecols is not None else columns
+    blocks: list[NDArray[Any]] = [np.zeros((0, width), dtype=dtype)]
+    try:
+        for a in range(0, len(data), 5 * _CHUNK):
+            block: NDArray[Any] = np.loadtxt(
+                data[a : a + 5 * _CHUNK], delimiter=sep, usecols=usecols, dtype=dtype, comments=None, ndmin=2
+            )
+            if block.shape[1] != width:
+                return None
+            blocks.append(block)
+            if progress is not None:
+                progress(a + len(block), len(data))
+    except ValueError:
+        return None
+    values = np.concatenate(blocks)
+    if values.dtype.kind == "f" and not np.isfinite(values).all():
+        return None
+    return values, [no + 1 for no in numbers]
 
 
 def _data_lines(text: str, sep: str | None, start: int = 0, progress: Progress | None = None) -> _Table:
@@ -585,12 +644,22 @@ def _pose_rows(
 
 
 def _read_tum(path: str, text: str, tolerance: float, duplicates: str, notes: _Notes, progress: Progress | None) -> Trajectory:
-    table = _data_lines(text, None, progress=progress)
-    v = _numbers(path, table, 8, _TUM_COLUMNS, "TUM")
-    return _pose_rows(path, v[:, 0], v[:, 1:4], v[:, [7, 4, 5, 6]], table.lines, tolerance, duplicates, notes, "tum")
+    fast = _fast_numbers(text, sep=None, columns=8, progress=progress)
+    if fast is None:
+        table = _data_lines(text, None, progress=progress)
+        fast = _numbers(path, table, 8, _TUM_COLUMNS, "TUM"), table.lines
+    v, lines = fast
+    return _pose_rows(path, v[:, 0], v[:, 1:4], v[:, [7, 4, 5, 6]], lines, tolerance, duplicates, notes, "tum")
 
 
 def _read_euroc(path: str, text: str, tolerance: float, duplicates: str, notes: _Notes, progress: Progress | None) -> Trajectory:
+    fast = _fast_numbers(text, sep=",", columns=8, usecols=range(1, 8), at_least=True, progress=progress)
+    stamps = _fast_numbers(text, sep=",", columns=8, usecols=[0], dtype=np.int64, at_least=True) if fast else None
+    if fast is not None and stamps is not None:
+        ns_fast = stamps[0][:, 0]
+        return _pose_rows(
+            path, ns_fast.astype(np.float64) * 1e-9, fast[0][:, 0:3], fast[0][:, 3:7], fast[1], tolerance, duplicates, notes, "euroc"
+        )
     table = _data_lines(text, ",", progress=progress)
     columns = "timestamp[ns] p_x p_y p_z q_w q_x q_y q_z"
     for fields, no in zip(table.rows, table.lines):
@@ -699,17 +768,20 @@ def _read_csv(path: str, text: str, tolerance: float, duplicates: str, notes: _N
             "see study_kinematics.io for the accepted names)",
             line=header_no + 1,
         )
-    table = _data_lines(text, sep, start=header_no + 1, progress=progress)
     wanted = [roles[r] for r in ("t", "x", "y", "z", "qw", "qx", "qy", "qz") if r in roles]
-    for fields, no in zip(table.rows, table.lines):
-        if len(fields) != len(names):
-            raise TrajectoryError(path, f"{len(fields)} values under a header of {len(names)} columns", line=no)
-    picked = _Table([[f[k] for k in wanted] for f in table.rows], table.lines)
-    cols = " ".join(names[k] for k in wanted)
-    v = _numbers(path, picked, len(wanted), cols, "csv")
+    fast = _fast_numbers(text, sep=sep, columns=len(names), start=header_no + 1, usecols=wanted, progress=progress)
+    if fast is None:
+        table = _data_lines(text, sep, start=header_no + 1, progress=progress)
+        for fields, no in zip(table.rows, table.lines):
+            if len(fields) != len(names):
+                raise TrajectoryError(path, f"{len(fields)} values under a header of {len(names)} columns", line=no)
+        picked = _Table([[f[k] for k in wanted] for f in table.rows], table.lines)
+        cols = " ".join(names[k] for k in wanted)
+        fast = _numbers(path, picked, len(wanted), cols, "csv"), table.lines
+    v, lines_of_rows = fast
     t = v[:, 0] * scale if "t" in roles else None
     rest = v[:, 1:] if t is not None else v
-    return _pose_rows(path, t, rest[:, 0:3], rest[:, 3:7], table.lines, tolerance, duplicates, notes, "csv")
+    return _pose_rows(path, t, rest[:, 0:3], rest[:, 3:7], lines_of_rows, tolerance, duplicates, notes, "csv")
 
 
 def _rigid_matrices(
@@ -746,8 +818,12 @@ def _times_with_lines(path: Path) -> tuple[NDArray[np.float64], NDArray[np.int64
         if bad.size:
             raise TrajectoryError(path, f"the time {a[bad[0]]} is not a finite number", index=int(bad[0]))
         return a, None
-    table = _data_lines(_text(path), None)
-    return _numbers(str(path), table, 1, "time", "times-file")[:, 0], np.asarray(table.lines, dtype=np.int64)
+    text = _text(path)
+    fast = _fast_numbers(text, sep=None, columns=1)
+    if fast is None:
+        table = _data_lines(text, None)
+        fast = _numbers(str(path), table, 1, "time", "times-file"), table.lines
+    return fast[0][:, 0], np.asarray(fast[1], dtype=np.int64)
 
 
 def read_times(path: str | os.PathLike[str]) -> NDArray[np.float64]:
@@ -788,9 +864,12 @@ def _with_times(traj: Trajectory, times: ArrayLike | str | os.PathLike[str] | No
 
 
 def _read_kitti(path: str, text: str, tolerance: float, notes: _Notes, progress: Progress | None) -> Trajectory:
-    table = _data_lines(text, None, progress=progress)
-    v = _numbers(path, table, 12, _KITTI_COLUMNS, "KITTI")
-    lines = np.asarray(table.lines, dtype=np.int64)
+    fast = _fast_numbers(text, sep=None, columns=12, progress=progress)
+    if fast is None:
+        table = _data_lines(text, None, progress=progress)
+        fast = _numbers(path, table, 12, _KITTI_COLUMNS, "KITTI"), table.lines
+    v = fast[0]
+    lines = np.asarray(fast[1], dtype=np.int64)
     poses = _rigid_matrices(
         path, v.reshape(-1, 3, 4), lambda i: f"line {int(lines[i])}", lambda i: int(lines[i]), tolerance, notes
     )
@@ -975,9 +1054,8 @@ def _validated(poses: ArrayLike, times: ArrayLike | None) -> tuple[NDArray[np.fl
     bad = np.flatnonzero(~np.isfinite(T).all(axis=(1, 2)))
     if bad.size:
         raise TrajectoryError(None, "the pose has a value that is not a finite number", index=int(bad[0]))
-    R = T[:, :3, :3]
-    dev = np.max(np.abs(np.einsum("nki,nkj->nij", R, R) - np.eye(3)), axis=(1, 2), initial=0.0)
-    bad = np.flatnonzero((dev > 1e-6) | (np.linalg.det(R) < 0))
+    dev, det = _gram_deviation(T[:, :3, :3])
+    bad = np.flatnonzero((dev > 1e-6) | (det < 0))
     if bad.size:
         raise TrajectoryError(None, "the rotation block is not a rotation (max|RᵀR - I| > 1e-6 or a reflection)", index=int(bad[0]))
     t = None
