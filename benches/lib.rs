@@ -156,7 +156,7 @@ pub fn isometries(n: usize, seed: u64) -> Vec<Isometry3<f64>> {
 #[must_use]
 pub fn motion<T: Real>(n: usize) -> MotionSpline<T> {
     let poses = poses::<T>(n, SEED);
-    MotionSpline::new(&poses, None, &MotionOptions::default()).expect("motion builds")
+    MotionSpline::new(&poses, None, &MotionOptions::algorithm1()).expect("motion builds")
 }
 
 /// `count` parameters in `[lo, hi]`: evenly spaced (`sorted`) or the same values in a

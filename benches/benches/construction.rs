@@ -16,7 +16,7 @@ fn construct<T: Real>(c: &mut Criterion, name: &str) {
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), &data, |b, data| {
             b.iter(|| {
-                MotionSpline::new(black_box(data), None, &MotionOptions::default())
+                MotionSpline::new(black_box(data), None, &MotionOptions::algorithm1())
                     .expect("motion builds")
             });
         });
@@ -27,6 +27,71 @@ fn construct<T: Real>(c: &mut Criterion, name: &str) {
 fn construction(c: &mut Criterion) {
     construct::<f64>(c, "f64");
     construct::<f32>(c, "f32");
+    construct_without_gate::<f64>(c, "f64");
+    construct_without_gate::<f32>(c, "f32");
+}
+
+/// The same constructions as `construct` without the quality gate (`max_speed_ratio: None`):
+/// the gate's cost is the difference.
+fn construct_without_gate<T: Real>(c: &mut Criterion, name: &str) {
+    let mut group = c.benchmark_group(format!("construct_gate_off/{name}"));
+    group.sampling_mode(SamplingMode::Flat);
+    group.sample_size(10);
+    let options = MotionOptions::algorithm1().with_max_speed_ratio(None);
+    for n in [1_001usize, 100_001] {
+        let data = poses::<T>(n, SEED);
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(n), &data, |b, data| {
+            b.iter(|| MotionSpline::new(black_box(data), None, &options).expect("motion builds"));
+        });
+    }
+    group.finish();
+}
+
+/// The certified gate's cost: construction per pose with the gate (default limit 25) and
+/// without, for both constructions, best of `rounds` interleaved runs each.
+fn gate_cost(sizes: &[usize], rounds: usize) {
+    println!();
+    println!("## Summary: the certified gate (best of {rounds} interleaved runs, µs/pose)");
+    println!();
+    println!(
+        "| construction | scalar | poses | gate on | gate off | gate / construction without it |"
+    );
+    println!("| --- | --- | ---: | ---: | ---: | ---: |");
+    let constructions = [
+        ("Algorithm 1", MotionOptions::algorithm1()),
+        ("cubic", MotionOptions::default()),
+    ];
+    fn best<T: Real>(data: &[study_core::Displacement<T>], o: &MotionOptions<'_, T>, b: &mut f64) {
+        let start = Instant::now();
+        black_box(MotionSpline::new(data, None, o).expect("builds"));
+        *b = b.min(start.elapsed().as_secs_f64());
+    }
+    for &n in sizes {
+        let (p64, p32) = (poses::<f64>(n, SEED), poses::<f32>(n, SEED));
+        for (name, o64) in constructions {
+            let o32 = match name {
+                "cubic" => MotionOptions::<f32>::default(),
+                _ => MotionOptions::<f32>::algorithm1(),
+            };
+            let mut t = [[f64::MAX; 2]; 2];
+            for _ in 0..rounds {
+                best(&p64, &o64, &mut t[0][0]);
+                best(&p64, &o64.with_max_speed_ratio(None), &mut t[0][1]);
+                best(&p32, &o32, &mut t[1][0]);
+                best(&p32, &o32.with_max_speed_ratio(None), &mut t[1][1]);
+            }
+            for (scalar, [on, off]) in ["f64", "f32"].into_iter().zip(t) {
+                let per = |s: f64| s * 1e6 / n as f64;
+                println!(
+                    "| {name} | {scalar} | {n} | {:.3} | {:.3} | {:.2} |",
+                    per(on),
+                    per(off),
+                    (on - off) / off
+                );
+            }
+        }
+    }
 }
 
 /// Construction per pose at both sizes, best of a few runs each, interleaved: the scaling
@@ -48,10 +113,10 @@ fn summary(sizes: &[usize], rounds: usize) {
     for _ in 0..rounds {
         for ((p64, p32), b) in data.iter().zip(best.iter_mut()) {
             let start = Instant::now();
-            black_box(MotionSpline::new(p64, None, &MotionOptions::default()).expect("builds"));
+            black_box(MotionSpline::new(p64, None, &MotionOptions::algorithm1()).expect("builds"));
             b[0] = b[0].min(start.elapsed().as_secs_f64());
             let start = Instant::now();
-            black_box(MotionSpline::new(p32, None, &MotionOptions::default()).expect("builds"));
+            black_box(MotionSpline::new(p32, None, &MotionOptions::algorithm1()).expect("builds"));
             b[1] = b[1].min(start.elapsed().as_secs_f64());
         }
     }
@@ -85,7 +150,9 @@ fn main() {
     }
     if bench_mode {
         summary(&[1_001, 100_001], 5);
+        gate_cost(&[1_001, 100_001], 5);
     } else {
         summary(&[101, 1_001], 1);
+        gate_cost(&[101], 1);
     }
 }

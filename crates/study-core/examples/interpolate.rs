@@ -6,7 +6,7 @@
 mod common;
 
 use std::time::Instant;
-use study_core::{Continuity, MotionCurve, MotionOptions, MotionSpline};
+use study_core::{Construction, Continuity, MotionCurve, MotionOptions, MotionSpline, QbOptions};
 
 fn main() {
     if let Err(e) = run() {
@@ -26,8 +26,11 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
 
     for continuity in [Continuity::C1, Continuity::Gc1] {
         let options = MotionOptions {
-            continuity,
-            ..MotionOptions::default()
+            construction: Construction::Qb(QbOptions {
+                continuity,
+                ..QbOptions::default()
+            }),
+            ..MotionOptions::algorithm1()
         };
         let start = Instant::now();
         let motion = MotionSpline::new(&poses, Some(&params), &options)?;
@@ -106,7 +109,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         let file = common::parse::<f64>(&std::fs::read_to_string(other)?, 1e-6)?;
         let (poses, params) = (file.poses, file.params);
         println!("\nThe pick-and-place cycle (tests/data/pick_and_place.json):");
-        match MotionSpline::new(&poses, Some(&params), &MotionOptions::default()) {
+        match MotionSpline::new(&poses, Some(&params), &MotionOptions::algorithm1()) {
             Ok(m) => println!("  built, quality {:?}", m.quality(64)?),
             Err(e) => println!("  rejected: {e}"),
         }

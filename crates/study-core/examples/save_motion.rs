@@ -6,7 +6,12 @@
 //!   with the default options;
 //! - `motion_sphere_gc1.json`: seven rotations about one point (built on the sphere S³), GC¹,
 //!   with user design parameters and end poses and no quality limit: every option of the
-//!   schema.
+//!   paper's construction;
+//! - `motion_cubic.json`: the cubic motion through the UR5e poses, starting at rest and ending
+//!   with a given twist: every option of the cubic construction.
+//!
+//! (`motion_c1_v1.json` is the first file as schema version 1 wrote it, kept to show that old
+//! files still load.)
 //!
 //! The files are pretty-printed with two spaces and end with a newline. The test
 //! `saved_motions_are_up_to_date` checks that the committed files are what this writes; the
@@ -14,7 +19,8 @@
 //! is the same text, byte for byte, and that loading the files evaluates identically.
 
 use study_core::{
-    Continuity, Displacement, MotionCurve, MotionOptions, MotionSpline, ParameterRule,
+    Construction, Continuity, CubicOptions, Displacement, End, MotionCurve, MotionOptions,
+    MotionSpline, ParameterRule, QbOptions, Twist,
 };
 
 type Result<T> = core::result::Result<T, Box<dyn std::error::Error>>;
@@ -58,25 +64,38 @@ pub fn generate(poses_json: &str) -> Result<Vec<(&'static str, String)>> {
     };
 
     let (poses, params) = ur5e_poses(poses_json)?;
-    let c1 = MotionSpline::from_matrices(&poses, Some(&params), &MotionOptions::default())?;
+    let c1 = MotionSpline::from_matrices(&poses, Some(&params), &MotionOptions::algorithm1())?;
 
     let sphere = spherical_poses()?;
     let t = [0.0, 0.8, 1.5, 2.4, 3.1, 4.0, 5.2];
-    let plain = MotionSpline::new(&sphere, Some(&t), &MotionOptions::default())?;
+    let plain = MotionSpline::new(&sphere, Some(&t), &MotionOptions::algorithm1())?;
     let ends = [plain.displacement(0.3)?, plain.displacement(4.9)?];
     let design = [[1.2, 1.9], [2.8, 3.5]];
     let options = MotionOptions {
-        continuity: Continuity::Gc1,
-        design_parameters: Some(&design),
-        end_poses: Some(ends),
+        construction: Construction::Qb(QbOptions {
+            continuity: Continuity::Gc1,
+            design_parameters: Some(&design),
+            end_poses: Some(ends),
+            ..QbOptions::default()
+        }),
         max_speed_ratio: None,
-        ..MotionOptions::default()
     };
     let gc1 = MotionSpline::with_rule(&sphere, Some(&t), ParameterRule::Uniform, &options)?;
+
+    let cubic = MotionOptions::cubic(CubicOptions {
+        start: End::Rest,
+        end: End::Twist(Twist {
+            angular: [0.0, 0.0, 0.1],
+            linear: [0.05, 0.0, 0.0],
+        }),
+        ..CubicOptions::default()
+    });
+    let cubic = MotionSpline::from_matrices(&poses, Some(&params), &cubic)?;
 
     Ok(vec![
         ("motion_c1.json", text(&c1)?),
         ("motion_sphere_gc1.json", text(&gc1)?),
+        ("motion_cubic.json", text(&cubic)?),
     ])
 }
 
@@ -106,6 +125,7 @@ fn saved_motions_are_up_to_date() {
     let committed = [
         include_str!("../tests/vectors/motion_c1.json"),
         include_str!("../tests/vectors/motion_sphere_gc1.json"),
+        include_str!("../tests/vectors/motion_cubic.json"),
     ];
     assert_eq!(files.len(), committed.len());
     for ((name, text), c) in files.iter().zip(committed) {

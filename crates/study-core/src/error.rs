@@ -357,7 +357,7 @@ impl fmt::Display for Error {
                 if handedness_changes {
                     f.write_str("; the paper's construction cannot avoid that loop (denser poses do not help where the handedness changes): accept it with a larger max_speed_ratio, or use the cubic construction")
                 } else {
-                    f.write_str("; where consecutive poses turn by nearly a half turn the motion's curve comes close to G^u: add poses between them, or accept it with a larger max_speed_ratio")
+                    f.write_str("; the motion moves much faster there than the spacing of the poses suggests: if the parameters are spaced very unevenly for the poses, try chord-length parameters; if consecutive poses are nearly a half turn apart, add poses between them; or accept it with a larger max_speed_ratio")
                 }
             }
             Error::CurveVanishes => f.write_str(

@@ -78,11 +78,15 @@ pub use algebra::frames::FrameChange;
 pub use algebra::quaternion::Quaternion;
 pub use algebra::twist::Twist;
 pub use construct::algorithm1::{Continuity, SplineOptions};
+pub use construct::cubic::{CubicNode, CubicOptions, End};
 pub use construct::parameters::ParameterRule;
-pub use construct::{ImageChoice, MotionOptions, build_motion, build_motion_into};
+pub use construct::{
+    Construction, ImageChoice, MotionOptions, QbOptions, build_motion, build_motion_into,
+};
 pub use error::{Error, ImageKind, Point, Relation, Result};
 #[cfg(feature = "std")]
 pub use features::batch_threads::{MIN_PER_THREAD, batch_on_threads, matrices_into_threads};
+pub use geometry::bezier::BezierCurve;
 pub use geometry::conic::Conic;
 pub use geometry::qb_curve::QbCurve;
 pub use geometry::quadric::{
@@ -93,7 +97,7 @@ pub use motion::curve::{Motion, MotionCurve};
 #[cfg(feature = "alloc")]
 pub use motion::motion_spline::MotionSpline;
 pub use motion::quality::Quality;
-pub use motion::segment::Segment;
+pub use motion::segment::{Method, Segment};
 pub use scalar::Real;
 
 /// The Rust examples of the user guide, `docs/guide.md`, compiled and run as doc-tests

@@ -73,7 +73,7 @@ fn check<T: Real>() {
         })
         .collect();
     for knots in [&uniform, &skewed] {
-        let m = MotionSpline::new(&data, Some(knots), &MotionOptions::default()).unwrap();
+        let m = MotionSpline::new(&data, Some(knots), &MotionOptions::algorithm1()).unwrap();
         same_as_single(&m, knots);
         // A borrowed motion over a part of the segments.
         let part = Motion::from_segments(&m.segments()[3..11], m.image());
@@ -95,7 +95,7 @@ fn batch_equals_single_f32() {
 #[test]
 fn bad_input_is_an_error_not_a_panic() {
     let data = poses::<f64>(21);
-    let m = MotionSpline::new(&data, None, &MotionOptions::default()).unwrap();
+    let m = MotionSpline::new(&data, None, &MotionOptions::algorithm1()).unwrap();
     let mut out = [[[0.0; 4]; 4]; 4];
     for bad in [
         f64::NAN,
@@ -147,7 +147,7 @@ fn bad_input_is_an_error_not_a_panic() {
 fn threads_give_the_one_thread_results_and_errors() {
     use study_core::{MIN_PER_THREAD, matrices_into_threads};
     let data = poses::<f64>(61);
-    let m = MotionSpline::new(&data, None, &MotionOptions::default()).unwrap();
+    let m = MotionSpline::new(&data, None, &MotionOptions::algorithm1()).unwrap();
     let (lo, hi) = m.parameter_range();
     let n = 3 * MIN_PER_THREAD + 17;
     let mut ts: Vec<f64> = (0..n)
@@ -176,7 +176,7 @@ fn threads_give_the_one_thread_results_and_errors() {
 fn any_batch_function_on_threads_gives_its_one_thread_results() {
     use study_core::{MIN_PER_THREAD, batch_on_threads};
     let data = poses::<f64>(61);
-    let m = MotionSpline::new(&data, None, &MotionOptions::default()).unwrap();
+    let m = MotionSpline::new(&data, None, &MotionOptions::algorithm1()).unwrap();
     let (lo, hi) = m.parameter_range();
     let n = 2 * MIN_PER_THREAD + 5;
     let mut ts: Vec<f64> = (0..n)

@@ -1,8 +1,8 @@
 //! Every bad input gets its own error, never a panic (motion design and mapping).
 
 use study_core::{
-    Biquaternion, Continuity, Displacement, Error, ImageChoice, MotionCurve, MotionOptions,
-    MotionSpline, Point, Relation, Segment, build_motion_into,
+    Biquaternion, Construction, Continuity, Displacement, Error, ImageChoice, MotionCurve,
+    MotionOptions, MotionSpline, Point, QbOptions, Relation, Segment, build_motion_into,
 };
 
 fn poses(n: usize) -> Vec<Displacement<f64>> {
@@ -20,7 +20,7 @@ fn poses(n: usize) -> Vec<Displacement<f64>> {
 }
 
 fn build(p: &[Displacement<f64>], t: Option<&[f64]>) -> Result<MotionSpline<f64>, Error> {
-    MotionSpline::new(p, t, &MotionOptions::default())
+    MotionSpline::new(p, t, &MotionOptions::algorithm1())
 }
 
 #[test]
@@ -72,8 +72,11 @@ fn design_parameters_must_lie_in_their_open_intervals() {
             &p,
             Some(&t),
             &MotionOptions {
-                design_parameters: Some(d),
-                ..MotionOptions::default()
+                construction: Construction::Qb(QbOptions {
+                    design_parameters: Some(d),
+                    ..QbOptions::default()
+                }),
+                ..MotionOptions::algorithm1()
             },
         )
     };
@@ -225,13 +228,13 @@ fn bad_matrices_name_their_index() {
     m[3][1][0] = -m[3][1][0];
     m[3][2][0] = -m[3][2][0];
     assert_eq!(
-        MotionSpline::from_matrices(&m, None, &MotionOptions::default()).unwrap_err(),
+        MotionSpline::from_matrices(&m, None, &MotionOptions::algorithm1()).unwrap_err(),
         Error::Mirrored { pose: 3 }
     );
     let mut m: Vec<[[f64; 4]; 4]> = poses(5).iter().map(|p| p.to_matrix()).collect();
     m[1][2][3] = f64::NAN;
     assert_eq!(
-        MotionSpline::from_matrices(&m, None, &MotionOptions::default()).unwrap_err(),
+        MotionSpline::from_matrices(&m, None, &MotionOptions::algorithm1()).unwrap_err(),
         Error::NonFinitePose { pose: 1 }
     );
 }
@@ -265,16 +268,16 @@ fn storage_too_small_for_the_no_alloc_path() {
     let t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
     let mut small = [Segment::<f64>::placeholder(); 2];
     assert_eq!(
-        build_motion_into(&p, &t, &MotionOptions::default(), &mut small).unwrap_err(),
+        build_motion_into(&p, &t, &MotionOptions::algorithm1(), &mut small, &mut []).unwrap_err(),
         Error::CapacityExceeded {
             needed: 3,
             capacity: 2
         }
     );
     let mut enough = [Segment::<f64>::placeholder(); 4];
-    let m = build_motion_into(&p, &t, &MotionOptions::default(), &mut enough).unwrap();
+    let m = build_motion_into(&p, &t, &MotionOptions::algorithm1(), &mut enough, &mut []).unwrap();
     assert_eq!(m.segments().len(), 3);
-    let owned = MotionSpline::new(&p, Some(&t), &MotionOptions::default()).unwrap();
+    let owned = MotionSpline::new(&p, Some(&t), &MotionOptions::algorithm1()).unwrap();
     for k in 0..=60 {
         let t = 0.1 * k as f64;
         assert_eq!(m.matrix(t).unwrap(), owned.matrix(t).unwrap());
@@ -288,8 +291,11 @@ fn gc1_and_c1_differ_only_at_the_joints_design() {
         &p,
         None,
         &MotionOptions {
-            continuity: Continuity::C1,
-            ..MotionOptions::default()
+            construction: Construction::Qb(QbOptions {
+                continuity: Continuity::C1,
+                ..QbOptions::default()
+            }),
+            ..MotionOptions::algorithm1()
         },
     )
     .unwrap();
@@ -297,8 +303,11 @@ fn gc1_and_c1_differ_only_at_the_joints_design() {
         &p,
         None,
         &MotionOptions {
-            continuity: Continuity::Gc1,
-            ..MotionOptions::default()
+            construction: Construction::Qb(QbOptions {
+                continuity: Continuity::Gc1,
+                ..QbOptions::default()
+            }),
+            ..MotionOptions::algorithm1()
         },
     )
     .unwrap();
@@ -324,8 +333,11 @@ fn gc1_and_c1_differ_only_at_the_joints_design() {
         &p,
         Some(&t),
         &MotionOptions {
-            continuity: Continuity::C1,
-            ..MotionOptions::default()
+            construction: Construction::Qb(QbOptions {
+                continuity: Continuity::C1,
+                ..QbOptions::default()
+            }),
+            ..MotionOptions::algorithm1()
         },
     )
     .unwrap();
@@ -333,8 +345,11 @@ fn gc1_and_c1_differ_only_at_the_joints_design() {
         &p,
         Some(&t),
         &MotionOptions {
-            continuity: Continuity::Gc1,
-            ..MotionOptions::default()
+            construction: Construction::Qb(QbOptions {
+                continuity: Continuity::Gc1,
+                ..QbOptions::default()
+            }),
+            ..MotionOptions::algorithm1()
         },
     )
     .unwrap();

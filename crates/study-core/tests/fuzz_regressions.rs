@@ -68,7 +68,8 @@ fn checks_accept_plain_inputs() {
 // ---------------------------------------------------------------------------------------
 
 use study_core::{
-    Biquaternion, Continuity, Displacement, MotionCurve, MotionOptions, MotionSpline,
+    Biquaternion, Construction, Continuity, Displacement, MotionCurve, MotionOptions, MotionSpline,
+    QbOptions,
 };
 
 fn rigid_or_error(r: &study_core::Result<Displacement<f64>>) -> bool {
@@ -170,9 +171,12 @@ fn f32_motion_is_finite_at_its_own_pose_parameter() {
     ]
     .map(|t: f64| t as f32);
     let options = MotionOptions {
-        continuity: Continuity::Gc1,
-        tolerance: 1e-14,
-        ..MotionOptions::default()
+        construction: Construction::Qb(QbOptions {
+            continuity: Continuity::Gc1,
+            tolerance: 1e-14,
+            ..QbOptions::default()
+        }),
+        ..MotionOptions::algorithm1()
     };
     let Ok(motion) = MotionSpline::from_matrices(&mats, Some(&params), &options) else {
         return; // an error is an honest answer
@@ -201,8 +205,11 @@ fn subnormal_parameter_spacing_gives_no_nan_twist() {
         })
         .collect();
     let h = 1e-308;
-    let Ok(motion) = MotionSpline::new(&poses, Some(&[0.0, h, 2.0 * h]), &MotionOptions::default())
-    else {
+    let Ok(motion) = MotionSpline::new(
+        &poses,
+        Some(&[0.0, h, 2.0 * h]),
+        &MotionOptions::algorithm1(),
+    ) else {
         return; // an error is an honest answer
     };
     for t in [0.5 * h, h, 1.5 * h] {

@@ -6,8 +6,9 @@
 
 use proptest::prelude::*;
 use study_core::{
-    Biquaternion, Continuity, Displacement, Error, FrameChange, ImageChoice, ImageKind,
-    MotionCurve, MotionOptions, MotionSpline, QbCurve, Quadric, Real, StudyQuadric, algebra::study,
+    Biquaternion, Construction, Continuity, Displacement, Error, FrameChange, ImageChoice,
+    ImageKind, MotionCurve, MotionOptions, MotionSpline, QbCurve, QbOptions, Quadric, Real,
+    StudyQuadric, algebra::study,
 };
 
 fn cases(default: u32) -> ProptestConfig {
@@ -288,7 +289,7 @@ macro_rules! spline_laws {
 
             fn build(poses: &[Displacement<T>], params: &[T], continuity: Continuity) -> Result<MotionSpline<T>, Error> {
                 // The laws are about the construction itself, loops included.
-                let options = MotionOptions { continuity, image: ImageChoice::Study, max_speed_ratio: None, ..MotionOptions::default() };
+                let options = MotionOptions { construction: Construction::Qb(QbOptions { continuity, image: ImageChoice::Study, ..QbOptions::default() }), max_speed_ratio: None };
                 MotionSpline::new(poses, Some(params), &options)
             }
 
@@ -339,7 +340,7 @@ macro_rules! spline_laws {
                     // bound is the scalar's own bound, or the f64 jump scaled from f64's
                     // epsilon to this scalar's, whichever is larger.
                     let p64 = sequence::<f64>(&steps);
-                    let m64 = MotionSpline::new(&p64, Some(&ts[..p64.len()]), &MotionOptions { image: ImageChoice::Study, max_speed_ratio: None, ..MotionOptions::default() });
+                    let m64 = MotionSpline::new(&p64, Some(&ts[..p64.len()]), &MotionOptions { construction: Construction::Qb(QbOptions { image: ImageChoice::Study, ..QbOptions::default() }), max_speed_ratio: None });
                     let jump = |s: &[study_core::Segment<T>], i: usize| {
                         let t = s[i].knots()[2];
                         let (l, r) = (s[i].twist(t).unwrap().to_array(), s[i + 1].twist(t).unwrap().to_array());
@@ -419,8 +420,8 @@ macro_rules! spline_laws {
                     let mut changed = base.clone();
                     changed[0][0] = k(1) + (k(2) - k(1)) * T::from_f64(w); // s_{0,3}: segment 0 only
                     let (oa, ob) = (
-                        MotionOptions { design_parameters: Some(&base[..]), image: ImageChoice::Study, max_speed_ratio: None, ..MotionOptions::default() },
-                        MotionOptions { design_parameters: Some(&changed[..]), image: ImageChoice::Study, max_speed_ratio: None, ..MotionOptions::default() },
+                        MotionOptions { construction: Construction::Qb(QbOptions { design_parameters: Some(&base[..]), image: ImageChoice::Study, ..QbOptions::default() }), max_speed_ratio: None },
+                        MotionOptions { construction: Construction::Qb(QbOptions { design_parameters: Some(&changed[..]), image: ImageChoice::Study, ..QbOptions::default() }), max_speed_ratio: None },
                     );
                     let (a, b) = (MotionSpline::new(&poses, Some(&params), &oa), MotionSpline::new(&poses, Some(&params), &ob));
                     prop_assume!(a.is_ok() && b.is_ok());
@@ -609,8 +610,11 @@ mod degenerate_images {
             poses,
             Some(&params),
             &MotionOptions {
-                image: ImageChoice::Study,
-                ..MotionOptions::default()
+                construction: Construction::Qb(QbOptions {
+                    image: ImageChoice::Study,
+                    ..QbOptions::default()
+                }),
+                ..MotionOptions::algorithm1()
             },
         );
         assert!(
@@ -623,7 +627,7 @@ mod degenerate_images {
             ),
             "Study's quadric must fail on {image:?} data, got {err:?}"
         );
-        let m = MotionSpline::new(poses, Some(&params), &MotionOptions::default()).unwrap();
+        let m = MotionSpline::new(poses, Some(&params), &MotionOptions::algorithm1()).unwrap();
         assert_eq!(m.image(), image);
         for (t, p) in params.iter().zip(poses) {
             assert!(m.displacement(*t).unwrap().approx_eq(p, 1e-10));
@@ -645,7 +649,7 @@ mod degenerate_images {
         let f = Displacement::from_axis_angle([0.2, -1.0, 0.4], 2.0, [3.0, 1.0, -1.0]).unwrap();
         let g = Displacement::from_axis_angle([1.0, 0.1, 0.4], -1.2, [0.0, 2.0, 1.0]).unwrap();
         let moved: Vec<_> = poses.iter().map(|p| f * *p * g).collect();
-        let m2 = MotionSpline::new(&moved, Some(&params), &MotionOptions::default()).unwrap();
+        let m2 = MotionSpline::new(&moved, Some(&params), &MotionOptions::algorithm1()).unwrap();
         assert_eq!(m2.image(), image);
         let (t0, tn) = m.parameter_range();
         for k in 0..=40 {
@@ -665,7 +669,7 @@ mod degenerate_images {
         let poses = spherical(9);
         check(&poses, ImageKind::Sphere);
         // Every pose of the motion keeps the centre fixed.
-        let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+        let m = MotionSpline::new(&poses, None, &MotionOptions::algorithm1()).unwrap();
         for k in 0..=32 {
             let x = m.point(8.0 * k as f64 / 32.0, [1.0, -2.0, 0.5]).unwrap();
             assert!(
@@ -680,7 +684,7 @@ mod degenerate_images {
     fn planar_data_are_interpolated_on_the_cylinder() {
         let poses = planar(9);
         check(&poses, ImageKind::Cylinder);
-        let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+        let m = MotionSpline::new(&poses, None, &MotionOptions::algorithm1()).unwrap();
         // Every body point stays in its plane: the height along the tilted normal is constant.
         let tilt = Displacement::from_axis_angle([1.0, 1.0, 0.0], 0.7, [0.5, 0.0, 2.0]).unwrap();
         let n = tilt.transform_vector([0.0, 0.0, 1.0]);
@@ -702,15 +706,18 @@ mod degenerate_images {
             .map(|i| Displacement::from_translation([i as f64, (i * i) as f64, 0.0]))
             .collect();
         assert_eq!(
-            MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap_err(),
+            MotionSpline::new(&poses, None, &MotionOptions::algorithm1()).unwrap_err(),
             Error::PureTranslations
         );
         let e = MotionSpline::new(
             &poses,
             None,
             &MotionOptions {
-                image: ImageChoice::Study,
-                ..MotionOptions::default()
+                construction: Construction::Qb(QbOptions {
+                    image: ImageChoice::Study,
+                    ..QbOptions::default()
+                }),
+                ..MotionOptions::algorithm1()
             },
         )
         .unwrap_err();
@@ -733,8 +740,11 @@ mod degenerate_images {
             &poses,
             None,
             &MotionOptions {
-                image: ImageChoice::Sphere,
-                ..MotionOptions::default()
+                construction: Construction::Qb(QbOptions {
+                    image: ImageChoice::Sphere,
+                    ..QbOptions::default()
+                }),
+                ..MotionOptions::algorithm1()
             },
         )
         .unwrap_err();
@@ -762,8 +772,11 @@ mod degenerate_images {
             &general,
             None,
             &MotionOptions {
-                image: ImageChoice::Cylinder,
-                ..MotionOptions::default()
+                construction: Construction::Qb(QbOptions {
+                    image: ImageChoice::Cylinder,
+                    ..QbOptions::default()
+                }),
+                ..MotionOptions::algorithm1()
             },
         )
         .unwrap_err();
@@ -931,7 +944,7 @@ mod degenerate_laws {
     ) -> Result<(), TestCaseError> {
         // Well-behaved motions only (the default quality check): a motion that loops is as
         // sensitive to the round-off of the frame fit as it is fast.
-        let options = MotionOptions::default();
+        let options = MotionOptions::algorithm1();
         let m = MotionSpline::new(poses, Some(params), &options);
         prop_assume!(m.is_ok());
         let m = m.unwrap();

@@ -46,7 +46,7 @@ fn interpolation_error<T: Real>(m: &MotionSpline<T>, poses: &[Displacement<T>]) 
 fn translations_up_to_1e6_with_small_rotations() {
     for scale in [1.0, 1e3, 1e6] {
         let poses = sweep::<f64>(9, scale, 0.05);
-        let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+        let m = MotionSpline::new(&poses, None, &MotionOptions::algorithm1()).unwrap();
         let e = interpolation_error(&m, &poses);
         println!(
             "translation scale {scale:e}, rotation steps 0.05 rad: relative interpolation error {e:.2e}"
@@ -72,7 +72,7 @@ fn rotations_within_1e_9_of_a_half_turn() {
             None,
             &MotionOptions {
                 max_speed_ratio: None,
-                ..MotionOptions::default()
+                ..MotionOptions::algorithm1()
             },
         )
         .unwrap();
@@ -90,7 +90,7 @@ fn parameters_spanning_1e_minus_6_to_1e6() {
             let params: Vec<f64> = (0..9)
                 .map(|i| offset + span * (i as f64 + 0.1 * (i * i) as f64))
                 .collect();
-            let m = MotionSpline::new(&poses, Some(&params), &MotionOptions::default()).unwrap();
+            let m = MotionSpline::new(&poses, Some(&params), &MotionOptions::algorithm1()).unwrap();
             let e = interpolation_error(&m, &poses);
             // Twist scales as 1/span: compare relative to its size.
             let s = m.segments();
@@ -142,8 +142,8 @@ fn f32_against_f64_on_the_shipped_poses() {
         })
         .collect();
     let t32: Vec<f32> = params.iter().map(|x| *x as f32).collect();
-    let m64 = MotionSpline::new(&p64, Some(&params), &MotionOptions::default()).unwrap();
-    let m32 = MotionSpline::new(&p32, Some(&t32), &MotionOptions::default()).unwrap();
+    let m64 = MotionSpline::new(&p64, Some(&params), &MotionOptions::algorithm1()).unwrap();
+    let m32 = MotionSpline::new(&p32, Some(&t32), &MotionOptions::algorithm1()).unwrap();
     let (mut worst, mut knots) = (0.0f64, 0.0f64);
     for k in 0..=1000 {
         let t = params[0] + (params[8] - params[0]) * k as f64 / 1000.0;

@@ -58,11 +58,17 @@ fn evaluate_all<T: Real>(
 
 fn check<T: Real>() {
     let data = poses::<T>(41);
-    let owned = MotionSpline::new(&data, None, &MotionOptions::default()).unwrap();
+    let owned = MotionSpline::new(&data, None, &MotionOptions::algorithm1()).unwrap();
     let params: Vec<T> = (0..data.len()).map(T::from_usize).collect();
     let mut storage = vec![Segment::<T>::placeholder(); owned.segments().len()];
-    let borrowed =
-        build_motion_into(&data, &params, &MotionOptions::default(), &mut storage).unwrap();
+    let borrowed = build_motion_into(
+        &data,
+        &params,
+        &MotionOptions::algorithm1(),
+        &mut storage,
+        &mut [],
+    )
+    .unwrap();
     let (lo, hi) = owned.parameter_range();
     let n = 1_000;
     // Sorted, with every knot, then the same values in a scrambled order.

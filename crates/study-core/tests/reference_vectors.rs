@@ -4,7 +4,7 @@
 use serde_json::Value;
 use study_core::{
     Biquaternion, Continuity, Displacement, ImageChoice, ImageKind, MotionCurve, MotionOptions,
-    MotionSpline,
+    MotionSpline, QbOptions,
 };
 
 fn vectors() -> Value {
@@ -95,19 +95,20 @@ fn splines_match_matrices_twists_and_control_points() {
         // The vectors reproduce the paper's construction whatever its quality; the seven-pose
         // splines loop (speed ratio about 170-270, the relative screws change handedness),
         // which the default quality check rejects: see `seven_pose_reference_motion_loops`.
-        let options = MotionOptions {
+        let qb = QbOptions {
             continuity,
-            max_speed_ratio: None,
-            ..MotionOptions::default()
+            ..QbOptions::default()
         };
+        let options = MotionOptions::qb(qb).with_max_speed_ratio(None);
         // The defaults choose the same image automatically...
         let auto = MotionSpline::new(&poses, Some(&params), &options).unwrap();
         assert_eq!(auto.image(), image.1, "{name}: automatic image");
         // ... and the requested one gives the same motion.
-        let options = MotionOptions {
+        let options = MotionOptions::qb(QbOptions {
             image: image.0,
-            ..options
-        };
+            ..qb
+        })
+        .with_max_speed_ratio(None);
         let m = MotionSpline::new(&poses, Some(&params), &options).unwrap();
         let scale = 1.0
             + poses
@@ -154,7 +155,7 @@ fn seven_pose_reference_motion_loops_and_the_default_check_says_so() {
     let v = vectors();
     let case = &v["splines"][1];
     let (poses, params) = poses_and_params(case);
-    match MotionSpline::new(&poses, Some(&params), &MotionOptions::default()) {
+    match MotionSpline::new(&poses, Some(&params), &MotionOptions::algorithm1()) {
         Err(study_core::Error::MotionSwings {
             handedness_changes: true,
             ratio,
@@ -167,7 +168,7 @@ fn seven_pose_reference_motion_loops_and_the_default_check_says_so() {
         let case = &v["splines"][k];
         let (poses, params) = poses_and_params(case);
         assert!(
-            MotionSpline::new(&poses, Some(&params), &MotionOptions::default()).is_ok(),
+            MotionSpline::new(&poses, Some(&params), &MotionOptions::algorithm1()).is_ok(),
             "case {k}"
         );
     }

@@ -2,7 +2,10 @@
 //! files are errors, never a different motion.
 #![cfg(feature = "serde")]
 
-use study_core::{Continuity, Displacement, MotionCurve, MotionOptions, MotionSpline, Segment};
+use study_core::{
+    Construction, Continuity, CubicOptions, Displacement, End, Method, MotionCurve, MotionOptions,
+    MotionSpline, QbOptions, Segment, Twist,
+};
 
 fn motion() -> MotionSpline<f64> {
     let poses: Vec<Displacement<f64>> = (0..7)
@@ -17,8 +20,11 @@ fn motion() -> MotionSpline<f64> {
         &poses,
         Some(&params),
         &MotionOptions {
-            continuity: Continuity::C1,
-            ..MotionOptions::default()
+            construction: Construction::Qb(QbOptions {
+                continuity: Continuity::C1,
+                ..QbOptions::default()
+            }),
+            ..MotionOptions::algorithm1()
         },
     )
     .unwrap()
@@ -38,9 +44,62 @@ fn json_round_trip_is_bit_for_bit() {
     // The schema's header.
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(v["format"], "study-motion");
-    assert_eq!(v["version"], 1);
+    assert_eq!(v["version"], 2);
+    assert_eq!(v["method"], "qb");
     assert_eq!(v["image"], "study");
     assert_eq!(v["continuity"], "C1");
+    assert!(v.get("cubic").is_none());
+}
+
+#[test]
+fn cubic_motions_save_their_construction() {
+    let poses: Vec<Displacement<f64>> = (0..6)
+        .map(|i| {
+            let s = f64::from(i);
+            Displacement::from_axis_angle([0.3, 1.0, 0.2], 0.5 * s, [s, 0.2 * s * s, 0.0]).unwrap()
+        })
+        .collect();
+    let options = MotionOptions::cubic(CubicOptions {
+        start: End::Natural,
+        end: End::Twist(Twist {
+            angular: [0.1, 0.0, 0.2],
+            linear: [1.0, 0.0, 0.0],
+        }),
+        ..CubicOptions::default()
+    });
+    let m = MotionSpline::new(&poses, None, &options).unwrap();
+    let text = serde_json::to_string(&m).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["method"], "cubic");
+    assert_eq!(v["cubic"]["start"], "natural");
+    assert!(v.get("continuity").is_none() && v.get("design_parameters").is_none());
+    assert_eq!(v["segments"][0]["method"], "cubic");
+    let back: MotionSpline<f64> = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, m);
+    assert_eq!(back.method(), Method::Cubic);
+    // Options of the other construction in a cubic file are an error.
+    let mut bad = v.clone();
+    bad["continuity"] = serde_json::json!("C1");
+    assert!(serde_json::from_value::<MotionSpline<f64>>(bad).is_err());
+    let mut bad = v;
+    bad["cubic"]["start"] = serde_json::json!("rest");
+    let e = serde_json::from_value::<MotionSpline<f64>>(bad)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("tampered"), "{e}");
+}
+
+/// A file written by schema version 1 (the paper's construction, no `method`) loads as the
+/// motion built now, and is written again as version 2.
+#[test]
+fn version_1_files_still_load() {
+    let text = include_str!("vectors/motion_c1_v1.json");
+    assert!(!text.contains("\"method\""));
+    let loaded: MotionSpline<f64> = serde_json::from_str(text).unwrap();
+    assert_eq!(loaded.method(), Method::Qb);
+    let current: MotionSpline<f64> =
+        serde_json::from_str(include_str!("vectors/motion_c1.json")).unwrap();
+    assert_eq!(loaded, current);
 }
 
 #[test]
@@ -65,7 +124,7 @@ fn tampered_truncated_and_foreign_files_are_rejected() {
     assert!(e.contains("pose 3"), "{e}");
     // A wrong version and a foreign format.
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    v["version"] = serde_json::json!(2);
+    v["version"] = serde_json::json!(3);
     assert!(
         serde_json::from_value::<MotionSpline<f64>>(v)
             .unwrap_err()
@@ -109,7 +168,7 @@ fn value_types_round_trip_and_validate() {
                 .unwrap()
         })
         .collect();
-    let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+    let m = MotionSpline::new(&poses, None, &MotionOptions::algorithm1()).unwrap();
     let back: MotionSpline<f32> =
         serde_json::from_str(&serde_json::to_string(&m).unwrap()).unwrap();
     assert_eq!(back, m);
@@ -126,8 +185,8 @@ fn shared_motion_file_loads_as_a_fresh_build() {
     let data: serde_json::Value = serde_json::from_str(include_str!("data/poses.json")).unwrap();
     let matrices: Vec<[[f64; 4]; 4]> = serde_json::from_value(data["poses"].clone()).unwrap();
     let params: Vec<f64> = serde_json::from_value(data["params"].clone()).unwrap();
-    let fresh =
-        MotionSpline::from_matrices(&matrices, Some(&params), &MotionOptions::default()).unwrap();
+    let fresh = MotionSpline::from_matrices(&matrices, Some(&params), &MotionOptions::algorithm1())
+        .unwrap();
     assert_eq!(loaded, fresh);
     let (a, b) = fresh.parameter_range();
     for k in 0..=1000 {
@@ -141,6 +200,9 @@ fn shared_motion_file_loads_as_a_fresh_build() {
     let text = include_str!("vectors/motion_sphere_gc1.json");
     let m: MotionSpline<f64> = serde_json::from_str(text).unwrap();
     assert_eq!(m.image(), study_core::ImageKind::Sphere);
-    assert_eq!(m.options().continuity, Continuity::Gc1);
-    assert!(m.options().design_parameters.is_some() && m.options().end_poses.is_some());
+    let Construction::Qb(o) = m.options().construction else {
+        panic!("the saved motion is the paper's construction");
+    };
+    assert_eq!(o.continuity, Continuity::Gc1);
+    assert!(o.design_parameters.is_some() && o.end_poses.is_some());
 }

@@ -121,6 +121,8 @@ pub fn classify(e: &Error) -> (Class, &'static str, Option<usize>) {
         }
         Error::InvalidData { .. } => (Class::Format, "InvalidData", None),
         Error::CapacityExceeded { .. } => (Class::Base, "CapacityExceeded", None),
+        Error::NotClosed { .. } => (Class::Pose, "NotClosed", None),
+        Error::InvalidOptions { .. } => (Class::Base, "InvalidOptions", None),
         // The core's enum is non-exhaustive: a new variant is still a StudyError.
         _ => (Class::Base, "StudyError", None),
     }

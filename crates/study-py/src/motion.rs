@@ -14,8 +14,9 @@ use pyo3::types::{PyDict, PyString, PyTuple};
 use study_core::features::serde_forms::MotionForm;
 use study_core::motion::quality::DEFAULT_MAX_SPEED_RATIO;
 use study_core::{
-    Continuity, Displacement, Error, ImageChoice, ImageKind, Motion, MotionCurve, MotionOptions,
-    MotionSpline, ParameterRule, Segment, Twist, batch_on_threads, matrices_into_threads,
+    Construction, Continuity, CubicOptions, Displacement, End, Error, ImageChoice, ImageKind,
+    Method, Motion, MotionCurve, MotionOptions, MotionSpline, ParameterRule, QbOptions, Segment,
+    Twist, batch_on_threads, matrices_into_threads,
 };
 
 fn image_name(kind: ImageKind) -> &'static str {
@@ -182,33 +183,42 @@ impl<M: MotionCurve<f64> + Sync> Eval<'_, M> {
     }
 }
 
-/// A rational spline motion through given poses (section 4 of the paper, Algorithm 1).
+/// A rational spline motion through given poses.
 ///
-/// ``poses`` has shape ``(N, 4, 4)`` (usual ``[[R, p], [0, 0, 0, 1]]`` matrices, N >= 3).
-/// ``params`` are the parameters ``t_0 < ... < t_{N-1}`` of the poses: an array of shape
-/// ``(N,)``, ``None`` or ``"uniform"`` for ``t_i = i``, or ``"chord"`` for chord length in SE(3)
-/// (rotation angle in radians plus distance divided by ``length_scale``).
+/// ``poses`` has shape ``(N, 4, 4)`` (usual ``[[R, p], [0, 0, 0, 1]]`` matrices). ``params`` are
+/// the parameters ``t_0 < ... < t_{N-1}`` of the poses: an array of shape ``(N,)``, ``None`` or
+/// ``"uniform"`` for ``t_i = i``, or ``"chord"`` for chord length in SE(3) (rotation angle in
+/// radians plus distance divided by ``length_scale``).
 ///
-/// ``continuity`` is ``"C1"`` (continuous velocity, the default) or ``"GC1"`` (the paper's
-/// common tangent); ``design_parameters`` of shape ``(N_joints, 2)`` give
-/// ``[s_{i,3}, s_{i+1,1}]`` per joint explicitly; ``end_poses`` of shape ``(2, 4, 4)`` the poses
-/// of the end control points ``A_{0,1}``, ``A_{n/2-1,3}``. ``image`` selects the kinematic
-/// image: ``"auto"`` (the sphere S^3 for poses turning about one point, the cylinder Z^3 for
-/// planar poses, Study's quadric M6 otherwise), ``"study"``, ``"sphere"`` or ``"cylinder"``.
-/// ``tolerance`` is the relative tolerance of the conditions (17), ``image_tolerance`` that of
-/// recognising spherical and planar data, ``rigidity_tolerance`` that of checking the poses.
-/// ``max_speed_ratio`` (default 25) rejects a motion whose speed anywhere exceeds that many
-/// times the chord of its knot interval (``DegenerateError``, kind ``"MotionSwings"``): where
-/// the relative screws of consecutive poses change handedness Algorithm 1 builds a loop;
-/// ``None`` accepts every motion Algorithm 1 builds.
+/// ``method`` chooses the construction:
 ///
-/// The motion interpolates every pose at its parameter, is C^1 (or GC^1) at the joints and
-/// rational (degree 8 point paths) on each segment; it is invariant under changes of the
+/// * ``"cubic"`` (the default, N >= 2): a C^2 cubic spline of the poses' Study points in the
+///   image space, made a motion by eq. (7) (the projection onto Study's quadric from G^u).
+///   ``ends`` holds it at the ends: ``"not-a-knot"`` (default), ``"natural"``, ``"rest"``
+///   (zero velocity: rest-to-rest), ``"periodic"`` (closed motions: the last pose must equal
+///   the first, to ``closure_tolerance``), or a pair ``(start, end)`` of these or of given
+///   spatial twists ``(wx, wy, wz, vx, vy, vz)``. No conditions on the poses: pure rotations,
+///   translations, spherical and planar data all work.
+/// * ``"qb"`` (N >= 3): the paper's Algorithm 1. ``continuity`` is ``"C1"`` (default) or
+///   ``"GC1"``; ``design_parameters`` of shape ``(N_joints, 2)`` give ``[s_{i,3}, s_{i+1,1}]``
+///   per joint; ``end_poses`` of shape ``(2, 4, 4)`` the poses of the end control points;
+///   ``image`` is ``"auto"`` (S^3 for spherical, Z^3 for planar data, M6 otherwise),
+///   ``"study"``, ``"sphere"`` or ``"cylinder"``; ``tolerance`` is that of the conditions
+///   (17), ``image_tolerance`` that of recognising spherical and planar data.
+///
+/// Options of the other construction raise ``ValueError``. ``rigidity_tolerance`` is that of
+/// checking the poses. ``max_speed_ratio`` (default 25) rejects a motion whose speed anywhere
+/// exceeds that many times the chord of its knot interval (``DegenerateError``, kind
+/// ``"MotionSwings"``): Algorithm 1 loops where the relative screws of consecutive poses change
+/// handedness; the cubic comes near G^u where consecutive poses are nearly a half turn apart.
+/// ``None`` accepts every motion the construction builds.
+///
+/// The motion interpolates every pose at its parameter, is rational on each segment (point
+/// paths of degree 6 for the cubic, 8 for Algorithm 1) and invariant under changes of the
 /// fixed and moving frames (CTI). Immutable and safe to evaluate from several threads.
 #[pyclass(name = "MotionSpline", module = "study_kinematics", frozen)]
 pub struct PyMotionSpline {
     inner: MotionSpline<f64>,
-    continuity: Continuity,
 }
 
 impl PyMotionSpline {
@@ -217,9 +227,150 @@ impl PyMotionSpline {
     }
 
     fn from_inner(inner: MotionSpline<f64>) -> Self {
-        let continuity = inner.options().continuity;
-        Self { inner, continuity }
+        Self { inner }
     }
+}
+
+/// The construction's options as read from Python (owning the design parameters).
+enum Spec {
+    Cubic(CubicOptions<f64>),
+    Qb {
+        continuity: Continuity,
+        design: Option<Vec<[f64; 2]>>,
+        end_poses: Option<[Displacement<f64>; 2]>,
+        image: ImageChoice,
+        tolerance: f64,
+        image_tolerance: f64,
+    },
+}
+
+impl Spec {
+    fn borrow(&self) -> Construction<'_, f64> {
+        match self {
+            Spec::Cubic(c) => Construction::Cubic(*c),
+            Spec::Qb {
+                continuity,
+                design,
+                end_poses,
+                image,
+                tolerance,
+                image_tolerance,
+            } => Construction::Qb(QbOptions {
+                continuity: *continuity,
+                design_parameters: design.as_deref(),
+                end_poses: *end_poses,
+                image: *image,
+                tolerance: *tolerance,
+                image_tolerance: *image_tolerance,
+            }),
+        }
+    }
+}
+
+fn parse_method(s: &str) -> PyResult<Method> {
+    match s.to_ascii_lowercase().as_str() {
+        "cubic" => Ok(Method::Cubic),
+        "qb" => Ok(Method::Qb),
+        _ => Err(PyValueError::new_err(format!(
+            "method must be \"cubic\" or \"qb\", got {s:?}"
+        ))),
+    }
+}
+
+/// One end condition: a name or a spatial twist of six numbers.
+fn parse_end(e: &Bound<'_, PyAny>) -> PyResult<End<f64>> {
+    if e.is_instance_of::<PyString>() {
+        let s: String = e.extract()?;
+        return match s.to_ascii_lowercase().as_str() {
+            "not-a-knot" => Ok(End::NotAKnot),
+            "natural" => Ok(End::Natural),
+            "rest" => Ok(End::Rest),
+            "periodic" => Ok(End::Periodic),
+            _ => Err(PyValueError::new_err(format!(
+                "an end condition must be \"not-a-knot\", \"natural\", \"rest\", \"periodic\" or a twist of shape (6,), got {s:?}"
+            ))),
+        };
+    }
+    let t = read(e, "ends")?;
+    if t.shape != [6] || !t.data.iter().all(|v| v.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "a twist end condition must be 6 finite numbers (wx, wy, wz, vx, vy, vz), got shape {}",
+            shape_text(&t.shape)
+        )));
+    }
+    let d = &t.data;
+    Ok(End::Twist(Twist {
+        angular: [d[0], d[1], d[2]],
+        linear: [d[3], d[4], d[5]],
+    }))
+}
+
+/// `ends`: one condition for both ends, or a pair `(start, end)`.
+fn parse_ends(e: &Bound<'_, PyAny>) -> PyResult<CubicOptions<f64>> {
+    if e.is_instance_of::<PyString>() {
+        return Ok(CubicOptions::with_ends(parse_end(e)?));
+    }
+    if let Ok(pair) = e.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>)>() {
+        let (a, b) = (parse_end(&pair.0)?, parse_end(&pair.1)?);
+        return Ok(CubicOptions {
+            start: a,
+            end: b,
+            ..CubicOptions::default()
+        });
+    }
+    Err(PyValueError::new_err(
+        "ends must be an end condition or a pair (start, end) of them",
+    ))
+}
+
+fn end_to_py<'py>(py: Python<'py>, e: End<f64>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match e {
+        End::NotAKnot => PyString::new(py, "not-a-knot").into_any(),
+        End::Natural => PyString::new(py, "natural").into_any(),
+        End::Rest => PyString::new(py, "rest").into_any(),
+        End::Periodic => PyString::new(py, "periodic").into_any(),
+        End::Twist(t) => to_numpy(py, vec![6], t.to_array().to_vec())?.into_any(),
+    })
+}
+
+/// `params` as given: an array, `None`, `"uniform"` or `"chord"`.
+fn parameter_rule(
+    params: Option<&Bound<'_, PyAny>>,
+    length_scale: f64,
+) -> PyResult<(ParameterRule<f64>, Option<Vec<f64>>)> {
+    Ok(match params {
+        None => (ParameterRule::Uniform, None),
+        Some(p) if p.is_none() => (ParameterRule::Uniform, None),
+        Some(p) if p.is_instance_of::<PyString>() => {
+            let s: String = p.extract()?;
+            match s.as_str() {
+                "uniform" => (ParameterRule::Uniform, None),
+                "chord" => {
+                    if !(length_scale > 0.0 && length_scale.is_finite()) {
+                        return Err(PyValueError::new_err(format!(
+                            "length_scale must be a finite number > 0, got {length_scale}"
+                        )));
+                    }
+                    (ParameterRule::ChordLength { length_scale }, None)
+                }
+                _ => {
+                    return Err(PyValueError::new_err(format!(
+                        "params must be an array of shape (N,), None, \"uniform\" or \"chord\", got {s:?}"
+                    )));
+                }
+            }
+        }
+        Some(p) => {
+            let t = read(p, "params")?;
+            if t.shape.len() != 1 {
+                return Err(PyValueError::new_err(format!(
+                    "expected params of shape (N,), got {}",
+                    shape_text(&t.shape)
+                )));
+            }
+            (ParameterRule::Uniform, Some(t.data))
+        }
+    })
 }
 
 /// The `study-motion` JSON text of `m`: compact, or pretty with `indent` spaces.
@@ -246,10 +397,13 @@ impl PyMotionSpline {
         poses,
         params = None,
         *,
-        continuity = "C1",
+        method = "cubic",
+        ends = None,
+        closure_tolerance = None,
+        continuity = None,
         design_parameters = None,
         end_poses = None,
-        image = "auto",
+        image = None,
         length_scale = 1.0,
         tolerance = None,
         image_tolerance = None,
@@ -257,17 +411,20 @@ impl PyMotionSpline {
         max_speed_ratio = Some(DEFAULT_MAX_SPEED_RATIO),
     ))]
     #[pyo3(
-        text_signature = "(poses, params=None, *, continuity=\"C1\", design_parameters=None, end_poses=None, image=\"auto\", length_scale=1.0, tolerance=None, image_tolerance=None, rigidity_tolerance=None, max_speed_ratio=25.0)"
+        text_signature = "(poses, params=None, *, method=\"cubic\", ends=None, closure_tolerance=None, continuity=None, design_parameters=None, end_poses=None, image=None, length_scale=1.0, tolerance=None, image_tolerance=None, rigidity_tolerance=None, max_speed_ratio=25.0)"
     )]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         poses: &Bound<'_, PyAny>,
         params: Option<&Bound<'_, PyAny>>,
-        continuity: &str,
+        method: &str,
+        ends: Option<&Bound<'_, PyAny>>,
+        closure_tolerance: Option<f64>,
+        continuity: Option<&str>,
         design_parameters: Option<&Bound<'_, PyAny>>,
         end_poses: Option<&Bound<'_, PyAny>>,
-        image: &str,
+        image: Option<&str>,
         length_scale: f64,
         tolerance: Option<f64>,
         image_tolerance: Option<f64>,
@@ -281,72 +438,97 @@ impl PyMotionSpline {
                 "max_speed_ratio must be a number > 0 or None, got {r}"
             )));
         }
-        let continuity = parse_continuity(continuity)?;
-        let image = parse_image(image)?;
-        let defaults = MotionOptions::<f64>::default();
-        let tolerance = positive_tolerance("tolerance", tolerance, defaults.tolerance)?;
-        let image_tolerance =
-            positive_tolerance("image_tolerance", image_tolerance, defaults.image_tolerance)?;
+        let method = parse_method(method)?;
+        let design_parameters = design_parameters.filter(|d| !d.is_none());
+        let end_poses = end_poses.filter(|e| !e.is_none());
+        let ends = ends.filter(|e| !e.is_none());
+        // Options of the other construction are an error, not silently ignored.
+        let foreign: Vec<&str> = match method {
+            Method::Cubic => [
+                ("continuity", continuity.is_some()),
+                ("design_parameters", design_parameters.is_some()),
+                ("end_poses", end_poses.is_some()),
+                ("image", image.is_some()),
+                ("tolerance", tolerance.is_some()),
+                ("image_tolerance", image_tolerance.is_some()),
+            ]
+            .into_iter()
+            .filter_map(|(n, given)| given.then_some(n))
+            .collect(),
+            Method::Qb => [
+                ("ends", ends.is_some()),
+                ("closure_tolerance", closure_tolerance.is_some()),
+            ]
+            .into_iter()
+            .filter_map(|(n, given)| given.then_some(n))
+            .collect(),
+        };
+        if !foreign.is_empty() {
+            let other = match method {
+                Method::Cubic => "qb",
+                Method::Qb => "cubic",
+            };
+            return Err(PyValueError::new_err(format!(
+                "{} {} an option of method=\"{other}\", not of method=\"{}\"",
+                foreign.join(", "),
+                if foreign.len() == 1 { "is" } else { "are" },
+                method.name()
+            )));
+        }
         let rigidity = self::rigidity_tolerance(rigidity_tolerance)?;
-
         let poses_in = read(poses, "poses")?;
         poses_in.check_batch("poses", &[4, 4], "(N, 4, 4)")?;
+        let (rule, knots) = parameter_rule(params, length_scale)?;
 
-        let (rule, knots) = match params {
-            None => (ParameterRule::Uniform, None),
-            Some(p) if p.is_none() => (ParameterRule::Uniform, None),
-            Some(p) if p.is_instance_of::<PyString>() => {
-                let s: String = p.extract()?;
-                match s.as_str() {
-                    "uniform" => (ParameterRule::Uniform, None),
-                    "chord" => {
-                        if !(length_scale > 0.0 && length_scale.is_finite()) {
+        let construction = match method {
+            Method::Cubic => {
+                let mut cubic = match ends {
+                    None => CubicOptions::default(),
+                    Some(e) => parse_ends(e)?,
+                };
+                cubic.closure_tolerance = positive_tolerance(
+                    "closure_tolerance",
+                    closure_tolerance,
+                    cubic.closure_tolerance,
+                )?;
+                Spec::Cubic(cubic)
+            }
+            Method::Qb => {
+                let defaults = QbOptions::<f64>::default();
+                let design = match read_optional(design_parameters, "design_parameters")? {
+                    Some(d) => {
+                        d.check_batch("design_parameters", &[2], "(N_joints, 2)")?;
+                        Some(items::<2>(&d.data).to_vec())
+                    }
+                    None => None,
+                };
+                let end_poses = match read_optional(end_poses, "end_poses")? {
+                    Some(e) => {
+                        e.check_batch("end_poses", &[4, 4], "(2, 4, 4)")?;
+                        if e.shape[0] != 2 {
                             return Err(PyValueError::new_err(format!(
-                                "length_scale must be a finite number > 0, got {length_scale}"
+                                "expected end_poses of shape (2, 4, 4), got {}",
+                                shape_text(&e.shape)
                             )));
                         }
-                        (ParameterRule::ChordLength { length_scale }, None)
+                        let (_, d) = displacements(py, &e, "end_poses", rigidity, "end_poses: ")?;
+                        Some([d[0], d[1]])
                     }
-                    _ => {
-                        return Err(PyValueError::new_err(format!(
-                            "params must be an array of shape (N,), None, \"uniform\" or \"chord\", got {s:?}"
-                        )));
-                    }
+                    None => None,
+                };
+                Spec::Qb {
+                    continuity: parse_continuity(continuity.unwrap_or("C1"))?,
+                    design,
+                    end_poses,
+                    image: parse_image(image.unwrap_or("auto"))?,
+                    tolerance: positive_tolerance("tolerance", tolerance, defaults.tolerance)?,
+                    image_tolerance: positive_tolerance(
+                        "image_tolerance",
+                        image_tolerance,
+                        defaults.image_tolerance,
+                    )?,
                 }
             }
-            Some(p) => {
-                let t = read(p, "params")?;
-                if t.shape.len() != 1 {
-                    return Err(PyValueError::new_err(format!(
-                        "expected params of shape (N,), got {}",
-                        shape_text(&t.shape)
-                    )));
-                }
-                (ParameterRule::Uniform, Some(t.data))
-            }
-        };
-
-        let design = match read_optional(design_parameters, "design_parameters")? {
-            Some(d) => {
-                d.check_batch("design_parameters", &[2], "(N_joints, 2)")?;
-                Some(items::<2>(&d.data).to_vec())
-            }
-            None => None,
-        };
-
-        let ends = match read_optional(end_poses, "end_poses")? {
-            Some(e) => {
-                e.check_batch("end_poses", &[4, 4], "(2, 4, 4)")?;
-                if e.shape[0] != 2 {
-                    return Err(PyValueError::new_err(format!(
-                        "expected end_poses of shape (2, 4, 4), got {}",
-                        shape_text(&e.shape)
-                    )));
-                }
-                let (_, d) = displacements(py, &e, "end_poses", rigidity, "end_poses: ")?;
-                Some([d[0], d[1]])
-            }
-            None => None,
         };
 
         let ms = items::<16>(&poses_in.data);
@@ -356,24 +538,14 @@ impl PyMotionSpline {
                 .enumerate()
                 .map(|(i, m)| Displacement::from_matrix_with_tolerance(&matrix(m), rigidity, i))
                 .collect::<Result<Vec<_>, Error>>()?;
-            #[allow(
-                clippy::needless_update,
-                reason = "the core's options may gain fields with defaults"
-            )]
             let options = MotionOptions {
-                continuity,
-                design_parameters: design.as_deref(),
-                end_poses: ends,
-                image,
-                tolerance,
-                image_tolerance,
+                construction: construction.borrow(),
                 max_speed_ratio,
-                ..MotionOptions::default()
             };
             MotionSpline::with_rule(&poses, knots.as_deref(), rule, &options)
         });
         match built {
-            Ok(inner) => Ok(Self { inner, continuity }),
+            Ok(inner) => Ok(Self { inner }),
             Err(e) => Err(to_py(py, &e, "", None)),
         }
     }
@@ -393,10 +565,33 @@ impl PyMotionSpline {
         image_name(self.inner.image())
     }
 
-    /// The continuity of the default design parameters: ``"C1"`` or ``"GC1"``.
+    /// The construction: ``"cubic"`` or ``"qb"``.
+    #[getter]
+    fn method(&self) -> &'static str {
+        self.inner.method().name()
+    }
+
+    /// The continuity of the motion: ``"C2"`` (cubic), or for Algorithm 1 that of its
+    /// default design parameters, ``"C1"`` or ``"GC1"``.
     #[getter]
     fn continuity(&self) -> &'static str {
-        continuity_name(self.continuity)
+        match self.inner.options().construction {
+            Construction::Cubic(_) => "C2",
+            Construction::Qb(o) => continuity_name(o.continuity),
+        }
+    }
+
+    /// The end conditions ``(start, end)`` of a cubic motion (names, or twists of shape
+    /// ``(6,)``); ``None`` for Algorithm 1.
+    #[getter]
+    fn ends<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyTuple>>> {
+        match self.inner.options().construction {
+            Construction::Cubic(o) => Ok(Some(PyTuple::new(
+                py,
+                [end_to_py(py, o.start)?, end_to_py(py, o.end)?],
+            )?)),
+            Construction::Qb(_) => Ok(None),
+        }
     }
 
     /// ``(t_0, t_n)``: the interval on which the motion is defined.
@@ -588,21 +783,23 @@ impl PyMotionSpline {
     fn __repr__(&self) -> String {
         let (a, b) = self.inner.parameter_range();
         format!(
-            "MotionSpline({} poses, {} segments, image={:?}, continuity={:?}, t in [{a}, {b}])",
+            "MotionSpline({} poses, {} segments, method={:?}, image={:?}, continuity={:?}, t in [{a}, {b}])",
             self.inner.params().len(),
             self.inner.segments().len(),
+            self.inner.method().name(),
             image_name(self.inner.image()),
-            continuity_name(self.continuity),
+            self.continuity(),
         )
     }
 }
 
-/// One segment of a ``MotionSpline``: the quartic QB-curve ``C_i`` over
-/// ``[t_{2i}, t_{2i+2}]`` (Definition 2), in Study coordinates.
+/// One segment of a ``MotionSpline``, in Study coordinates: for ``method="cubic"`` the cubic
+/// over ``[t_i, t_{i+1}]``, for ``method="qb"`` the quartic QB-curve ``C_i`` over
+/// ``[t_{2i}, t_{2i+2}]`` (Definition 2).
 ///
-/// Its evaluation methods use this segment alone, also at its end ``t_{2i+2}``, where the
-/// spline itself switches to the next segment: comparing two neighbours there checks the
-/// continuity at a joint.
+/// Its evaluation methods use this segment alone, also at its end, where the spline itself
+/// switches to the next segment: comparing two neighbours there checks the continuity at a
+/// joint.
 #[pyclass(name = "Segment", module = "study_kinematics", frozen)]
 pub struct PySegment {
     inner: Segment<f64>,
@@ -625,29 +822,48 @@ impl PySegment {
         self.index
     }
 
-    /// ``(t_{2i}, t_{2i+1}, t_{2i+2})``: start, interpolated middle, end.
+    /// Start, middle and end of the segment: ``(t_{2i}, t_{2i+1}, t_{2i+2})`` for ``"qb"``
+    /// (the middle interpolates a pose), ``(t_i, (t_i + t_{i+1}) / 2, t_{i+1})`` for
+    /// ``"cubic"``.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         to_numpy(py, vec![3], self.inner.knots().to_vec())
     }
 
-    /// The paper's control points ``A_{i,0} ... A_{i,4}`` in Study coordinates, shape ``(5, 8)``
-    /// (homogeneous: any scale).
+    /// The construction that made the segment: ``"cubic"`` or ``"qb"``.
     #[getter]
-    fn control_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        to_numpy(py, vec![5, 8], flat(self.inner.control_points().to_vec()))
+    fn method(&self) -> &'static str {
+        self.inner.method().name()
     }
 
-    /// The Bézier control points of the quartic ``c(t)`` over the segment's interval, shape
-    /// ``(5, 8)``: the segment as an exact rational curve.
+    /// The construction's control points in Study coordinates (homogeneous: any scale): the
+    /// paper's ``A_{i,0} ... A_{i,4}``, shape ``(5, 8)`` (``"qb"``), or the cubic's Bézier
+    /// points, shape ``(4, 8)`` (``"cubic"``).
+    #[getter]
+    fn control_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let cp = self.inner.control_points();
+        to_numpy(py, vec![cp.len(), 8], flat(cp.to_vec()))
+    }
+
+    /// The Bézier control points of the segment's curve ``c(t)`` in P^7 as a quartic over the
+    /// segment's interval, shape ``(5, 8)`` (a cubic is degree-elevated).
     #[getter]
     fn bezier_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         to_numpy(py, vec![5, 8], flat(self.inner.bezier_points().to_vec()))
     }
 
+    /// The motion's curve on Study's quadric as an exact rational Bézier curve over the
+    /// segment: homogeneous control points, shape ``(5, 8)`` (``"qb"``: the QB-curve, degree
+    /// 4) or ``(10, 8)`` (``"cubic"``: the projection of the cubic from G^u, degree 9).
+    fn curve_on_quadric<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let c = self.inner.curve_on_quadric();
+        to_numpy(py, vec![c.points().len(), 8], flat(c.points().to_vec()))
+    }
+
     /// The path of each body point ``X`` (``(3,)`` or ``(..., 3)``) during this segment as an
-    /// exact rational Bézier curve of degree 8: homogeneous control points ``(w, w x, w y, w z)``,
-    /// shape ``(9, 4)`` or ``(..., 9, 4)``.
+    /// exact rational Bézier curve: homogeneous control points ``(w, w x, w y, w z)``, shape
+    /// ``(9, 4)`` (``"qb"``, degree 8) or ``(7, 4)`` (``"cubic"``, degree 6), with the shape of
+    /// ``X`` in front.
     #[allow(non_snake_case)]
     fn point_path_bezier<'py>(
         &self,
@@ -655,10 +871,20 @@ impl PySegment {
         X: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let x = read(X, "X")?;
-        crate::functions::unary::<3, 36>(py, &x, "X", &[3], &[9, 4], |_, p| {
+        let path = |p: &[f64; 3], k: usize| {
             let b = self.inner.point_path_bezier(*p);
-            Ok(core::array::from_fn(|k| b[k / 4][k % 4]))
-        })
+            b.points()[k / 4][k % 4]
+        };
+        match self.inner.method() {
+            Method::Cubic => {
+                crate::functions::unary::<3, 28>(py, &x, "X", &[3], &[7, 4], |_, p| {
+                    Ok(core::array::from_fn(|k| path(p, k)))
+                })
+            }
+            Method::Qb => crate::functions::unary::<3, 36>(py, &x, "X", &[3], &[9, 4], |_, p| {
+                Ok(core::array::from_fn(|k| path(p, k)))
+            }),
+        }
     }
 
     /// The poses of this segment at ``t`` in ``[t_{2i}, t_{2i+2}]``: ``S + (4, 4)``.
@@ -697,7 +923,11 @@ impl PySegment {
 
     fn __repr__(&self) -> String {
         let [a, m, b] = self.inner.knots();
-        format!("Segment(index={}, params=({a}, {m}, {b}))", self.index)
+        format!(
+            "Segment(index={}, method={:?}, params=({a}, {m}, {b}))",
+            self.index,
+            self.inner.method().name()
+        )
     }
 }
 

@@ -1,6 +1,8 @@
 //! Study-core on bare metal: a `#![no_std]`, `#![no_main]` program for a Cortex-M4F
-//! (`thumbv7em-none-eabihf`) with **no global allocator**. It builds the C¹ spline motion
-//! through the shipped UR5e poses in f32 into a fixed array of segments and evaluates it.
+//! (`thumbv7em-none-eabihf`) with **no global allocator**. It builds two motions through the
+//! shipped UR5e poses in f32 into fixed arrays, the default cubic one (rest to rest, with its
+//! working storage on the stack) and the paper's C¹ Algorithm 1, evaluates them, and evaluates
+//! a cubic motion generated on a desktop.
 //!
 //! If anything in the core needed `std` or an allocator, this would not link.
 //! Build: `cargo build --release --target thumbv7em-none-eabihf`
@@ -16,7 +18,8 @@ mod motion_data;
 
 use core::panic::PanicInfo;
 use study_core::{
-    Displacement, ImageKind, Motion, MotionCurve, MotionOptions, Segment, build_motion_into,
+    CubicNode, Displacement, End, ImageKind, Motion, MotionCurve, MotionOptions, Segment,
+    build_motion_into,
 };
 
 /// The flange poses of `tests/data/poses.json` (a UR5e six-joint sweep), `[[R, p], [0, 0, 0, 1]]`.
@@ -205,8 +208,8 @@ static POSES: [[[f32; 4]; 4]; 9] = [
 /// Their time stamps in seconds.
 static PARAMS: [f32; 9] = [0.0, 0.6, 1.3, 1.9, 2.6, 3.4, 4.0, 4.7, 5.5];
 
-/// Build the motion and return the largest interpolation error at the knots (or -1 on
-/// error): everything on the stack, nothing allocated.
+/// Build both motions and return the larger of their interpolation errors at the knots (or
+/// -1 on error): everything on the stack, nothing allocated.
 #[inline(never)]
 pub fn run() -> f32 {
     let mut poses = [Displacement::<f32>::identity(); 9];
@@ -216,11 +219,31 @@ pub fn run() -> f32 {
             Err(_) => return -1.0,
         }
     }
-    let mut storage = [Segment::<f32>::placeholder(); 4];
-    let motion = match build_motion_into(&poses, &PARAMS, &MotionOptions::default(), &mut storage) {
-        Ok(m) => m,
+    // The cubic: one segment per interval and one node of working storage per pose.
+    let mut storage = [Segment::<f32>::placeholder(); 8];
+    let mut scratch = [CubicNode::<f32>::placeholder(); 9];
+    let options = MotionOptions::cubic_with_ends(End::Rest);
+    let cubic = match build_motion_into(&poses, &PARAMS, &options, &mut storage, &mut scratch) {
+        Ok(m) => evaluate(&m),
         Err(_) => return -1.0,
     };
+    // The paper's construction: one segment per two intervals, no working storage.
+    let mut storage = [Segment::<f32>::placeholder(); 4];
+    let options = MotionOptions::algorithm1();
+    let qb = match build_motion_into(&poses, &PARAMS, &options, &mut storage, &mut []) {
+        Ok(m) => evaluate(&m),
+        Err(_) => return -1.0,
+    };
+    if cubic < 0.0 || qb < 0.0 {
+        -1.0
+    } else {
+        cubic.max(qb)
+    }
+}
+
+/// The largest error of `motion` at the poses, after a control cycle of 100 poses along it
+/// (-1 on error).
+fn evaluate(motion: &Motion<'_, f32>) -> f32 {
     let mut worst = 0.0f32;
     for (t, m) in PARAMS.iter().zip(POSES.iter()) {
         if let Ok(got) = motion.matrix(*t) {
@@ -230,9 +253,10 @@ pub fn run() -> f32 {
                     worst = worst.max(if d < 0.0 { -d } else { d });
                 }
             }
+        } else {
+            return -1.0;
         }
     }
-    // A control cycle: 100 poses along the motion.
     let (t0, tn) = motion.parameter_range();
     let mut ts = [0.0f32; 100];
     for (k, t) in ts.iter_mut().enumerate() {
@@ -355,8 +379,8 @@ mod qemu {
         };
         let _ = writeln!(
             line,
-            "study-core on Cortex-M4F: built motion {worst:e}, stored motion {stored:e} (largest \
-             error at the poses, f32): {}",
+            "study-core on Cortex-M4F: built motions (cubic, qb) {worst:e}, stored cubic motion \
+             {stored:e} (largest error at the poses, f32): {}",
             if ok { "ok" } else { "FAILED" }
         );
         line.bytes[line.len] = 0;

@@ -12,7 +12,7 @@ use crate::geometry::quadric::KinematicImage;
 use crate::geometry::quartic::Quartic;
 use crate::motion::quality::gate;
 use crate::{
-    Biquaternion, Displacement, Error, FrameChange, ImageKind, MotionOptions, Point, QbCurve, Real,
+    Biquaternion, Displacement, Error, FrameChange, ImageKind, Point, QbCurve, QbOptions, Real,
     Relation, Result, Segment,
 };
 
@@ -22,6 +22,8 @@ pub(crate) struct Setting<T> {
     pub(crate) frame: CanonicalFrame<T>,
     pub(crate) back: FrameChange<T>,
     pub(crate) length: T,
+    /// The limit of the quality gate.
+    pub(crate) limit: Option<T>,
 }
 
 pub(crate) fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
@@ -29,13 +31,14 @@ pub(crate) fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
     params: &[T],
     setting: &Setting<T>,
     spline: &SplineOptions<'_, T>,
-    options: &MotionOptions<'_, T>,
+    options: &QbOptions<'_, T>,
     emit: &mut impl FnMut(usize, Segment<T>) -> Result<()>,
 ) -> Result<usize> {
     let Setting {
         frame,
         ref back,
         length,
+        ..
     } = *setting;
     let points = ImagePoints::<T, I, D>::new(poses, frame);
     let ends = options.end_poses.map(|e| {
@@ -91,19 +94,21 @@ pub(crate) fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
                 knots,
                 pieces,
                 control_points,
+                method: crate::motion::segment::Method::Qb,
             };
-            if let Some(limit) = options.max_speed_ratio {
-                match gate(&segment, limit, length) {
-                    Ok(()) => {}
-                    Err(None) => return Err(Error::CurveMeetsExceptionalSpace { segment: i }),
-                    Err(Some(ratio)) => {
-                        return Err(Error::MotionSwings {
-                            segment: i,
-                            ratio: ratio.to_f64(),
-                            handedness_changes: handedness_changes(&quadric, cp),
-                        });
-                    }
+            if let Some(limit) = setting.limit
+                && let Err(mut e) = gate(&segment, i, limit, length)
+            {
+                // The gate does not know the construction: the usual cause of a QB-curve's
+                // loop is filled in here.
+                if let Error::MotionSwings {
+                    handedness_changes: h,
+                    ..
+                } = &mut e
+                {
+                    *h = handedness_changes(&quadric, cp);
                 }
+                return Err(e);
             }
             emit(i, segment)
         },

@@ -5,14 +5,18 @@
 //! loading rebuilds it and checks that the rebuilt segments are bit for bit the saved ones,
 //! so a tampered, truncated or foreign file is an error, never a different motion.
 //!
-//! The motion's form (`format = "study-motion"`, `version = 1`) is also the Python
-//! package's JSON schema, documented in `docs/motion-format.md`.
+//! The motion's form (`format = "study-motion"`, `version = 2`: the construction is saved as
+//! `method`, `"cubic"` or `"qb"`) is also the Python package's JSON schema, documented in
+//! `docs/motion-format.md`. Version 1 files (the paper's construction only, no `method`)
+//! still load.
 
 #[cfg(feature = "alloc")]
 use crate::motion::motion_spline::MotionSpline;
 #[cfg(feature = "alloc")]
-use crate::{Continuity, ImageChoice, ImageKind, MotionCurve};
-use crate::{Displacement, Error, Real, Segment};
+use crate::motion::motion_spline::OwnedConstruction;
+#[cfg(feature = "alloc")]
+use crate::{Continuity, CubicOptions, ImageChoice, ImageKind, MotionCurve, QbOptions};
+use crate::{Displacement, Error, Method, Real, Segment};
 #[cfg(feature = "alloc")]
 use alloc::{string::String, vec::Vec};
 use serde::{Deserialize, Serialize};
@@ -21,8 +25,8 @@ use serde::{Deserialize, Serialize};
 /// The format tag of a saved motion.
 pub const MOTION_FORMAT: &str = "study-motion";
 #[cfg(feature = "alloc")]
-/// The version of the saved motion's schema.
-pub const MOTION_VERSION: u32 = 1;
+/// The version of the saved motion's schema written (version 1 is read too).
+pub const MOTION_VERSION: u32 = 2;
 
 /// A pose as saved: the usual matrix `[[R, p], [0, 0, 0, 1]]`.
 #[derive(Serialize, Deserialize)]
@@ -65,8 +69,16 @@ pub struct SegmentForm<T> {
     pub knots: [T; 3],
     /// The two Bézier pieces.
     pub pieces: [PieceForm<T>; 2],
-    /// The paper's control points `A_{i,0} … A_{i,4}`.
+    /// The construction's control points: the paper's `A_{i,0} … A_{i,4}`, or the cubic's
+    /// Bézier points `b_0 … b_3` and a zero point.
     pub control_points: [[T; 8]; 5],
+    /// The construction (absent in version 1: `"qb"`).
+    #[serde(default = "qb")]
+    pub method: Method,
+}
+
+fn qb() -> Method {
+    Method::Qb
 }
 
 impl<T: Real> From<Segment<T>> for SegmentForm<T> {
@@ -106,6 +118,7 @@ impl<T: Real> TryFrom<SegmentForm<T>> for Segment<T> {
             knots: k,
             pieces: [piece(&f.pieces[0]), piece(&f.pieces[1])],
             control_points: f.control_points,
+            method: f.method,
         })
     }
 }
@@ -121,37 +134,50 @@ impl<T: Real> From<&Segment<T>> for SegmentForm<T> {
             knots: s.knots,
             pieces: [piece(0), piece(1)],
             control_points: s.control_points,
+            method: s.method,
         }
     }
 }
 
 #[cfg(feature = "alloc")]
-/// A motion as saved (schema version 1).
+/// A motion as saved (schema version 2; version 1 files load as the paper's construction).
 #[derive(Serialize, Deserialize)]
 pub struct MotionForm<T> {
     /// Always [`MOTION_FORMAT`].
     pub format: String,
-    /// Always [`MOTION_VERSION`].
+    /// [`MOTION_VERSION`] (or 1).
     pub version: u32,
+    /// The construction (absent in version 1: `"qb"`).
+    #[serde(default = "qb")]
+    pub method: Method,
     /// The kinematic image used.
     pub image: ImageKind,
     /// The poses.
     pub poses: Vec<PoseForm<T>>,
     /// Their parameters.
     pub params: Vec<T>,
-    /// Options: continuity of the defaults.
-    pub continuity: Continuity,
-    /// Options: user design parameters per joint, or none.
+    /// Cubic options: the end conditions and the closure tolerance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cubic: Option<CubicOptions<T>>,
+    /// Qb options: continuity of the defaults.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub continuity: Option<Continuity>,
+    /// Qb options: user design parameters per joint, or none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub design_parameters: Option<Vec<[T; 2]>>,
-    /// Options: the poses of the end control points, or none.
+    /// Qb options: the poses of the end control points, or none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end_poses: Option<[PoseForm<T>; 2]>,
-    /// Options: the image requested.
-    pub image_choice: ImageChoice,
-    /// Options: tolerance of the conditions (17).
-    pub tolerance: T,
-    /// Options: tolerance of the image recognition.
-    pub image_tolerance: T,
-    /// Options: the speed-ratio limit, or none.
+    /// Qb options: the image requested.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image_choice: Option<ImageChoice>,
+    /// Qb options: tolerance of the conditions (17).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<T>,
+    /// Qb options: tolerance of the image recognition.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image_tolerance: Option<T>,
+    /// The speed-ratio limit, or none.
     pub max_speed_ratio: Option<T>,
     /// The segments (checked against the rebuilt motion on loading).
     pub segments: Vec<SegmentForm<T>>,
@@ -161,23 +187,42 @@ pub struct MotionForm<T> {
 impl<T: Real> From<MotionSpline<T>> for MotionForm<T> {
     fn from(m: MotionSpline<T>) -> Self {
         let spec = &m.spec;
-        Self {
+        let mut form = Self {
             format: String::from(MOTION_FORMAT),
             version: MOTION_VERSION,
+            method: m.method(),
             image: m.image(),
             poses: spec.poses.iter().map(|p| PoseForm::from(*p)).collect(),
             params: m.params().to_vec(),
-            continuity: spec.continuity,
-            design_parameters: spec.design_parameters.clone(),
-            end_poses: spec
-                .end_poses
-                .map(|e| [PoseForm::from(e[0]), PoseForm::from(e[1])]),
-            image_choice: spec.image,
-            tolerance: spec.tolerance,
-            image_tolerance: spec.image_tolerance,
+            cubic: None,
+            continuity: None,
+            design_parameters: None,
+            end_poses: None,
+            image_choice: None,
+            tolerance: None,
+            image_tolerance: None,
             max_speed_ratio: spec.max_speed_ratio,
             segments: m.segments().iter().map(SegmentForm::from).collect(),
+        };
+        match &spec.construction {
+            OwnedConstruction::Cubic(o) => form.cubic = Some(*o),
+            OwnedConstruction::Qb {
+                continuity,
+                design_parameters,
+                end_poses,
+                image,
+                tolerance,
+                image_tolerance,
+            } => {
+                form.continuity = Some(*continuity);
+                form.design_parameters.clone_from(design_parameters);
+                form.end_poses = end_poses.map(|e| [PoseForm::from(e[0]), PoseForm::from(e[1])]);
+                form.image_choice = Some(*image);
+                form.tolerance = Some(*tolerance);
+                form.image_tolerance = Some(*image_tolerance);
+            }
         }
+        form
     }
 }
 
@@ -190,7 +235,7 @@ impl<T: Real> TryFrom<MotionForm<T>> for MotionSpline<T> {
                 reason: "not a study-motion file (format tag)",
             });
         }
-        if f.version != MOTION_VERSION {
+        if f.version != MOTION_VERSION && f.version != 1 {
             return Err(Error::InvalidData {
                 reason: "unsupported study-motion schema version",
             });
@@ -211,13 +256,44 @@ impl<T: Real> TryFrom<MotionForm<T>> for MotionSpline<T> {
             Some([a, b]) => Some([Displacement::try_from(a)?, Displacement::try_from(b)?]),
             None => None,
         };
+        let qb_given = f.continuity.is_some()
+            || f.design_parameters.is_some()
+            || end_poses.is_some()
+            || f.image_choice.is_some()
+            || f.tolerance.is_some()
+            || f.image_tolerance.is_some();
+        let construction = match f.method {
+            Method::Cubic => {
+                if qb_given {
+                    return Err(Error::InvalidData {
+                        reason: "a cubic motion has no options of the qb construction",
+                    });
+                }
+                crate::Construction::Cubic(f.cubic.ok_or(Error::InvalidData {
+                    reason: "a cubic motion needs its cubic options",
+                })?)
+            }
+            Method::Qb => {
+                if f.cubic.is_some() {
+                    return Err(Error::InvalidData {
+                        reason: "a qb motion has no cubic options",
+                    });
+                }
+                let d = QbOptions::default();
+                crate::Construction::Qb(QbOptions {
+                    continuity: f.continuity.ok_or(Error::InvalidData {
+                        reason: "a qb motion needs its continuity",
+                    })?,
+                    design_parameters: f.design_parameters.as_deref(),
+                    end_poses,
+                    image: f.image_choice.unwrap_or(d.image),
+                    tolerance: f.tolerance.unwrap_or(d.tolerance),
+                    image_tolerance: f.image_tolerance.unwrap_or(d.image_tolerance),
+                })
+            }
+        };
         let options = crate::MotionOptions {
-            continuity: f.continuity,
-            design_parameters: f.design_parameters.as_deref(),
-            end_poses,
-            image: f.image_choice,
-            tolerance: f.tolerance,
-            image_tolerance: f.image_tolerance,
+            construction,
             max_speed_ratio: f.max_speed_ratio,
         };
         let m = MotionSpline::new(&poses, Some(&f.params), &options)?;

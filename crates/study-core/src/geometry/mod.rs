@@ -2,6 +2,7 @@
 //! through three points (Definition 1), the quartic QB-curve (Definition 2, Theorem 3), and
 //! the Bernstein pieces in which segments are stored and evaluated.
 
+pub mod bezier;
 pub mod conic;
 pub mod qb_curve;
 pub mod quadric;

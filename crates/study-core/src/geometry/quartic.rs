@@ -83,6 +83,13 @@ impl<T: Real, const D: usize> Quartic<T, D> {
                 }
             }
         }
+        Self::from_bezier(t_start, t_end, b)
+    }
+
+    /// The curve with the Bézier control points `b_0 … b_4` over `[t_start, t_end]`,
+    /// rescaled so that the largest control coordinate has magnitude 1 (a projective curve:
+    /// the scale is free).
+    pub(crate) fn from_bezier(t_start: T, t_end: T, mut b: [[T; D]; 5]) -> Self {
         // The largest magnitude, per coordinate first (independent chains, vectorised).
         let mut lanes = [T::ZERO; D];
         for c in &b {

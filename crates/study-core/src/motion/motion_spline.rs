@@ -3,13 +3,14 @@
 use crate::construct::build_motion;
 use crate::construct::parameters::fill_parameters;
 use crate::{
-    Continuity, Displacement, ImageChoice, ImageKind, MotionCurve, MotionOptions, ParameterRule,
-    Quality, Real, Result, Segment,
+    Construction, Continuity, CubicNode, CubicOptions, Displacement, ImageChoice, ImageKind,
+    Method, MotionCurve, MotionOptions, ParameterRule, QbOptions, Quality, Real, Result, Segment,
 };
 use alloc::vec::Vec;
 
-/// The spline motion through given poses (the MIP of section 4 with Algorithm 1), owning its
-/// segments.
+/// The spline motion through given poses, owning its segments: by default the C² cubic
+/// spline in the image space ([`crate::construct::cubic`]), or the paper's Algorithm 1
+/// ([`MotionOptions::algorithm1`]).
 ///
 /// ```
 /// use study_core::{Displacement, MotionCurve, MotionOptions, MotionSpline};
@@ -20,15 +21,18 @@ use alloc::vec::Vec;
 ///     })
 ///     .collect();
 /// let motion = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
-/// assert_eq!(motion.segments().len(), 3);
+/// assert_eq!(motion.segments().len(), 6); // one cubic per interval
 /// // It interpolates: the pose at t_i is pose i.
 /// for (i, p) in poses.iter().enumerate() {
 ///     assert!(motion.displacement(i as f64).unwrap().approx_eq(p, 1e-12));
 /// }
-/// // Twists are continuous at the joints (C¹ by default).
-/// let (s0, s1) = (&motion.segments()[0], &motion.segments()[1]);
-/// let (l, r) = (s0.twist(2.0).unwrap(), s1.twist(2.0).unwrap());
+/// // Twists are continuous at the joints (C²: accelerations too).
+/// let (s1, s2) = (&motion.segments()[1], &motion.segments()[2]);
+/// let (l, r) = (s1.twist(2.0).unwrap(), s2.twist(2.0).unwrap());
 /// assert!((0..6).all(|k| (l.to_array()[k] - r.to_array()[k]).abs() < 1e-12));
+/// // The paper's Algorithm 1: one quartic QB-curve per two intervals.
+/// let paper = MotionSpline::new(&poses, None, &MotionOptions::algorithm1()).unwrap();
+/// assert_eq!(paper.segments().len(), 3);
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(
@@ -51,13 +55,59 @@ pub struct MotionSpline<T> {
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Spec<T> {
     pub(crate) poses: Vec<Displacement<T>>,
-    pub(crate) continuity: Continuity,
-    pub(crate) design_parameters: Option<Vec<[T; 2]>>,
-    pub(crate) end_poses: Option<[Displacement<T>; 2]>,
-    pub(crate) image: ImageChoice,
-    pub(crate) tolerance: T,
-    pub(crate) image_tolerance: T,
+    pub(crate) construction: OwnedConstruction<T>,
     pub(crate) max_speed_ratio: Option<T>,
+}
+
+/// [`Construction`] with owned design parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum OwnedConstruction<T> {
+    Cubic(CubicOptions<T>),
+    Qb {
+        continuity: Continuity,
+        design_parameters: Option<Vec<[T; 2]>>,
+        end_poses: Option<[Displacement<T>; 2]>,
+        image: ImageChoice,
+        tolerance: T,
+        image_tolerance: T,
+    },
+}
+
+impl<T: Real> OwnedConstruction<T> {
+    pub(crate) fn new(c: &Construction<'_, T>) -> Self {
+        match *c {
+            Construction::Cubic(o) => Self::Cubic(o),
+            Construction::Qb(o) => Self::Qb {
+                continuity: o.continuity,
+                design_parameters: o.design_parameters.map(<[[T; 2]]>::to_vec),
+                end_poses: o.end_poses,
+                image: o.image,
+                tolerance: o.tolerance,
+                image_tolerance: o.image_tolerance,
+            },
+        }
+    }
+
+    pub(crate) fn borrow(&self) -> Construction<'_, T> {
+        match self {
+            Self::Cubic(o) => Construction::Cubic(*o),
+            Self::Qb {
+                continuity,
+                design_parameters,
+                end_poses,
+                image,
+                tolerance,
+                image_tolerance,
+            } => Construction::Qb(QbOptions {
+                continuity: *continuity,
+                design_parameters: design_parameters.as_deref(),
+                end_poses: *end_poses,
+                image: *image,
+                tolerance: *tolerance,
+                image_tolerance: *image_tolerance,
+            }),
+        }
+    }
 }
 
 impl<T: Real> MotionSpline<T> {
@@ -93,9 +143,9 @@ impl<T: Real> MotionSpline<T> {
                 p
             }
         };
-        let mut segments =
-            Vec::with_capacity(crate::construct::algorithm1::segment_count(poses.len()));
-        let (image, _) = build_motion(poses, &params, options, |_, s| {
+        let mut segments = Vec::with_capacity(options.segment_count(poses.len()));
+        let mut scratch = alloc::vec![CubicNode::placeholder(); options.scratch_count(poses.len())];
+        let (image, _) = build_motion(poses, &params, options, &mut scratch, |_, s| {
             segments.push(s);
             Ok(())
         })?;
@@ -105,12 +155,7 @@ impl<T: Real> MotionSpline<T> {
             image,
             spec: Spec {
                 poses: poses.to_vec(),
-                continuity: options.continuity,
-                design_parameters: options.design_parameters.map(<[[T; 2]]>::to_vec),
-                end_poses: options.end_poses,
-                image: options.image,
-                tolerance: options.tolerance,
-                image_tolerance: options.image_tolerance,
+                construction: OwnedConstruction::new(&options.construction),
                 max_speed_ratio: options.max_speed_ratio,
             },
         })
@@ -135,6 +180,12 @@ impl<T: Real> MotionSpline<T> {
         Self::new(&poses, params, options)
     }
 
+    /// The construction that built the motion.
+    #[must_use]
+    pub fn method(&self) -> Method {
+        self.spec.construction.borrow().method()
+    }
+
     /// The parameters `t_i` of the poses (as given or as chosen by the rule).
     #[must_use]
     pub fn params(&self) -> &[T] {
@@ -151,12 +202,7 @@ impl<T: Real> MotionSpline<T> {
     #[must_use]
     pub fn options(&self) -> MotionOptions<'_, T> {
         MotionOptions {
-            continuity: self.spec.continuity,
-            design_parameters: self.spec.design_parameters.as_deref(),
-            end_poses: self.spec.end_poses,
-            image: self.spec.image,
-            tolerance: self.spec.tolerance,
-            image_tolerance: self.spec.image_tolerance,
+            construction: self.spec.construction.borrow(),
             max_speed_ratio: self.spec.max_speed_ratio,
         }
     }

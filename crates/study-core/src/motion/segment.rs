@@ -1,17 +1,62 @@
-//! One piece of a spline motion: a quartic QB-curve in Study coordinates, with its exact
-//! rational forms for CAGD export.
+//! One segment of a spline motion, as every construction emits it: Bézier pieces in Study
+//! coordinates, with the construction's control points and the exact rational forms for CAGD
+//! export.
 
 use crate::algebra::kernel::{matrix_of, project_onto_quadric, spatial_twist};
-use crate::geometry::quartic::{BINOM4, Quartic};
+use crate::geometry::bezier::{BezierCurve, binomial, multiply};
+use crate::geometry::quartic::Quartic;
 use crate::{Biquaternion, Real, Result, Twist};
 
-/// One segment of a spline motion: the QB-curve `C_i` over `[t_{2i}, t_{2i+2}]`, carried to
-/// Study coordinates (`P^7`) whatever kinematic image it was built on.
+/// Which construction made a segment (and so what its control points are).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
+pub enum Method {
+    /// The C² cubic spline in the image space ([`crate::construct::cubic`]), the default:
+    /// a segment is one cubic over `[t_i, t_{i+1}]`, off `M6`, made a motion by eq. (7).
+    #[default]
+    Cubic,
+    /// The paper's Algorithm 1 ([`crate::construct::algorithm1`]): a segment is one quartic
+    /// QB-curve on `M6` over `[t_{2i}, t_{2i+2}]`.
+    Qb,
+}
+
+impl Method {
+    /// The degree of a segment's curve in `P^7`: 3 or 4.
+    #[must_use]
+    pub const fn degree(self) -> usize {
+        match self {
+            Method::Cubic => 3,
+            Method::Qb => 4,
+        }
+    }
+
+    /// The name used in options and saved motions: `"cubic"` or `"qb"`.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Method::Cubic => "cubic",
+            Method::Qb => "qb",
+        }
+    }
+}
+
+/// One segment of a spline motion, carried to Study coordinates (`P^7`) whatever construction
+/// and kinematic image made it.
 ///
-/// It is stored as two Bézier quartics split at the interpolated middle parameter
-/// `t_{2i+1}` (so that every input pose is the end point of a piece and is reproduced without
-/// cancellation), plus the paper's five control points. Memory: 129 scalars, 1032 bytes in
-/// f64, 516 in f32.
+/// - [`Method::Qb`]: the QB-curve `C_i` of Algorithm 1 over `[t_{2i}, t_{2i+2}]`, stored as two
+///   Bézier quartics split at the interpolated middle parameter `t_{2i+1}` (so that every input
+///   pose is the end point of a piece and is reproduced without cancellation); its control
+///   points are the paper's `A_{i,0} … A_{i,4}`.
+/// - [`Method::Cubic`]: the cubic over `[t_i, t_{i+1}]`, split at the middle of the interval
+///   and stored as two quartics (degree elevation, exact) so that both constructions are
+///   evaluated by the same code; its control points are the cubic's Bézier points
+///   `b_0 … b_3`. The curve is off `M6`; eq. (7) gives the pose of its projection from `G^u`.
+///
+/// Memory: 129 scalars and a tag, 1040 bytes in f64, 520 in f32.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -25,23 +70,23 @@ use crate::{Biquaternion, Real, Result, Twist};
 pub struct Segment<T> {
     pub(crate) knots: [T; 3],
     pub(crate) pieces: [Quartic<T, 8>; 2],
+    /// Five for [`Method::Qb`]; four (and a zero) for [`Method::Cubic`].
     pub(crate) control_points: [[T; 8]; 5],
+    pub(crate) method: Method,
 }
 
-/// `C(8, k)`.
-const BINOM8: [f64; 9] = [1.0, 8.0, 28.0, 56.0, 70.0, 56.0, 28.0, 8.0, 1.0];
-
 impl<T: Real> Segment<T> {
-    /// The length of [`Segment::to_flat`]: 127 scalars.
-    pub const FLAT_LEN: usize = 127;
+    /// The length of [`Segment::to_flat`]: 128 scalars.
+    pub const FLAT_LEN: usize = 128;
 
     /// The segment as a flat, `const`-friendly array: the three knots, then per piece its
     /// start, end and the 40 coefficients `C(4, i) b_i` (row by row), then the 40 control-point
-    /// coordinates. Generate it on a desktop, include it as a `static` on a microcontroller,
-    /// and read it back with [`Segment::from_flat`] (exact).
+    /// coordinates, then the degree of the construction (4: [`Method::Qb`], 3:
+    /// [`Method::Cubic`]). Generate it on a desktop, include it as a `static` on a
+    /// microcontroller, and read it back with [`Segment::from_flat`] (exact).
     #[must_use]
-    pub fn to_flat(&self) -> [T; 127] {
-        let mut out = [T::ZERO; 127];
+    pub fn to_flat(&self) -> [T; 128] {
+        let mut out = [T::ZERO; 128];
         let mut k = 0;
         let mut push = |v: T| {
             out[k] = v;
@@ -54,15 +99,16 @@ impl<T: Real> Segment<T> {
             p.weighted.iter().flatten().for_each(|v| push(*v));
         }
         self.control_points.iter().flatten().for_each(|v| push(*v));
+        push(T::from_usize(self.method.degree()));
         out
     }
 
     /// The segment of a flat array from [`Segment::to_flat`], validated (finite, increasing
-    /// knots, pieces covering them).
+    /// knots, pieces covering them, a known construction).
     ///
     /// # Errors
     /// [`crate::Error::InvalidData`].
-    pub fn from_flat(a: &[T; 127]) -> crate::Result<Self> {
+    pub fn from_flat(a: &[T; 128]) -> crate::Result<Self> {
         let knots = [a[0], a[1], a[2]];
         let piece = |o: usize| Quartic {
             start: a[o],
@@ -86,25 +132,48 @@ impl<T: Real> Segment<T> {
                 reason: "segment pieces must cover its knots",
             });
         }
+        let method = match a[127].to_f64() {
+            3.0 => Method::Cubic,
+            4.0 => Method::Qb,
+            _ => {
+                return Err(crate::Error::InvalidData {
+                    reason: "the last value of a flat segment must be its degree, 3 or 4",
+                });
+            }
+        };
         Ok(Self {
             knots,
             pieces,
             control_points,
+            method,
         })
     }
 
-    /// `(t_{2i}, t_{2i+1}, t_{2i+2})`: start, interpolated middle, end.
+    /// The construction that made this segment.
+    #[inline]
+    #[must_use]
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    /// The start, the middle and the end of the segment: `(t_{2i}, t_{2i+1}, t_{2i+2})` for
+    /// [`Method::Qb`] (the middle interpolates a pose), `(t_i, (t_i + t_{i+1}) / 2, t_{i+1})`
+    /// for [`Method::Cubic`].
     #[inline]
     #[must_use]
     pub fn knots(&self) -> [T; 3] {
         self.knots
     }
 
-    /// The paper's control points `A_{i,0} … A_{i,4}` of the QB-curve, in Study coordinates
-    /// (homogeneous; any scale).
+    /// The construction's control points in Study coordinates (homogeneous; any scale): the
+    /// paper's `A_{i,0} … A_{i,4}` of the QB-curve ([`Method::Qb`]), or the cubic's Bézier
+    /// points `b_0 … b_3` over the segment ([`Method::Cubic`]).
     #[must_use]
-    pub fn control_points(&self) -> &[[T; 8]; 5] {
-        &self.control_points
+    pub fn control_points(&self) -> &[[T; 8]] {
+        match self.method {
+            Method::Qb => &self.control_points,
+            Method::Cubic => &self.control_points[..4],
+        }
     }
 
     /// The two Bézier pieces of the evaluation form, over `[t_{2i}, t_{2i+1}]` and
@@ -142,12 +211,84 @@ impl<T: Real> Segment<T> {
         self.piece(t).eval_projective_with_derivative(t)
     }
 
-    /// The Bézier control points of the quartic `c(t)` in `P^7` over the whole segment
-    /// `[t_{2i}, t_{2i+2}]`: the segment as one exact rational curve, ready for export
-    /// (obtained from the first piece by blossoming).
+    /// The Bézier control points of the segment's curve `c(t)` in `P^7` over the whole
+    /// segment as a quartic (for [`Method::Cubic`], the cubic degree-elevated): one exact
+    /// rational curve (obtained from the first piece by blossoming).
     #[must_use]
     pub fn bezier_points(&self) -> [[T; 8]; 5] {
         self.pieces[0].bezier_points_over(self.knots[0], self.knots[2])
+    }
+
+    /// The segment's curve `c(t)` in `P^7` at its own degree (3 or 4, [`Method::degree`]),
+    /// over the segment's interval. For [`Method::Qb`] it lies on `M6`; for
+    /// [`Method::Cubic`] it does not, and [`Segment::curve_on_quadric`] is the motion's curve.
+    #[must_use]
+    pub fn bezier_curve(&self) -> BezierCurve<T, 8> {
+        match self.method {
+            Method::Qb => BezierCurve::new(&self.bezier_points()),
+            Method::Cubic => BezierCurve::new(&self.control_points[..4]),
+        }
+    }
+
+    /// The motion's curve on Study's quadric `M6` as an exact rational Bézier curve over the
+    /// segment: the QB-curve itself (degree 4), or for [`Method::Cubic`] the projection from
+    /// `G^u` of the cubic `c = p + d e`, `|p|² c - (p·d) (0, p)` (degree 9, ERRATA section 4).
+    ///
+    /// ```
+    /// use study_core::{Displacement, MotionCurve, MotionOptions, MotionSpline};
+    /// let poses: Vec<_> = (0..4)
+    ///     .map(|i| Displacement::from_axis_angle([1.0, 0.5, 0.2], 0.4 * i as f64, [i as f64, 0.0, 0.3]).unwrap())
+    ///     .collect();
+    /// let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+    /// let curve = m.segments()[1].curve_on_quadric();
+    /// assert_eq!(curve.degree(), 9);
+    /// // On the quadric at every parameter, and the same pose as the motion.
+    /// let c = curve.eval(0.3);
+    /// assert!(study_core::algebra::study::bilinear(&c, &c).abs() < 1e-12 * c.iter().map(|v| v * v).sum::<f64>());
+    /// let pose = study_core::Biquaternion::from_array(c).to_displacement().unwrap();
+    /// assert!(pose.approx_eq(&m.displacement(1.3).unwrap(), 1e-12));
+    /// ```
+    #[must_use]
+    pub fn curve_on_quadric(&self) -> BezierCurve<T, 8> {
+        let b = self.bezier_curve();
+        if self.method == Method::Qb {
+            return b;
+        }
+        let b = b.points();
+        // |p|² and p·d as degree-6 Bernstein polynomials.
+        let mut pp = [[T::ZERO; 1]; 7];
+        let mut pd = [[T::ZERO; 1]; 7];
+        for i in 0..4 {
+            for j in 0..4 {
+                let w = T::from_f64(binomial(3, i) * binomial(3, j) / binomial(6, i + j));
+                let (mut sp, mut sd) = (T::ZERO, T::ZERO);
+                for k in 0..4 {
+                    sp += b[i][k] * b[j][k];
+                    sd += b[i][k] * b[j][k + 4];
+                }
+                pp[i + j][0] += w * sp;
+                pd[i + j][0] += w * sd;
+            }
+        }
+        let primal: [[T; 8]; 4] = core::array::from_fn(|i| {
+            [
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                T::ZERO,
+                b[i][0],
+                b[i][1],
+                b[i][2],
+                b[i][3],
+            ]
+        });
+        let mut first = [[T::ZERO; 8]; 10];
+        let mut second = [[T::ZERO; 8]; 10];
+        multiply(&pp.map(|v| v[0]), b, &mut first);
+        multiply(&pd.map(|v| v[0]), &primal, &mut second);
+        let out: [[T; 8]; 10] =
+            core::array::from_fn(|k| core::array::from_fn(|c| first[k][c] - second[k][c]));
+        BezierCurve::new(&out)
     }
 
     /// The two pieces' Bézier control points (the accurate exact form: each piece is the
@@ -161,8 +302,9 @@ impl<T: Real> Segment<T> {
     }
 
     /// The path of the body point `x` during this segment as an exact rational Bézier curve
-    /// of degree 8 in `P^3`: homogeneous control points `(w, w x, w y, w z)` over the
-    /// segment's interval (eq. (8) is quadratic in `c`, and `c` is quartic).
+    /// in `P^3`: homogeneous control points `(w, w x, w y, w z)` over the segment's interval.
+    /// Eq. (8) is quadratic in `c`, so the degree is 8 for a QB-curve and 6 for a cubic (the
+    /// action reads only what the projection onto `M6` keeps, so the cubic itself serves).
     ///
     /// ```
     /// use study_core::{Displacement, MotionSpline, MotionOptions, MotionCurve};
@@ -171,19 +313,23 @@ impl<T: Real> Segment<T> {
     ///     .collect();
     /// let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
     /// let s = &m.segments()[0];
-    /// let b = s.point_path_bezier([0.5, 0.0, 0.0]);
+    /// let path = s.point_path_bezier([0.5, 0.0, 0.0]);
+    /// assert_eq!(path.degree(), 6);
     /// // The first control point is the point in pose 0.
+    /// let b = path.points();
     /// let p = poses[0].transform_point([0.5, 0.0, 0.0]);
     /// assert!((0..3).all(|k| (b[0][k + 1] / b[0][0] - p[k]).abs() < 1e-12));
     /// ```
     #[must_use]
-    pub fn point_path_bezier(&self, x: [T; 3]) -> [[T; 4]; 9] {
-        let b = self.bezier_points();
+    pub fn point_path_bezier(&self, x: [T; 3]) -> BezierCurve<T, 4> {
+        let curve = self.bezier_curve();
+        let b = curve.points();
+        let n = curve.degree();
         let hx = [T::ONE, x[0], x[1], x[2]];
         let quad = |a: &[T; 8]| Biquaternion::from_array(*a).act_homogeneous(hx);
         let mut out = [[T::ZERO; 4]; 9];
-        for i in 0..5 {
-            for j in 0..5 {
+        for i in 0..=n {
+            for j in 0..=n {
                 // Polarised quadratic form: h(b_i, b_j) = (Q(b_i + b_j) - Q(b_i) - Q(b_j)) / 2.
                 let h = if i == j {
                     quad(&b[i])
@@ -195,15 +341,16 @@ impl<T: Real> Segment<T> {
                     let (qs, qi, qj) = (quad(&s), quad(&b[i]), quad(&b[j]));
                     [0, 1, 2, 3].map(|k| (qs[k] - qi[k] - qj[k]) * T::HALF)
                 };
-                let w = T::from_f64(BINOM4[i] * BINOM4[j] / BINOM8[i + j]);
+                let w = T::from_f64(binomial(n, i) * binomial(n, j) / binomial(2 * n, i + j));
                 for k in 0..4 {
                     out[i + j][k] += w * h[k];
                 }
             }
         }
-        out
+        BezierCurve::new(&out[..=2 * n])
     }
 }
+
 impl<T: Real> Segment<T> {
     /// The pose matrix of this segment's curve at `t` (also just outside its interval:
     /// the one-sided limits at a joint are `segments[i].matrix(t)` and
@@ -236,6 +383,7 @@ impl<T: Real> Segment<T> {
                 weighted: [[T::ZERO; 8]; 5],
             }; 2],
             control_points: [[T::ZERO; 8]; 5],
+            method: Method::Qb,
         }
     }
 }

@@ -15,9 +15,10 @@
 //! `FUZZ_DUMP=1` prints a decoded spline input.
 
 use study_core::{
-    Biquaternion, Continuity, Displacement, FrameChange, ImageChoice, MotionCurve, MotionOptions,
-    MotionSpline, ParameterRule, Real, Segment, algebra::study, build_motion_into,
-    construct::algorithm1::default_condition_tolerance, default_rigidity_tolerance,
+    Biquaternion, Construction, Continuity, Displacement, FrameChange, ImageChoice, MotionCurve,
+    MotionOptions, MotionSpline, ParameterRule, QbOptions, Real, Segment, algebra::study,
+    build_motion_into, construct::algorithm1::default_condition_tolerance,
+    default_rigidity_tolerance,
 };
 
 /// What the checks found: empty when all is well.
@@ -867,15 +868,17 @@ pub fn check_spline(data: &[u8]) -> Findings {
         None
     };
     let tolerance = b.tolerance(default_condition_tolerance::<f64>());
-    let image_tolerance = b.tolerance(MotionOptions::<f64>::default().image_tolerance);
+    let image_tolerance = b.tolerance(QbOptions::<f64>::default().image_tolerance);
     let options = MotionOptions {
-        continuity,
-        design_parameters: design.as_deref(),
-        end_poses,
-        image,
-        tolerance,
-        image_tolerance,
-        ..MotionOptions::default()
+        construction: Construction::Qb(QbOptions {
+            continuity,
+            design_parameters: design.as_deref(),
+            end_poses,
+            image,
+            tolerance,
+            image_tolerance,
+        }),
+        ..MotionOptions::algorithm1()
     };
     let ts = eval_parameters(&mut b, &knots);
     let xs: Vec<[f64; 3]> = (0..usize::from(b.u8() % 4))
@@ -908,7 +911,7 @@ pub fn check_spline(data: &[u8]) -> Findings {
     let mut storage = [Segment::<f64>::placeholder(); CAPACITY];
     let uniform: Vec<f64> = (0..valid.len()).map(|i| i as f64).collect();
     let bparams = params.as_deref().unwrap_or(&uniform);
-    let into = build_motion_into(&valid, bparams, &options, &mut storage);
+    let into = build_motion_into(&valid, bparams, &options, &mut storage, &mut []);
     match (&into, &new) {
         (Ok(m), Ok(s)) => {
             if m.segments() != s.segments() || m.image() != s.image() {
@@ -933,7 +936,7 @@ pub fn check_spline(data: &[u8]) -> Findings {
         && n >= 3
         && design_sane
         && tolerance >= default_condition_tolerance::<f64>()
-        && image_tolerance <= MotionOptions::<f64>::default().image_tolerance
+        && image_tolerance <= QbOptions::<f64>::default().image_tolerance
         && image_tolerance >= 0.0
         && valid.iter().all(|d| max_abs(d.translation()) <= 1e3)
         && end_poses.is_none_or(|e| e.iter().all(|d| max_abs(d.translation()) <= 1e3));
@@ -974,13 +977,15 @@ pub fn check_spline(data: &[u8]) -> Findings {
         .as_ref()
         .map(|d| d.iter().map(|p| p.map(|v| v as f32)).collect());
     let options32 = MotionOptions {
-        continuity,
-        design_parameters: design32.as_deref(),
-        end_poses: None,
-        image,
-        tolerance: tolerance as f32,
-        image_tolerance: image_tolerance as f32,
-        ..MotionOptions::default()
+        construction: Construction::Qb(QbOptions {
+            continuity,
+            design_parameters: design32.as_deref(),
+            end_poses: None,
+            image,
+            tolerance: tolerance as f32,
+            image_tolerance: image_tolerance as f32,
+        }),
+        ..MotionOptions::algorithm1()
     };
     if std::env::var_os("FUZZ_DUMP").is_some() {
         eprintln!(
