@@ -487,10 +487,7 @@ def _image(traj: tio.Trajectory) -> str:
     except StudyError as e:
         # Decided from the fits, with the library's tolerance of recognition (1e-9)
         image = "sphere" if sphere < 1e-9 else "cylinder" if planar < 1e-9 else "study"
-        return (
-            f"{names[image]}; {fits} (the QB construction, which chooses the image, fails here: "
-            f"{type(e).__name__}: {_one_line(str(e))})"
-        )
+        return f"{names[image]}; {fits} (decided from them: the QB construction, which chooses the image, fails here: {e.kind})"
     return f"{names.get(image, image)}; {fits}"
 
 
@@ -521,6 +518,13 @@ def info(args: argparse.Namespace) -> int:
             print(f"  gaps: {gaps.size} step(s) longer than twice the median; the longest {shown}")
         else:
             print("  gaps: none (no step longer than twice the median)")
+        short = np.flatnonzero(steps < 0.1 * median)
+        if short.size:
+            i = int(short[np.argmin(steps[short])])
+            print(
+                f"  short steps: {short.size} step(s) shorter than a tenth of the median; the shortest {steps[i]:.3g} s "
+                f"after {traj.where(i)} (poses this close in time make the motion fast between them)"
+            )
     if n >= 2:
         R, p = traj.poses[:, :3, :3], traj.poses[:, :3, 3]
         angles = _angle_between(R[:-1], R[1:])
