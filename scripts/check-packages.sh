@@ -41,6 +41,9 @@ fail() { printf 'check-packages: %s\n' "$*" >&2; exit 1; }
 
 VERSION=$(cargo metadata --no-deps --format-version 1 --offline |
     "$PYTHON" -c 'import json, sys; print(next(p["version"] for p in json.load(sys.stdin)["packages"] if p["name"] == "study-core"))')
+mkdir -p "$(dirname "$WORK")"
+exec 9>"$WORK.lock"
+flock 9 2>/dev/null || true  # one run at a time per checkout
 rm -rf "$WORK"
 mkdir -p "$WORK/dist"
 
@@ -115,7 +118,7 @@ import study_kinematics as sk
 version = sys.argv[1]
 assert sk.__version__ == version, (sk.__version__, version)
 here = Path(sk.__file__).parent
-assert not str(here).startswith(str(Path.cwd() / "python")), here
+assert Path(sys.prefix) in here.parents, f"imported {here}, not the venv's installed package"
 for name in ("py.typed", "_core.pyi"):
     assert (here / name).is_file(), f"installed package is missing {name}"
 poses = np.array([np.eye(4)] * 5)
