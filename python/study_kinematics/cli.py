@@ -151,6 +151,8 @@ def _build(
 ) -> MotionSpline:
     """The motion through ``traj``'s poses; ``method``, ``ends`` and ``max_speed_ratio`` are
     passed on only when given, so that the construction's defaults apply otherwise."""
+    if method == "qb" and ends is not None:
+        raise UsageError("--ends is for the cubic construction; the QB construction (--method qb) has none")
     kwargs: dict[str, Any] = {}
     if method is not None:
         kwargs["method"] = method

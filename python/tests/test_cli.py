@@ -164,6 +164,49 @@ def test_bad_files_exit_1_naming_file_and_line_and_write_nothing(tmp_path: Path)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["columns.txt", "good.txt", "number.txt", "order.txt", "zero.txt"]
 
 
+def test_real_motion_capture_ground_truth_resampled(tmp_path: Path) -> None:
+    """The TUM RGB-D ground truth of tests/data/real (100 Hz, one tracking gap) at 200 Hz."""
+    src = POSES.parent / "real" / "tum_fr1_xyz_groundtruth.txt"
+    if not src.exists():
+        pytest.skip("not a checkout")
+    out = tmp_path / "fr1_200hz.txt"
+    r = run("interpolate", str(src), "-o", str(out), "--rate", "200")
+    assert r.returncode == 0, r.stderr
+    inp, res = tio.read(src), tio.read(out)
+    assert len(res) == int((inp.times[-1] - inp.times[0]) * 200) + 1
+    line = next(x for x in r.stdout.splitlines() if "interpolation error at the input poses" in x)
+    position, orientation = (float(v) for v in line.replace(",", " ").split()[-4:-1:2])
+    assert position < 1e-12 and orientation < 1e-12, line
+    assert "quality: speed ratio" in r.stdout and "smooth" in r.stdout
+    # the output at 200 Hz against the 100 Hz input: equal where the time stamps agree
+    common, i_in, i_out = np.intersect1d(np.round(inp.times, 4), np.round(res.times, 4), return_indices=True)
+    assert len(common) > 300
+    np.testing.assert_allclose(res.poses[i_out][:, :3, 3], inp.poses[i_in][:, :3, 3], atol=1e-5)  # 0.1 ms of 0.6 m/s
+
+
+def test_method_and_ends_are_passed_to_the_construction(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    t, P = screw_motion(31)
+    src = write_tum(tmp_path / "a.txt", t, P)
+    outputs = {}
+    for name, extra, shown in [
+        ("default", [], "(cubic, not-a-knot ends)"),
+        ("natural", ["--ends", "natural"], "(cubic, natural ends)"),
+        ("qb", ["--method", "qb"], "(qb)"),
+    ]:
+        status, out, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / f"{name}.txt"), "--count", "40", *extra)
+        assert status == 0, err
+        assert shown in out, out
+        outputs[name] = tio.read(tmp_path / f"{name}.txt").poses
+    # three different motions through the same poses
+    assert not np.allclose(outputs["natural"], outputs["default"], atol=1e-6)
+    assert not np.allclose(outputs["qb"], outputs["default"], atol=1e-6)
+    status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "c.txt"), "--count", "40", "--method", "qb", "--ends", "rest")
+    assert status == 2 and "--ends is for the cubic construction" in err
+    status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "c.txt"), "--count", "40", "--ends", "periodic")
+    assert status == 1 and "cannot build the motion through the poses of" in one_line_error(err)
+    assert not (tmp_path / "c.txt").exists()
+
+
 def test_demo_takes_every_format(tmp_path: Path) -> None:
     if not POSES.exists():
         pytest.skip("not a checkout")
