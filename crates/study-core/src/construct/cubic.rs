@@ -30,7 +30,7 @@ use crate::construct::algorithm1::check_parameters;
 use crate::construct::image::{Canonicalizer, PoseStatistics, study_frame_with};
 use crate::geometry::bezier::{elevate_cubic, split_cubic};
 use crate::geometry::quartic::Quartic;
-use crate::motion::quality::gate;
+use crate::motion::quality::{gate, rate_floors};
 use crate::motion::segment::Method;
 use crate::{Biquaternion, Displacement, Error, FrameChange, Real, Result, Segment, Twist};
 
@@ -246,7 +246,8 @@ pub(crate) fn build<T: Real>(
     for i in 0..n {
         let segment = segment(params, &nodes[i], &nodes[i + 1], i, &canonical);
         if let Some(limit) = limit {
-            gate(&segment, i, limit, length)?;
+            let floors = rate_floors(&segment, poses, params, length);
+            gate(&segment, i, limit, length, floors)?;
         }
         emit(i, segment)?;
     }

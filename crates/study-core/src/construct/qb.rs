@@ -10,7 +10,7 @@ use crate::construct::image::{CanonicalFrame, length_scale};
 use crate::construct::lift::{ImagePoints, antipode, reproduces};
 use crate::geometry::quadric::KinematicImage;
 use crate::geometry::quartic::Quartic;
-use crate::motion::quality::gate;
+use crate::motion::quality::{gate, rate_floors};
 use crate::{
     Biquaternion, Displacement, Error, FrameChange, ImageKind, Point, QbCurve, QbOptions, Real,
     Relation, Result, Segment,
@@ -97,7 +97,13 @@ pub(crate) fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
                 method: crate::motion::segment::Method::Qb,
             };
             if let Some(limit) = setting.limit
-                && let Err(mut e) = gate(&segment, i, limit, length)
+                && let Err(mut e) = gate(
+                    &segment,
+                    i,
+                    limit,
+                    length,
+                    rate_floors(&segment, poses, params, length),
+                )
             {
                 // The gate does not know the construction: the usual cause of a QB-curve's
                 // loop is filled in here.

@@ -39,6 +39,7 @@
 use crate::algebra::kernel::{clear_of_gu, matrix_of, translation_part};
 use crate::geometry::quartic::BINOM4;
 use crate::{Biquaternion, Real, Segment};
+use core::cell::Cell;
 
 /// `C(3, j)`.
 const BINOM3: [f64; 4] = [1.0, 3.0, 3.0, 1.0];
@@ -124,6 +125,30 @@ fn dot4<T: Real>(a: &[T], b: &[T]) -> T {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
 }
 
+/// `vec(a b̄)` for quaternions `a`, `b` (Hamilton product with the conjugate).
+#[inline(always)]
+fn vec_mul_conj<T: Real>(a: &[T], b: &[T]) -> [T; 3] {
+    [
+        (a[1] * b[0] - a[0] * b[1]) + (a[3] * b[2] - a[2] * b[3]),
+        (a[2] * b[0] - a[0] * b[2]) + (a[1] * b[3] - a[3] * b[1]),
+        (a[3] * b[0] - a[0] * b[3]) + (a[2] * b[1] - a[1] * b[2]),
+    ]
+}
+
+/// The Bernstein weights `4 C(4, i) C(3, j) / C(7, i + j)` of the hodograph products.
+fn hodograph_weights<T: Real>() -> [[T; 4]; 5] {
+    core::array::from_fn(|i| {
+        core::array::from_fn(|j| T::from_f64(4.0 * BINOM4[i] * BINOM3[j] / BINOM7[i + j]))
+    })
+}
+
+/// The Bernstein weights `C(4, i) C(4, j) / C(8, i + j)` of products of two quartics.
+fn product_weights<T: Real>() -> [[T; 5]; 5] {
+    core::array::from_fn(|i| {
+        core::array::from_fn(|j| T::from_f64(BINOM4[i] * BINOM4[j] / BINOM8[i + j]))
+    })
+}
+
 /// The bounds over the subinterval with Bézier points `q` and width `w` (in `s`); `None` if
 /// `|p|` cannot be bounded away from 0 there (then the curve may come close to `G^u`).
 pub(crate) fn bound<T: Real>(
@@ -133,79 +158,64 @@ pub(crate) fn bound<T: Real>(
     want_skew: bool,
 ) -> Option<Bounds<T>> {
     let eps = T::EPSILON * T::from_f64(ROUNDING);
-    // Sizes of the primal and dual parts.
+    // Sizes of the primal and dual parts, and the supporting plane of the primal parts.
     let (mut pp2, mut dd2) = (T::ZERO, T::ZERO);
+    let mut n = [T::ZERO; 4];
     for qi in q {
         pp2 = pp2.max(dot4(&qi[..4], &qi[..4]));
         dd2 = dd2.max(dot4(&qi[4..], &qi[4..]));
-    }
-    let (pp, dd) = (pp2.sqrt(), dd2.sqrt());
-    if !(pp2.is_finite() && dd2.is_finite()) {
-        return None;
-    }
-    // g = |p|², h = p·d (and e = |d|² for the skew) in Bernstein form of degree 8.
-    let mut g = [T::ZERO; 9];
-    let mut h = [T::ZERO; 9];
-    let mut e = [T::ZERO; 9];
-    for i in 0..5 {
-        for j in 0..5 {
-            let f = T::from_f64(BINOM4[i] * BINOM4[j] / BINOM8[i + j]);
-            if j >= i {
-                let f2 = if j > i { f + f } else { f };
-                g[i + j] += f2 * dot4(&q[i][..4], &q[j][..4]);
-                if want_skew {
-                    e[i + j] += f2 * dot4(&q[i][4..], &q[j][4..]);
-                }
-            }
-            h[i + j] += f * dot4(&q[i][..4], &q[j][4..]);
-        }
-    }
-    // The lower bound of |p|²: the smallest coefficient, or the supporting plane.
-    let mut n = [T::ZERO; 4];
-    for qi in q {
         for k in 0..4 {
             n[k] += qi[k];
         }
     }
+    let (pp, dd) = (pp2.sqrt(), dd2.sqrt());
     let nn = dot4(&n, &n).sqrt();
-    let plane = if nn > T::ZERO && nn.is_finite() {
-        let m = q.iter().fold(T::from_f64(f64::INFINITY), |m, qi| {
-            m.min(dot4(&qi[..4], &n) / nn)
-        });
-        if m > T::ZERO { m * m } else { T::ZERO }
-    } else {
-        T::ZERO
-    };
-    let gmin = g.iter().fold(T::from_f64(f64::INFINITY), |m, v| m.min(*v));
-    let g_lo = gmin.max(plane) - eps * pp2;
+    if !(pp2.is_finite() && dd2.is_finite() && nn > T::ZERO && nn.is_finite()) {
+        return None;
+    }
+    let m = q
+        .iter()
+        .fold(T::from_f64(f64::INFINITY), |m, qi| m.min(dot4(&qi[..4], &n)))
+        / nn;
+    // |p(u)|² ≥ m² on the convex hull; less the rounding of m.
+    let g_lo = if m > T::ZERO { m * m } else { T::ZERO } - eps * pp2;
     let tiny = T::EPSILON * T::from_f64(64.0);
     if !(g_lo > tiny * tiny * (pp2 + dd2) && g_lo > T::MIN_POSITIVE / T::EPSILON) {
         return None;
     }
-    // μ0 and Δ.
-    let (sg, sh) = (
-        g.iter().fold(T::ZERO, |a, v| a + *v),
-        h.iter().fold(T::ZERO, |a, v| a + *v),
-    );
-    let mu0 = sh / sg;
-    let dev = (0..9).fold(T::ZERO, |m, k| m.max((h[k] - mu0 * g[k]).abs()));
+    // μ0 from the middle control point, and Δ ≥ |μ - μ0| from the Bernstein coefficients
+    // of p·(d - μ0 p) = h - μ0 g (degree 8).
+    let mu0 = dot4(&q[2][..4], &q[2][4..]) / dot4(&q[2][..4], &q[2][..4]);
+    let mu0 = if mu0.is_finite() { mu0 } else { T::ZERO };
+    let dhat: [[T; 4]; 5] = core::array::from_fn(|i| core::array::from_fn(|k| q[i][4 + k] - mu0 * q[i][k]));
+    let pw = product_weights::<T>();
+    let mut hh = [T::ZERO; 9];
+    for i in 0..5 {
+        for j in 0..5 {
+            hh[i + j] += pw[i][j] * dot4(&q[i][..4], &dhat[j]);
+        }
+    }
+    let dev = hh.iter().fold(T::ZERO, |m, v| m.max(v.abs()));
     let delta = (dev + eps * (pp * dd + mu0.abs() * pp2)) / g_lo;
     // The vector parts of q_k q̄_i: antisymmetric in (i, k), 0 for i = k.
     let mut pair = [[[T::ZERO; 6]; 5]; 5];
     for i in 0..5 {
         for k in i + 1..5 {
-            let y = Biquaternion::from_array(q[k]) * Biquaternion::from_array(q[i]).conjugate();
-            let (vp, vd) = (y.primal.vector(), y.dual.vector());
-            let v = [vp[0], vp[1], vp[2], vd[0], vd[1], vd[2]];
+            let (a, b) = (&q[k], &q[i]);
+            let vp = vec_mul_conj(&a[..4], &b[..4]);
+            let x = vec_mul_conj(&a[..4], &b[4..]);
+            let y = vec_mul_conj(&a[4..], &b[..4]);
+            let v = [vp[0], vp[1], vp[2], x[0] + y[0], x[1] + y[1], x[2] + y[2]];
             pair[i][k] = v;
             pair[k][i] = v.map(|x| -x);
         }
     }
     // N = vec(ċ c̄) in u (degree 7): 4 Σ B_j^3 B_i^4 (q_{j+1} - q_j) q̄_i.
+    let hw = hodograph_weights::<T>();
     let mut nv = [[T::ZERO; 6]; 8];
     for j in 0..4 {
         for i in 0..5 {
-            let f = T::from_f64(4.0 * BINOM4[i] * BINOM3[j] / BINOM7[i + j]);
+            let f = hw[i][j];
             for k in 0..6 {
                 nv[i + j][k] += f * (pair[i][j + 1][k] - pair[i][j][k]);
             }
@@ -229,6 +239,13 @@ pub(crate) fn bound<T: Real>(
     let grow = T::ONE + T::from_f64(16.0) * T::EPSILON;
     let speed = T::TWO * (v2.sqrt() + err + T::TWO * delta * wp * inv_len) / (g_lo * w) * grow;
     let skew = if want_skew {
+        // |d|² in Bernstein form of degree 8.
+        let mut e = [T::ZERO; 9];
+        for i in 0..5 {
+            for j in 0..5 {
+                e[i + j] += pw[i][j] * dot4(&q[i][4..], &q[j][4..]);
+            }
+        }
         let emax = e.iter().fold(T::ZERO, |m, v| m.max(*v));
         (emax + eps * dd2) / g_lo * grow
     } else {
@@ -239,6 +256,79 @@ pub(crate) fn bound<T: Real>(
     } else {
         None
     }
+}
+
+/// A cheaper, coarser bound of the speed over the whole piece with Bézier points `b` (in
+/// `s`), for the gate's first look; `None` if it cannot be formed.
+///
+/// First the fixed frame is moved so that the moving origin at `s = 0` lies at its origin,
+/// `c ↦ c (1 + f e)` with `f = -vec(p̄_0 d_0) / |p_0|²` (a translation: the body twist and `μ`
+/// do not change, eqs. (9)–(11)), which keeps the dual parts as small as the piece's own
+/// displacement. Then with the hodograph `ċ = Σ B_j^3 4 (b_{j+1} - b_j)` and the norms of
+/// quaternion products: `|vec(ṗ p̄)| ≤ H_p P`, `|vec(ṗ d̄ + ḋ p̄)| ≤ H_p D + H_d P`, and
+/// `|μ| ≤ P D / m²`, where `H_p, H_d` bound the hodograph's parts, `P, D` the points' parts
+/// (convex hulls) and `m ≤ |p|` is the supporting plane of [`bound`]:
+/// `speed ≤ 2 sqrt((H_p P)² + ((H_p D (1 + 2 P² / m²) + H_d P) / L)²) / m²`.
+pub(crate) fn quick_bound<T: Real>(b: &[[T; 8]; 5], inv_len: T) -> Option<T> {
+    let eps = T::EPSILON * T::from_f64(ROUNDING);
+    let p0 = &b[0];
+    let ip0 = T::ONE / dot4(&p0[..4], &p0[..4]);
+    // vec(p̄_0 d_0), Hamilton product with the conjugate of p_0.
+    let (a, d) = (p0, &p0[4..]);
+    let f = [
+        -(a[0] * d[1] - a[1] * d[0] - a[2] * d[3] + a[3] * d[2]) * ip0,
+        -(a[0] * d[2] + a[1] * d[3] - a[2] * d[0] - a[3] * d[1]) * ip0,
+        -(a[0] * d[3] - a[1] * d[2] + a[2] * d[1] - a[3] * d[0]) * ip0,
+    ];
+    let nf = sq3(f).sqrt();
+    // The translated points: d_i + p_i f (f a pure quaternion).
+    let mut q = *b;
+    let (mut pmax2, mut dmax2, mut dorig2) = (T::ZERO, T::ZERO, T::ZERO);
+    let mut n = [T::ZERO; 4];
+    for qi in q.iter_mut() {
+        let a = [qi[0], qi[1], qi[2], qi[3]];
+        dorig2 = dorig2.max(dot4(&qi[4..], &qi[4..]));
+        qi[4] += -a[1] * f[0] - a[2] * f[1] - a[3] * f[2];
+        qi[5] += a[0] * f[0] + a[2] * f[2] - a[3] * f[1];
+        qi[6] += a[0] * f[1] - a[1] * f[2] + a[3] * f[0];
+        qi[7] += a[0] * f[2] + a[1] * f[1] - a[2] * f[0];
+        pmax2 = pmax2.max(dot4(&a, &a));
+        dmax2 = dmax2.max(dot4(&qi[4..], &qi[4..]));
+        for k in 0..4 {
+            n[k] += a[k];
+        }
+    }
+    let (pm, dorig) = (pmax2.sqrt(), dorig2.sqrt());
+    // Rounding of the translation and of the differences below.
+    let slack_d = eps * (dorig + pm * nf);
+    let dm = dmax2.sqrt() + slack_d;
+    let (mut hp2, mut hd2) = (T::ZERO, T::ZERO);
+    for j in 0..4 {
+        let h: [T; 8] = core::array::from_fn(|k| q[j + 1][k] - q[j][k]);
+        hp2 = hp2.max(dot4(&h[..4], &h[..4]));
+        hd2 = hd2.max(dot4(&h[4..], &h[4..]));
+    }
+    let four = T::from_f64(4.0);
+    let hp = four * (hp2.sqrt() + eps * pm);
+    let hd = four * (hd2.sqrt() + slack_d);
+    let nn = dot4(&n, &n).sqrt();
+    let m = q.iter().fold(T::from_f64(f64::INFINITY), |m, qi| {
+        m.min(dot4(&qi[..4], &n))
+    }) / nn
+        - eps * pm;
+    if !(m > T::ZERO && nn.is_finite()) {
+        return None;
+    }
+    let m2 = m * m;
+    let tiny = T::EPSILON * T::from_f64(64.0);
+    if !(m2 > tiny * tiny * (pmax2 + dorig2) && m2 > T::MIN_POSITIVE / T::EPSILON) {
+        return None;
+    }
+    let wn = hp * pm;
+    let vn = (hp * dm * (T::ONE + T::TWO * pmax2 / m2) + hd * pm) * inv_len;
+    let speed =
+        T::TWO * (wn * wn + vn * vn).sqrt() / m2 * (T::ONE + T::from_f64(64.0) * T::EPSILON);
+    speed.is_finite().then_some(speed)
 }
 
 /// The squared speed `|ω|² + |v|² / L²` (`inv_len2 = 1 / L²`) of the motion through the curve
@@ -326,8 +416,9 @@ pub(crate) struct Piece<T> {
     span: T,
     inv_len: T,
     inv_len2: T,
-    /// The chord between the end poses, floored at [`chord_floor`].
-    pub(crate) chord: T,
+    /// The chord between the end poses, floored at [`chord_floor`]; computed when a point
+    /// value needs it (the gate's cheap case does not).
+    chord: Cell<Option<T>>,
     /// A lower bound of it (floored the same way).
     chord_lo: T,
 }
@@ -371,17 +462,51 @@ impl<T: Real> Piece<T> {
     pub(crate) fn new(segment: &Segment<T>, k: usize, len: T) -> Option<Self> {
         let q = &segment.pieces[k];
         let w = &q.weighted;
-        let (ma, mb) = (matrix_of(&w[0]).ok()?, matrix_of(&w[4]).ok()?);
-        let floor = chord_floor::<T>();
+        // The conditions under which eq. (7) has a pose at both ends (those of `matrix_of`).
+        for c in [&w[0], &w[4]] {
+            let pp = dot4(&c[..4], &c[..4]);
+            if !(clear_of_gu(pp, dot4(&c[4..], &c[4..])) && pp > T::MIN_POSITIVE / T::EPSILON) {
+                return None;
+            }
+        }
         Some(Self {
             b: q.bezier_points(),
             start: q.start,
             span: q.end - q.start,
             inv_len: T::ONE / len,
             inv_len2: T::ONE / (len * len),
-            chord: chord(&ma, &mb, len).max(floor),
-            chord_lo: chord_at_least(&w[0], &w[4], len).max(floor),
+            chord: Cell::new(None),
+            chord_lo: chord_at_least(&w[0], &w[4], len).max(chord_floor::<T>()),
         })
+    }
+
+    /// The same piece measured against at least the chord rate `rate` (chord per unit of the
+    /// parameter) of the neighbouring knot intervals: its chord counts as at least
+    /// `rate × span` (see [`crate::Quality`]). The chord is computed here only when the floor
+    /// can matter.
+    pub(crate) fn with_rate_floor(mut self, rate: T) -> Self {
+        let floor = rate * self.span;
+        if floor > self.chord_lo {
+            let c = self.chord().max(floor);
+            self.chord.set(Some(c));
+            self.chord_lo = floor;
+        }
+        self
+    }
+
+    /// The chord between the end poses (floored).
+    pub(crate) fn chord(&self) -> T {
+        if let Some(c) = self.chord.get() {
+            return c;
+        }
+        let len = T::ONE / self.inv_len;
+        let c = match (matrix_of(&self.b[0]), matrix_of(&self.b[4])) {
+            (Ok(a), Ok(b)) => chord(&a, &b, len).max(chord_floor::<T>()),
+            // Excluded by `new`; no point value is then taken as a witness.
+            _ => T::from_f64(f64::INFINITY),
+        };
+        self.chord.set(Some(c));
+        c
     }
 
     /// The global parameter of the local `s`.
@@ -393,7 +518,7 @@ impl<T: Real> Piece<T> {
     pub(crate) fn at(&self, s: T) -> Option<(T, T)> {
         let (c, dc) = eval(&self.b, s);
         let (s2, skew) = squared_speed(&c, &dc, self.inv_len2)?;
-        Some((s2.sqrt() / self.chord, skew))
+        Some((s2.sqrt() / self.chord(), skew))
     }
 
     fn bounds(&self, s0: T, s1: T, want_skew: bool) -> Option<Bounds<T>> {
@@ -423,6 +548,13 @@ impl<T: Real> Piece<T> {
         while top > 0 {
             top -= 1;
             let (s0, s1, depth) = stack[top];
+            // Depth 0: the cheap bound first (it settles most well-behaved pieces).
+            if depth == 0
+                && let Some(speed) = quick_bound(&self.b, self.inv_len)
+                && speed <= threshold
+            {
+                continue;
+            }
             let b = self.bounds(s0, s1, false);
             if let Some(b) = b
                 && b.speed <= threshold

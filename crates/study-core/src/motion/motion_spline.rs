@@ -229,7 +229,13 @@ impl<T: Real> MotionSpline<T> {
     /// # Errors
     /// [`crate::Error::CurveMeetsExceptionalSpace`].
     pub fn quality(&self, samples: usize) -> Result<Quality<T>> {
-        crate::motion::quality::motion_quality(&self.segments, samples, self.length_scale())
+        crate::motion::quality::motion_quality(
+            &self.segments,
+            &self.spec.poses,
+            &self.params,
+            samples,
+            self.length_scale(),
+        )
     }
 }
 

@@ -14,8 +14,8 @@
 //! eq. (7), so curves off `M6` (a construction in the image space) are judged by the motion
 //! they give, the projection onto `M6` from `G^u`.
 
-use crate::motion::certificate::{Piece, Verdict, margin_of_skew};
-use crate::{Error, Real, Result, Segment};
+use crate::motion::certificate::{Piece, Verdict, chord, margin_of_skew};
+use crate::{Displacement, Error, Real, Result, Segment};
 
 /// The quality of one segment (or, aggregated, of a motion).
 ///
@@ -23,7 +23,10 @@ use crate::{Error, Real, Result, Segment};
 /// `σ = sqrt(|ω|² + |ȯ|² / L²)` combines the angular speed (rad per unit of `t`) and the speed
 /// of the moving origin over the length scale `L`, and `chord = sqrt(θ² + (|Δo| / L)²)`
 /// combines the rotation angle and the distance between the interval's end poses (at least
-/// `10³ ε`). The margin to `G^u` at `t` is `|p| / (|p| + |d|)` of the piece's point
+/// `10³ ε`). In a motion ([`crate::MotionSpline::quality`] and the gate) the chord counts as
+/// at least the largest chord rate (chord over parameter span) of the data's knot intervals
+/// that touch the interval, times its span: a pause in the data (two poses that nearly
+/// coincide) is measured against the motion around it, not against its own vanishing chord. The margin to `G^u` at `t` is `|p| / (|p| + |d|)` of the piece's point
 /// `c = p + d e`, relative to its smallest value at the segment's knots.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -61,7 +64,15 @@ pub const DEFAULT_MAX_SPEED_RATIO: f64 = 25.0;
 /// - [`Error::CurveMeetsExceptionalSpace`] if a point examined lies on `G^u`;
 /// - [`Error::SpeedRatioUndecided`] if neither could be shown within the subdivision's depth
 ///   and budget (a speed ratio within rounding of the limit, or `limit` NaN).
-pub(crate) fn gate<T: Real>(segment: &Segment<T>, index: usize, limit: T, length: T) -> Result<()> {
+///
+/// `rate_floors` are the [`rate_floor`]s of the segment's two pieces.
+pub(crate) fn gate<T: Real>(
+    segment: &Segment<T>,
+    index: usize,
+    limit: T,
+    length: T,
+    rate_floors: [T; 2],
+) -> Result<()> {
     let len = if length > T::ZERO && length.is_finite() {
         length
     } else {
@@ -69,7 +80,9 @@ pub(crate) fn gate<T: Real>(segment: &Segment<T>, index: usize, limit: T, length
     };
     let on_gu = Error::CurveMeetsExceptionalSpace { segment: index };
     for k in 0..2 {
-        let piece = Piece::new(segment, k, len).ok_or(on_gu)?;
+        let piece = Piece::new(segment, k, len)
+            .ok_or(on_gu)?
+            .with_rate_floor(rate_floors[k]);
         match piece.certify(limit) {
             Verdict::Accept => {}
             Verdict::Swings { ratio, at } => {
@@ -106,6 +119,16 @@ impl<T: Real> Segment<T> {
     /// [`Error::CurveMeetsExceptionalSpace`] (with `segment: 0`) if a point examined lies on
     /// `G^u`.
     pub fn quality(&self, samples: usize, length: T) -> Result<Quality<T>> {
+        self.quality_with_floors(samples, length, [T::ZERO; 2])
+    }
+
+    /// [`Segment::quality`] with the pieces' chords floored by the [`rate_floor`]s.
+    pub(crate) fn quality_with_floors(
+        &self,
+        samples: usize,
+        length: T,
+        rate_floors: [T; 2],
+    ) -> Result<Quality<T>> {
         let len = if length > T::ZERO && length.is_finite() {
             length
         } else {
@@ -122,7 +145,9 @@ impl<T: Real> Segment<T> {
         // The margin is decreasing in the skew |d|² / |p|²: track the largest skew.
         let (mut knot_skew, mut skew, mut skew_upper) = (T::ZERO, T::ZERO, T::ZERO);
         for k in 0..2 {
-            let piece = Piece::new(self, k, len).ok_or(on_gu)?;
+            let piece = Piece::new(self, k, len)
+                .ok_or(on_gu)?
+                .with_rate_floor(rate_floors[k]);
             for s in [T::ZERO, T::ONE] {
                 knot_skew = knot_skew.max(piece.at(s).ok_or(on_gu)?.1);
             }
@@ -142,12 +167,64 @@ impl<T: Real> Segment<T> {
     }
 }
 
-/// The worst [`Quality`] over all segments of a motion (smallest margins, largest ratios).
+/// The largest chord rate (chord over parameter span, see [`Quality`]) of the data's knot
+/// intervals `[t_j, t_{j+1}]` that touch `[a, b]`, for the poses at the parameters `params`:
+/// the floor of a piece's chord rate in a motion.
+pub(crate) fn rate_floor<T: Real>(
+    poses: &[Displacement<T>],
+    params: &[T],
+    a: T,
+    b: T,
+    length: T,
+) -> T {
+    let len = if length > T::ZERO && length.is_finite() {
+        length
+    } else {
+        T::ONE
+    };
+    let n = params.len().min(poses.len());
+    if n < 2 {
+        return T::ZERO;
+    }
+    // Intervals j with t_{j+1} >= a and t_j <= b.
+    let first = params[..n].partition_point(|t| *t < a).saturating_sub(1);
+    let mut rate = T::ZERO;
+    for j in first..n - 1 {
+        if params[j] > b {
+            break;
+        }
+        let h = params[j + 1] - params[j];
+        let c = chord(&poses[j].to_matrix(), &poses[j + 1].to_matrix(), len);
+        if h > T::ZERO && c.is_finite() {
+            rate = rate.max(c / h);
+        }
+    }
+    rate
+}
+
+/// The [`rate_floor`]s of the two pieces of `segment`.
+pub(crate) fn rate_floors<T: Real>(
+    segment: &Segment<T>,
+    poses: &[Displacement<T>],
+    params: &[T],
+    length: T,
+) -> [T; 2] {
+    let k = segment.knots;
+    [
+        rate_floor(poses, params, k[0], k[1], length),
+        rate_floor(poses, params, k[1], k[2], length),
+    ]
+}
+
+/// The worst [`Quality`] over all segments of the motion through `poses` at `params`
+/// (smallest margins, largest ratios), each piece measured as in the gate.
 ///
 /// # Errors
 /// [`Error::CurveMeetsExceptionalSpace`] naming the segment.
 pub fn motion_quality<T: Real>(
     segments: &[Segment<T>],
+    poses: &[Displacement<T>],
+    params: &[T],
     samples: usize,
     length: T,
 ) -> Result<Quality<T>> {
@@ -159,8 +236,9 @@ pub fn motion_quality<T: Real>(
         exceptional_margin_lower: T::ONE,
     };
     for (i, s) in segments.iter().enumerate() {
+        let floors = rate_floors(s, poses, params, length);
         let q = s
-            .quality(samples, length)
+            .quality_with_floors(samples, length, floors)
             .map_err(|_| Error::CurveMeetsExceptionalSpace { segment: i })?;
         worst.exceptional_margin = worst.exceptional_margin.min(q.exceptional_margin);
         worst.exceptional_margin_lower = worst
