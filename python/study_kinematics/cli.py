@@ -80,7 +80,9 @@ class ProgressBar:
 
     WIDTH = 30
 
-    def __init__(self, label: str, stream: TextIO | None = None, *, delay: float = 1.0, enabled: bool | None = None):
+    def __init__(
+        self, label: str, stream: TextIO | None = None, *, delay: float = 1.0, enabled: bool | None = None
+    ):
         self.label = label
         self.stream = stream if stream is not None else sys.stderr
         self.enabled = self.stream.isatty() if enabled is None else enabled
@@ -140,14 +142,20 @@ def _read(path: str, fmt: str | None, times: str | None, duplicates: str) -> tio
         try:
             guessed = tio.guess_format(path) if fmt is None else fmt
         except tio.UnknownFormatError as e:
-            raise UsageError(f"{e} (--input-format)") from e
+            raise UsageError(str(e).replace("give format=", "give --input-format")) from e
         if times is not None and guessed not in ("kitti", "npy"):
             raise UsageError(f"--input-times is for kitti and npy input; {path} is {guessed}")
-        return tio.read(path, guessed, times=times, duplicates="error" if duplicates == "error" else "drop", progress=bar)
+        return tio.read(
+            path, guessed, times=times, duplicates="error" if duplicates == "error" else "drop", progress=bar
+        )
 
 
 def _build(
-    traj: tio.Trajectory, params: NDArray[np.float64] | None, method: str | None, ends: str | None, max_speed_ratio: float | None | str
+    traj: tio.Trajectory,
+    params: NDArray[np.float64] | None,
+    method: str | None,
+    ends: str | None,
+    max_speed_ratio: float | None | str,
 ) -> MotionSpline:
     """The motion through ``traj``'s poses; ``method``, ``ends`` and ``max_speed_ratio`` are
     passed on only when given, so that the construction's defaults apply otherwise."""
@@ -168,9 +176,16 @@ def _build(
         raise
     except StudyError as e:
         where = ""
-        if e.kind in _POSE_KINDS and e.index is not None and 0 <= e.index < len(traj) and traj.lines is not None:
+        if (
+            e.kind in _POSE_KINDS
+            and e.index is not None
+            and 0 <= e.index < len(traj)
+            and traj.lines is not None
+        ):
             where = f" (pose {e.index} is {traj.where(e.index)} of {traj.path})"
-        raise DataError(f"cannot build the motion through the poses of {traj.path}: {type(e).__name__}: {e}{where}") from e
+        raise DataError(
+            f"cannot build the motion through the poses of {traj.path}: {type(e).__name__}: {e}{where}"
+        ) from e
 
 
 def _angle_between(Ra: NDArray[np.float64], Rb: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -192,6 +207,10 @@ def _rate_text(times: NDArray[np.float64]) -> str:
     return f", {1.0 / step:.4g} Hz" if step > 0 else ""
 
 
+def _count(n: int) -> str:
+    return "1 pose" if n == 1 else f"{n} poses"
+
+
 def _one_line(text: str) -> str:
     return " ".join(str(text).split())
 
@@ -208,7 +227,8 @@ def _output_times(
     if args.rate is not None:
         if traj.times is None:
             raise UsageError(
-                f"--rate needs time stamps, and {traj.path} ({traj.format}) has none: give --input-times FILE, or use --count"
+                f"--rate needs time stamps, and {traj.path} ({traj.format}) has none: give --input-times "
+                "FILE, or use --count"
             )
         if not (args.rate > 0 and math.isfinite(args.rate)):
             raise UsageError(f"--rate must be a positive number of Hz, got {args.rate}")
@@ -238,7 +258,9 @@ def _output_times(
     back = np.flatnonzero(np.diff(ts) <= 0)
     if back.size:
         i = int(back[0]) + 1
-        raise DataError(f"{path}, {where(i)}: the times must increase: {float(ts[i])!r} follows {float(ts[i - 1])!r}")
+        raise DataError(
+            f"{path}, {where(i)}: the times must increase: {float(ts[i])!r} follows {float(ts[i - 1])!r}"
+        )
     return ts, f"at the {len(ts)} times of {path}"
 
 
@@ -246,7 +268,9 @@ def _check_not_input(outputs: list[Path], inputs: list[Path], allowed: bool) -> 
     for out in outputs:
         for inp in inputs:
             if out.exists() and inp.exists() and os.path.samefile(out, inp) and not allowed:
-                raise UsageError(f"{out} is the input file {inp}; give another -o (or --overwrite-input to replace it)")
+                raise UsageError(
+                    f"{out} is the input file {inp}; give another -o (or --overwrite-input to replace it)"
+                )
 
 
 def _speeds(motion: MotionSpline, lo: float, hi: float, n_poses: int) -> tuple[float, float, float, float]:
@@ -257,7 +281,9 @@ def _speeds(motion: MotionSpline, lo: float, hi: float, n_poses: int) -> tuple[f
     body = np.empty((count, 6))
     with ProgressBar("sampling the speeds") as bar:
         for a in range(0, count, 100_000):
-            body[a : a + 100_000] = motion.twists(ts[a : a + 100_000], frame="body")  # |Rᵀω| = |ω|, |Rᵀṗ| = |ṗ|
+            body[a : a + 100_000] = motion.twists(
+                ts[a : a + 100_000], frame="body"
+            )  # |Rᵀω| = |ω|, |Rᵀṗ| = |ṗ|
             bar(a + 100_000, count)
     w = np.linalg.norm(body[:, :3], axis=1)
     v = np.linalg.norm(body[:, 3:], axis=1)
@@ -268,7 +294,9 @@ def _speeds(motion: MotionSpline, lo: float, hi: float, n_poses: int) -> tuple[f
 def _verdict(q: dict[str, float]) -> str:
     ratio, margin = q["speed_ratio"], q["exceptional_margin"]
     if not math.isfinite(ratio) or ratio > 25:
-        text = "swings: somewhere the motion moves far faster than between its poses (a loop); look at the plot"
+        text = (
+            "swings: somewhere the motion moves far faster than between its poses (a loop); look at the plot"
+        )
     elif ratio > 3:
         text = "acceptable, but faster than the chord in places; look at the speed profile"
     else:
@@ -284,7 +312,9 @@ def _import_plot() -> Any:
 
         from . import plot
     except ImportError as e:
-        raise DataError(f"--plot needs matplotlib ({e}); install it with pip install 'study-kinematics[plot]'") from e
+        raise DataError(
+            f"--plot needs matplotlib ({e}); install it with pip install 'study-kinematics[plot]'"
+        ) from e
     return plot
 
 
@@ -307,7 +337,9 @@ def _figure(plot: Any, motion: MotionSpline, traj: tio.Trajectory, t_offset: flo
     fig = Figure(figsize=(8.0, 10.0), layout="constrained")
     grid = fig.add_gridspec(2, 1, height_ratios=(3.0, 1.0))
     ax = fig.add_subplot(grid[0], projection="3d")
-    ax.plot(origin[:, 0], origin[:, 1], origin[:, 2], color="black", linewidth=1.0, label="path of the origin")
+    ax.plot(
+        origin[:, 0], origin[:, 1], origin[:, 2], color="black", linewidth=1.0, label="path of the origin"
+    )
     plot.draw_frames(ax, motion.matrices(np.linspace(lo, hi, 80)), size, linewidth=0.6, alpha=0.4)
     plot.draw_frames(ax, shown, 1.3 * size, linewidth=2.2, alpha=1.0)
     ax.scatter(
@@ -341,7 +373,10 @@ def _figure(plot: Any, motion: MotionSpline, traj: tio.Trajectory, t_offset: flo
     sp.set_xlim(lo, hi)
     sp.set_ylim(bottom=0.0)
     sp2.set_ylim(bottom=0.0)
-    sp.set_title("angular speed and speed of the moving origin" + (" (dotted: the input times)" if n <= 60 else ""), fontsize=9)
+    sp.set_title(
+        "angular speed and speed of the moving origin" + (" (dotted: the input times)" if n <= 60 else ""),
+        fontsize=9,
+    )
     return fig
 
 
@@ -352,7 +387,7 @@ def interpolate(args: argparse.Namespace) -> int:
     traj = _read(args.input, args.input_format, args.input_times, args.duplicates)
     n = len(traj)
     if n < 2:
-        raise DataError(f"{inp}: {n} pose(s); a motion needs at least 2")
+        raise DataError(f"{inp}: {_count(n)}; a motion needs at least 2")
 
     # The motion's parameter is the time since the first pose: absolute times (Unix seconds)
     # would leave a few digits for the spline's parameter.
@@ -373,16 +408,23 @@ def interpolate(args: argparse.Namespace) -> int:
     try:
         fmt = args.format or tio.guess_format(out, for_writing=True, preferred=preferred)
     except tio.UnknownFormatError as e:
-        raise UsageError(f"{e} (--format)") from e
+        raise UsageError(str(e).replace("give format=", "give --format")) from e
     times_out = ts if traj.times is not None or traj.motion is not None else None
     if times_out is None and fmt in ("tum", "euroc"):
         raise UsageError(
-            f"{inp} has no time stamps and the {fmt} format needs them: give --input-times FILE, or write kitti, npy, csv or json"
+            f"{inp} has no time stamps and the {fmt} format needs them: give --input-times FILE, or write "
+            "kitti, npy, csv or json"
         )
-    times_file = (Path(args.output_times) if args.output_times else tio.times_path_for(out)) if fmt in ("kitti", "npy") and times_out is not None else None
+    times_file = (
+        (Path(args.output_times) if args.output_times else tio.times_path_for(out))
+        if fmt in ("kitti", "npy") and times_out is not None
+        else None
+    )
     if args.output_times and times_file is None:
         raise UsageError(f"--output-times is for kitti and npy output, not {fmt}")
-    outputs = [out] + ([times_file] if times_file is not None else []) + ([Path(args.plot)] if args.plot else [])
+    outputs = (
+        [out] + ([times_file] if times_file is not None else []) + ([Path(args.plot)] if args.plot else [])
+    )
     _check_not_input(outputs, [inp] + ([traj.times_path] if traj.times_path else []), args.overwrite_input)
 
     rel = np.clip(ts - t_offset, lo, hi)
@@ -396,10 +438,14 @@ def interpolate(args: argparse.Namespace) -> int:
         if fmt == "motion":
             written = tio.write(out, motion)
         else:
-            written = tio.write(out, poses_out, times_out, fmt, times_path=times_file, digits=args.digits, progress=bar)
+            written = tio.write(
+                out, poses_out, times_out, fmt, times_path=times_file, digits=args.digits, progress=bar
+            )
     wrote = time.perf_counter() - start
 
-    fitted = motion.matrices(np.clip(traj.times - t_offset, lo, hi) if traj.times is not None else motion.params)
+    fitted = motion.matrices(
+        np.clip(traj.times - t_offset, lo, hi) if traj.times is not None else motion.params
+    )
     pos_err = float(np.max(np.linalg.norm(fitted[:, :3, 3] - traj.poses[:, :3, 3], axis=1)))
     rot_err = float(np.max(_angle_between(fitted[:, :3, :3], traj.poses[:, :3, :3])))
     w, tw, v, tv = _speeds(motion, lo, hi, n)
@@ -424,7 +470,8 @@ def interpolate(args: argparse.Namespace) -> int:
         f"peak speed of the origin {v:.4g} length units/{unit} (t = {_fmt_time(tv + t_offset)})"
     )
     print(
-        f"  quality: speed ratio {quality['speed_ratio']:.3g}, margin to G^u {quality['exceptional_margin']:.2g}: "
+        f"  quality: speed ratio {quality['speed_ratio']:.3g}, margin to G^u "
+        f"{quality['exceptional_margin']:.2g}: "
         f"{_verdict(quality)}"
     )
     if t_offset:
@@ -432,7 +479,9 @@ def interpolate(args: argparse.Namespace) -> int:
     if plot is not None:
         start = time.perf_counter()
         kind = getattr(motion, "method", "qb")
-        fig = _figure(plot, motion, traj, t_offset, f"{inp.name}: {n} poses, {kind} motion on the {motion.image} image")
+        fig = _figure(
+            plot, motion, traj, t_offset, f"{inp.name}: {n} poses, {kind} motion on the {motion.image} image"
+        )
         with tio._atomic_files([Path(args.plot)]) as (f,):
             fig.savefig(f, format="png", dpi=120)
         print(f"picture written to {args.plot} ({time.perf_counter() - start:.1f} s)")
@@ -489,7 +538,8 @@ def _image(traj: tio.Trajectory) -> str:
     except StudyError as e:
         # Decided from the fits, with the library's tolerance of recognition (1e-9)
         image = "sphere" if sphere < 1e-9 else "cylinder" if planar < 1e-9 else "study"
-        return f"{names[image]}; {fits} (decided from them: the QB construction, which chooses the image, fails here: {e.kind})"
+        why = f"decided from them: the QB construction, which chooses the image, fails here: {e.kind}"
+        return f"{names[image]}; {fits} ({why})"
     return f"{names.get(image, image)}; {fits}"
 
 
@@ -497,8 +547,14 @@ def info(args: argparse.Namespace) -> int:
     """The ``info`` subcommand."""
     traj = _read(args.input, args.input_format, args.input_times, args.duplicates)
     n = len(traj)
-    lines = f" (lines {traj.lines[0]}-{traj.lines[-1]})" if traj.lines is not None and n else ""
-    print(f"{traj.path}: {traj.format}, {n} poses{lines}")
+    lines = (
+        ""
+        if traj.lines is None or n == 0
+        else f" (line {traj.lines[0]})"
+        if n == 1
+        else f" (lines {traj.lines[0]}-{traj.lines[-1]})"
+    )
+    print(f"{traj.path}: {traj.format}, {_count(n)}{lines}")
     if traj.description:
         print(f"  {_one_line(traj.description)}")
     if traj.times_path is not None:
@@ -511,12 +567,15 @@ def info(args: argparse.Namespace) -> int:
         median = float(np.median(steps))
         print(
             f"  time: {_fmt_time(t[0])} .. {_fmt_time(t[-1])} s, span {t[-1] - t[0]:.6g} s; "
-            f"rate {1.0 / median:.4g} Hz (median step {median:.4g} s, steps {steps.min():.4g} .. {steps.max():.4g} s)"
+            f"rate {1.0 / median:.4g} Hz (median step {median:.4g} s, steps {steps.min():.4g} .. "
+            f"{steps.max():.4g} s)"
         )
         gaps = np.flatnonzero(steps > 2.0 * median)
         if gaps.size:
             worst = gaps[np.argsort(steps[gaps])[::-1][:3]]
-            shown = ", ".join(f"{steps[i]:.4g} s after {traj.where(int(i))} (t = {_fmt_time(t[i])})" for i in worst)
+            shown = ", ".join(
+                f"{steps[i]:.4g} s after {traj.where(int(i))} (t = {_fmt_time(t[i])})" for i in worst
+            )
             print(f"  gaps: {gaps.size} step(s) longer than twice the median; the longest {shown}")
         else:
             print("  gaps: none (no step longer than twice the median)")
@@ -524,7 +583,8 @@ def info(args: argparse.Namespace) -> int:
         if short.size:
             i = int(short[np.argmin(steps[short])])
             print(
-                f"  short steps: {short.size} step(s) shorter than a tenth of the median; the shortest {steps[i]:.3g} s "
+                f"  short steps: {short.size} step(s) shorter than a tenth of the median; the shortest "
+                f"{steps[i]:.3g} s "
                 f"after {traj.where(i)} (poses this close in time make the motion fast between them)"
             )
     if n >= 2:
@@ -532,7 +592,10 @@ def info(args: argparse.Namespace) -> int:
         angles = _angle_between(R[:-1], R[1:])
         dist = np.linalg.norm(np.diff(p, axis=0), axis=1)
         i, j = int(np.argmax(angles)), int(np.argmax(dist))
-        print(f"  largest rotation step: {math.degrees(angles[i]):.4g} deg, from {traj.where(i)} to {traj.where(i + 1)}")
+        print(
+            f"  largest rotation step: {math.degrees(angles[i]):.4g} deg, from {traj.where(i)} to "
+            f"{traj.where(i + 1)}"
+        )
         print(f"  largest translation step: {dist[j]:.4g}, from {traj.where(j)} to {traj.where(j + 1)}")
         print(f"  path length {dist.sum():.4g}, total rotation {math.degrees(angles.sum()):.4g} deg")
     print(f"  image: {_image(traj)}")
@@ -599,7 +662,10 @@ def demo(poses_path: str | None, out: str | None, speed: bool) -> int:
     interp = float(np.max(np.abs(motion.matrices(motion.params) - poses)))
     good = interp <= INTERPOLATION_LIMIT
     ok &= good
-    print(f"  interpolation error at the knots, max |γ(t_i) - T_i|: {interp:.2e}  [{'ok' if good else 'FAILED'}]")
+    print(
+        f"  interpolation error at the knots, max |γ(t_i) - T_i|: {interp:.2e}  "
+        f"[{'ok' if good else 'FAILED'}]"
+    )
 
     segs = motion.segments
     for left, right in zip(segs[:-1], segs[1:]):
@@ -612,7 +678,8 @@ def demo(poses_path: str | None, out: str | None, speed: bool) -> int:
         ok &= good
         print(
             f"  joint at t = {t:g}: pose jump {jump_pose:.1e}, twist left {np.round(wl, 4).tolist()}"
-            f"\n{'':20}right {np.round(wr, 4).tolist()}, relative jump {jump:.1e}  [{'ok' if good else 'FAILED'}]"
+            f"\n{'':20}right {np.round(wr, 4).tolist()}, relative jump {jump:.1e}  "
+            f"[{'ok' if good else 'FAILED'}]"
         )
 
     t0, t1 = motion.parameter_range
@@ -639,12 +706,14 @@ def demo(poses_path: str | None, out: str | None, speed: bool) -> int:
     tame = outside <= 0.5 * size
     q = motion.quality()
     print(
-        f"  quality: speed ratio {q['speed_ratio']:.2f} (largest speed x interval / chord; about 1-2 is smooth, "
+        f"  quality: speed ratio {q['speed_ratio']:.2f} (largest speed x interval / chord; about 1-2 is "
+        "smooth, "
         f"the default limit is 25), margin to G^u {q['exceptional_margin']:.2f}"
     )
     print(
         f"  the moving origin leaves the box of the poses by at most {outside:.3g} "
-        f"(box diagonal {size:.3g})  [{'ok' if tame else 'WARNING: the motion swings far away between the poses'}]"
+        f"(box diagonal {size:.3g})  "
+        f"[{'ok' if tame else 'WARNING: the motion swings far away between the poses'}]"
     )
 
     if out is not None:
@@ -654,7 +723,9 @@ def demo(poses_path: str | None, out: str | None, speed: bool) -> int:
             print(f"no picture: {e} (pip install 'study-kinematics[plot]')", file=sys.stderr)
             return 0 if ok else 1
         start = time.perf_counter()
-        fig = plot_motion(motion, poses=poses, speed=speed, title=_first_sentence(str(data.get("description", ""))))
+        fig = plot_motion(
+            motion, poses=poses, speed=speed, title=_first_sentence(str(data.get("description", "")))
+        )
         fig.savefig(out, dpi=120)
         print(f"\npicture written to {out} ({time.perf_counter() - start:.1f} s)")
     if not ok:
@@ -682,7 +753,11 @@ class _Formatter(argparse.HelpFormatter):
             else:
                 paragraphs.append(
                     textwrap.fill(
-                        " ".join(para.split()), width, initial_indent=indent, subsequent_indent=indent, break_on_hyphens=False
+                        " ".join(para.split()),
+                        width,
+                        initial_indent=indent,
+                        subsequent_indent=indent,
+                        break_on_hyphens=False,
                     )
                 )
         return "\n\n".join(paragraphs)
@@ -704,14 +779,28 @@ def _parser(prog: str) -> argparse.ArgumentParser:
     # -v before or after the command; the commands' copy has no default, so that it does not
     # undo a -v given before the command
     top = argparse.ArgumentParser(add_help=False)
-    top.add_argument("-v", "--verbose", action="store_true", help="on an error, print the details (traceback)")
+    top.add_argument(
+        "-v", "--verbose", action="store_true", help="on an error, print the details (traceback)"
+    )
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument(
-        "-v", "--verbose", action="store_true", default=argparse.SUPPRESS, help="on an error, print the details (traceback)"
+        "-v",
+        "--verbose",
+        action="store_true",
+        default=argparse.SUPPRESS,
+        help="on an error, print the details (traceback)",
     )
     reading = argparse.ArgumentParser(add_help=False)
-    reading.add_argument("--input-format", choices=tio.FORMATS, help="the input's format (default: from its extension and content)")
-    reading.add_argument("--input-times", metavar="FILE", help="the time stamps of a kitti or npy input: one time (s) a line, or a .npy")
+    reading.add_argument(
+        "--input-format",
+        choices=tio.FORMATS,
+        help="the input's format (default: from its extension and content)",
+    )
+    reading.add_argument(
+        "--input-times",
+        metavar="FILE",
+        help="the time stamps of a kitti or npy input: one time (s) a line, or a .npy",
+    )
     reading.add_argument(
         "--duplicates",
         choices=("drop", "error"),
@@ -758,24 +847,51 @@ def _parser(prog: str) -> argparse.ArgumentParser:
     p.add_argument("input", metavar="IN", help="the trajectory file to read")
     p.add_argument("-o", "--output", metavar="OUT", required=True, help="the file to write")
     when = p.add_mutually_exclusive_group(required=True)
-    when.add_argument("--rate", type=float, metavar="HZ", help="write poses at this rate from the first time stamp")
+    when.add_argument(
+        "--rate", type=float, metavar="HZ", help="write poses at this rate from the first time stamp"
+    )
     when.add_argument("--count", type=int, metavar="N", help="write N poses evenly spaced over the time span")
-    when.add_argument("--times", metavar="FILE", help="write poses at these times (one a line, s, within the span)")
-    p.add_argument("--method", choices=("cubic", "qb"), help="the construction (default: the library's, cubic)")
+    when.add_argument(
+        "--times", metavar="FILE", help="write poses at these times (one a line, s, within the span)"
+    )
     p.add_argument(
-        "--ends", choices=("not-a-knot", "natural", "rest", "periodic"), help="the end conditions of the cubic construction"
+        "--method", choices=("cubic", "qb"), help="the construction (default: the library's, cubic)"
+    )
+    p.add_argument(
+        "--ends",
+        choices=("not-a-knot", "natural", "rest", "periodic"),
+        help="the end conditions of the cubic construction",
     )
     p.add_argument(
         "--max-speed-ratio",
         type=_speed_limit,
         default=argparse.SUPPRESS,
         metavar="R",
-        help="reject a motion faster than R times its chords somewhere ('none': accept every motion; default: the library's)",
+        help=(
+            "reject a motion faster than R times its chords somewhere "
+            "('none': accept every motion; default: the library's)"
+        ),
     )
-    p.add_argument("--format", choices=tio.FORMATS, help="the output's format (default: the input's, or -o's extension)")
-    p.add_argument("--output-times", metavar="FILE", help="where a kitti or npy output's times go (default: OUT's name .times.txt)")
-    p.add_argument("--digits", type=int, default=12, metavar="D", help="significant digits of the numbers written (default 12; 17: exact)")
-    p.add_argument("--plot", metavar="PNG", help="draw the motion (positions, frames, speeds) to this picture; needs matplotlib")
+    p.add_argument(
+        "--format", choices=tio.FORMATS, help="the output's format (default: the input's, or -o's extension)"
+    )
+    p.add_argument(
+        "--output-times",
+        metavar="FILE",
+        help="where a kitti or npy output's times go (default: OUT's name .times.txt)",
+    )
+    p.add_argument(
+        "--digits",
+        type=int,
+        default=12,
+        metavar="D",
+        help="significant digits of the numbers written (default 12; 17: exact)",
+    )
+    p.add_argument(
+        "--plot",
+        metavar="PNG",
+        help="draw the motion (positions, frames, speeds) to this picture; needs matplotlib",
+    )
     p.add_argument("--overwrite-input", action="store_true", help="allow OUT to be the input file")
     p.set_defaults(run=interpolate)
 
@@ -785,8 +901,10 @@ def _parser(prog: str) -> argparse.ArgumentParser:
         formatter_class=_Formatter,
         help="describe a trajectory file",
         description=(
-            "Print what a trajectory file holds: the number of poses, the time span and rate, gaps in time, the "
-            "largest rotation and translation between consecutive poses, and which kinematic image the poses fit "
+            "Print what a trajectory file holds: the number of poses, the time span and rate, gaps in time, "
+            "the "
+            "largest rotation and translation between consecutive poses, and which kinematic image the poses "
+            "fit "
             "(general, spherical or planar)."
         ),
         epilog=f"examples:\n  {prog} info groundtruth.txt\n  {prog} info 00.txt --input-times times.txt",
@@ -800,17 +918,26 @@ def _parser(prog: str) -> argparse.ArgumentParser:
         formatter_class=_Formatter,
         help="interpolate the shipped poses, check the motion and draw it",
         description=(
-            "Interpolate the shipped poses (flange poses of a UR5e arm during a spray-painting pass, time stamps "
+            "Interpolate the shipped poses (flange poses of a UR5e arm during a spray-painting pass, time "
+            "stamps "
             "as parameters) by a rational spline motion, print the checks (interpolation error at the poses, "
-            "continuity of pose and twist at the joints, time taken, quality) and draw the motion. Exits with "
+            "continuity of pose and twist at the joints, time taken, quality) and draw the motion. Exits "
+            "with "
             "status 1 if a check fails."
         ),
-        epilog=f"examples:\n  {prog} demo\n  {prog} demo --no-plot\n  {prog} demo --poses my_poses.tum --out mine.png",
+        epilog=(
+            f"examples:\n  {prog} demo\n  {prog} demo --no-plot\n"
+            f"  {prog} demo --poses my_poses.tum --out mine.png"
+        ),
     )
     p.add_argument("--out", default="study_demo.png", help="the PNG to write (default: study_demo.png)")
     p.add_argument("--no-plot", action="store_true", help="only check, draw nothing")
     p.add_argument("--no-speed", action="store_true", help="leave out the speed panel")
-    p.add_argument("--poses", default=None, help="a trajectory file (any format of interpolate) instead of the shipped poses")
+    p.add_argument(
+        "--poses",
+        default=None,
+        help="a trajectory file (any format of interpolate) instead of the shipped poses",
+    )
     p.set_defaults(run=lambda a: demo(a.poses, None if a.no_plot else a.out, not a.no_speed))
     return parser
 
@@ -844,4 +971,3 @@ def _fail(args: argparse.Namespace, line: str) -> None:
     if getattr(args, "verbose", False):
         traceback.print_exc(file=sys.stderr)
     print(_one_line(line), file=sys.stderr)
-

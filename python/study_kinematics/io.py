@@ -139,7 +139,9 @@ extension alone decides (``.csv`` -> ``csv``, ``.json`` -> ``json``), except ``.
 
 _TUM_COLUMNS = "timestamp tx ty tz qx qy qz qw"
 _KITTI_COLUMNS = "r11 r12 r13 tx r21 r22 r23 ty r31 r32 r33 tz"
-_EUROC_HEADER = "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []"
+_EUROC_HEADER = (
+    "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []"
+)
 _CHUNK = 20_000
 """Lines per progress report and per formatted block when writing."""
 
@@ -157,7 +159,13 @@ class TrajectoryError(FormatError):
     line: int | None
     reason: str
 
-    def __init__(self, path: str | os.PathLike[str] | None, reason: str, line: int | None = None, index: int | None = None):
+    def __init__(
+        self,
+        path: str | os.PathLike[str] | None,
+        reason: str,
+        line: int | None = None,
+        index: int | None = None,
+    ):
         self.path = None if path is None else os.fspath(path)
         self.line = line
         self.index = index
@@ -299,7 +307,12 @@ def _places(where: Callable[[int], str], idx: NDArray[np.intp], limit: int = 3) 
 
 
 def _unit_quaternions(
-    path: str, q: NDArray[np.float64], where: Callable[[int], str], line_of: Callable[[int], int | None], tolerance: float, notes: _Notes
+    path: str,
+    q: NDArray[np.float64],
+    where: Callable[[int], str],
+    line_of: Callable[[int], int | None],
+    tolerance: float,
+    notes: _Notes,
 ) -> NDArray[np.float64]:
     """``q`` (scalar first) normalised; zero quaternions are an error, norms further from 1
     than ``tolerance`` a warning."""
@@ -331,14 +344,27 @@ def _gram_deviation(R: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArra
         return d
 
     dev = np.abs(dot(c0, c0) - 1.0)
-    for d in (np.abs(dot(c1, c1) - 1.0), np.abs(dot(c2, c2) - 1.0), np.abs(dot(c0, c1)), np.abs(dot(c0, c2)), np.abs(dot(c1, c2))):
+    for d in (
+        np.abs(dot(c1, c1) - 1.0),
+        np.abs(dot(c2, c2) - 1.0),
+        np.abs(dot(c0, c1)),
+        np.abs(dot(c0, c2)),
+        np.abs(dot(c1, c2)),
+    ):
         np.maximum(dev, d, out=dev)
-    cross = np.stack([c1[1] * c2[2] - c1[2] * c2[1], c1[2] * c2[0] - c1[0] * c2[2], c1[0] * c2[1] - c1[1] * c2[0]])
+    cross = np.stack(
+        [c1[1] * c2[2] - c1[2] * c2[1], c1[2] * c2[0] - c1[0] * c2[2], c1[0] * c2[1] - c1[1] * c2[0]]
+    )
     return dev, dot(c0, cross)
 
 
 def _nearest_rotations(
-    path: str, R: NDArray[np.float64], where: Callable[[int], str], line_of: Callable[[int], int | None], tolerance: float, notes: _Notes
+    path: str,
+    R: NDArray[np.float64],
+    where: Callable[[int], str],
+    line_of: Callable[[int], int | None],
+    tolerance: float,
+    notes: _Notes,
 ) -> NDArray[np.float64]:
     """``R`` ``(N, 3, 3)`` with every block replaced by the nearest rotation (SVD, ``U Vᵀ``)
     unless already orthonormal to round-off; further than ``tolerance`` a warning; a
@@ -356,7 +382,9 @@ def _nearest_rotations(
     small = np.flatnonzero(s[:, -1] < 1e-6 * np.maximum(s[:, 0], 1e-300))
     if small.size:
         i = int(todo[small[0]])
-        raise TrajectoryError(path, "the rotation block is singular, not a rotation", line=line_of(i), index=i)
+        raise TrajectoryError(
+            path, "the rotation block is singular, not a rotation", line=line_of(i), index=i
+        )
     R = R.copy()
     R[todo] = u @ vt
     far = todo[dev[todo] > tolerance]
@@ -365,7 +393,8 @@ def _nearest_rotations(
         notes.add(
             RotationOrthonormalizedWarning,
             f"{path}: {far.size} rotation block(s) further from orthonormal than {tolerance:g} replaced by "
-            f"the nearest rotation ({_places(where, far)}; largest max|RᵀR - I| = {dev[worst]:.3g} at {where(worst)})",
+            f"the nearest rotation ({_places(where, far)}; largest max|RᵀR - I| = {dev[worst]:.3g} at "
+            f"{where(worst)})",
         )
     return R
 
@@ -454,7 +483,9 @@ def _numbers(path: str, table: _Table, count: int, columns: str, fmt: str) -> ND
     field that is not a number and a number that is not finite are errors naming the line."""
     for fields, no in zip(table.rows, table.lines):
         if len(fields) != count:
-            raise TrajectoryError(path, f"{len(fields)} values, a {fmt} line has {count} ({columns})", line=no)
+            raise TrajectoryError(
+                path, f"{len(fields)} values, a {fmt} line has {count} ({columns})", line=no
+            )
     if not table.rows:
         return np.zeros((0, count))
     try:
@@ -472,26 +503,36 @@ def _numbers(path: str, table: _Table, count: int, columns: str, fmt: str) -> ND
     if bad.any():
         r, k = np.argwhere(bad)[0]
         name = columns.split()[k] if len(columns.split()) == count else f"column {k + 1}"
-        raise TrajectoryError(path, f"{table.rows[r][k]!r} is not a finite number ({name})", line=table.lines[r])
+        raise TrajectoryError(
+            path, f"{table.rows[r][k]!r} is not a finite number ({name})", line=table.lines[r]
+        )
     return values
 
 
 def _check_times(
-    path: str, times: NDArray[np.float64], where: Callable[[int], str], line_of: Callable[[int], int | None], duplicates: str, notes: _Notes
+    path: str,
+    times: NDArray[np.float64],
+    where: Callable[[int], str],
+    line_of: Callable[[int], int | None],
+    duplicates: str,
+    notes: _Notes,
 ) -> NDArray[np.bool_]:
     """Which poses to keep: time stamps must increase; repeated ones are dropped with a warning
     or are an error, as ``duplicates`` says."""
     bad = np.flatnonzero(~np.isfinite(times))
     if bad.size:
         i = int(bad[0])
-        raise TrajectoryError(path, f"the time stamp {times[i]} is not a finite number", line=line_of(i), index=i)
+        raise TrajectoryError(
+            path, f"the time stamp {times[i]} is not a finite number", line=line_of(i), index=i
+        )
     step = np.diff(times)
     back = np.flatnonzero(step < 0)
     if back.size:
         i = int(back[0]) + 1
         raise TrajectoryError(
             path,
-            f"time stamps must increase: {float(times[i])!r} follows {float(times[i - 1])!r} ({where(i - 1)})",
+            f"time stamps must increase: {float(times[i])!r} follows {float(times[i - 1])!r} "
+            f"({where(i - 1)})",
             line=line_of(i),
             index=i,
         )
@@ -502,14 +543,16 @@ def _check_times(
             i = int(same[0])
             raise TrajectoryError(
                 path,
-                f"the time stamp {float(times[i])!r} repeats that of {where(i - 1)} (duplicates='drop' drops such poses)",
+                f"the time stamp {float(times[i])!r} repeats that of {where(i - 1)} (duplicates='drop' drops "
+                "such poses)",
                 line=line_of(i),
                 index=i,
             )
         keep[same] = False
         notes.add(
             DuplicateTimeWarning,
-            f"{path}: {same.size} pose(s) with a repeated time stamp dropped ({_places(where, same)}; the first pose of each time is kept)",
+            f"{path}: {same.size} pose(s) with a repeated time stamp dropped ({_places(where, same)}; the "
+            "first pose of each time is kept)",
         )
     return keep
 
@@ -563,13 +606,17 @@ def _guess_text(text: str) -> str | None:
     return {8: "tum", 12: "kitti"}.get(n)
 
 
-def guess_format(path: str | os.PathLike[str], *, for_writing: bool = False, preferred: str | None = None) -> str:
+def guess_format(
+    path: str | os.PathLike[str], *, for_writing: bool = False, preferred: str | None = None
+) -> str:
     """The format of ``path``, from its extension and (for reading) its content.
 
     For reading, the content decides where it can (an ``.npy`` header, JSON and a saved
     motion's ``"format"`` key, an EuRoC header, a header of column names, lines of 8 or 12
-    numbers), else an extension that allows one format only (``.tum``, ``.kitti``). For writing only the extension is known: ``preferred`` (the input's format, say)
-    is used if the extension allows it, else the extension's format. Raises
+    numbers), else an extension that allows one format only (``.tum``, ``.kitti``, ``.npy``).
+    For writing only the extension is known: ``preferred`` (the input's format, say) is used if
+    the extension allows it (or is not one of ours), else the extension's first format
+    (``.csv``: csv, ``.json``: json; ``.txt``, TUM or KITTI, needs ``preferred``). Raises
     :class:`UnknownFormatError` (asking for ``format=``) where that does not decide.
     """
     p = Path(path)
@@ -643,37 +690,69 @@ def _pose_rows(
     return Trajectory(poses, t, fmt, Path(path), line_arr)
 
 
-def _read_tum(path: str, text: str, tolerance: float, duplicates: str, notes: _Notes, progress: Progress | None) -> Trajectory:
+def _read_tum(
+    path: str, text: str, tolerance: float, duplicates: str, notes: _Notes, progress: Progress | None
+) -> Trajectory:
     fast = _fast_numbers(text, sep=None, columns=8, progress=progress)
     if fast is None:
         table = _data_lines(text, None, progress=progress)
         fast = _numbers(path, table, 8, _TUM_COLUMNS, "TUM"), table.lines
     v, lines = fast
-    return _pose_rows(path, v[:, 0], v[:, 1:4], v[:, [7, 4, 5, 6]], lines, tolerance, duplicates, notes, "tum")
+    return _pose_rows(
+        path, v[:, 0], v[:, 1:4], v[:, [7, 4, 5, 6]], lines, tolerance, duplicates, notes, "tum"
+    )
 
 
-def _read_euroc(path: str, text: str, tolerance: float, duplicates: str, notes: _Notes, progress: Progress | None) -> Trajectory:
+def _read_euroc(
+    path: str, text: str, tolerance: float, duplicates: str, notes: _Notes, progress: Progress | None
+) -> Trajectory:
     fast = _fast_numbers(text, sep=",", columns=8, usecols=range(1, 8), at_least=True, progress=progress)
-    stamps = _fast_numbers(text, sep=",", columns=8, usecols=[0], dtype=np.int64, at_least=True) if fast else None
+    stamps = (
+        _fast_numbers(text, sep=",", columns=8, usecols=[0], dtype=np.int64, at_least=True) if fast else None
+    )
     if fast is not None and stamps is not None:
         ns_fast = stamps[0][:, 0]
         return _pose_rows(
-            path, ns_fast.astype(np.float64) * 1e-9, fast[0][:, 0:3], fast[0][:, 3:7], fast[1], tolerance, duplicates, notes, "euroc"
+            path,
+            ns_fast.astype(np.float64) * 1e-9,
+            fast[0][:, 0:3],
+            fast[0][:, 3:7],
+            fast[1],
+            tolerance,
+            duplicates,
+            notes,
+            "euroc",
         )
     table = _data_lines(text, ",", progress=progress)
     columns = "timestamp[ns] p_x p_y p_z q_w q_x q_y q_z"
     for fields, no in zip(table.rows, table.lines):
         if len(fields) < 8:
-            raise TrajectoryError(path, f"{len(fields)} values, an EuRoC line has at least 8 ({columns.replace(' ', ', ')})", line=no)
+            raise TrajectoryError(
+                path,
+                f"{len(fields)} values, an EuRoC line has at least 8 ({columns.replace(' ', ', ')})",
+                line=no,
+            )
     head = _Table([r[:8] for r in table.rows], table.lines)
     ns = np.zeros(len(head.rows), dtype=np.int64)
     for r, (fields, no) in enumerate(zip(head.rows, head.lines)):
         try:
             ns[r] = int(fields[0])
         except ValueError:
-            raise TrajectoryError(path, f"{fields[0]!r} is not a time stamp in integer nanoseconds", line=no) from None
+            raise TrajectoryError(
+                path, f"{fields[0]!r} is not a time stamp in integer nanoseconds", line=no
+            ) from None
     v = _numbers(path, _Table([r[1:] for r in head.rows], head.lines), 7, columns.split(" ", 1)[1], "EuRoC")
-    return _pose_rows(path, ns.astype(np.float64) * 1e-9, v[:, 0:3], v[:, 3:7], head.lines, tolerance, duplicates, notes, "euroc")
+    return _pose_rows(
+        path,
+        ns.astype(np.float64) * 1e-9,
+        v[:, 0:3],
+        v[:, 3:7],
+        head.lines,
+        tolerance,
+        duplicates,
+        notes,
+        "euroc",
+    )
 
 
 _TIME_WORDS = {"t", "time", "times", "timestamp", "timestamps", "stamp"}
@@ -699,7 +778,9 @@ def _column_role(name: str) -> tuple[str | None, float]:
     if key in _TIME_WORDS or (len(tokens) == 2 and tokens[0] in _TIME_WORDS and tokens[1] in _TIME_UNITS):
         u = tokens[1] if len(tokens) == 2 else (unit or "s")
         if u not in _TIME_UNITS:
-            raise ValueError(f"the time column {name.strip()!r} has the unit {u!r}; known units: s, ms, us, ns")
+            raise ValueError(
+                f"the time column {name.strip()!r} has the unit {u!r}; known units: s, ms, us, ns"
+            )
         return "t", _TIME_UNITS[u]
     if len(tokens) == 1 and len(key) == 2 and key[1] in "xyzw":
         tokens = [key[0], key[1]]  # tx, px, qx, qw
@@ -718,7 +799,9 @@ def _split_header(header: str) -> tuple[str | None, list[str]]:
     return None, header.split()
 
 
-def _read_csv(path: str, text: str, tolerance: float, duplicates: str, notes: _Notes, progress: Progress | None) -> Trajectory:
+def _read_csv(
+    path: str, text: str, tolerance: float, duplicates: str, notes: _Notes, progress: Progress | None
+) -> Trajectory:
     lines = text.splitlines()
     # The header is the first line naming at least three known columns; lines before it are
     # comments (it may itself start with "#" or "%", as EuRoC's and ROS's do).
@@ -741,7 +824,9 @@ def _read_csv(path: str, text: str, tolerance: float, duplicates: str, notes: _N
             break
     if header_no is None:
         raise TrajectoryError(
-            path, "no header line naming the columns (x, y, z, qx, qy, qz, qw and t; see study_kinematics.io)", line=1
+            path,
+            "no header line naming the columns (x, y, z, qx, qy, qz, qw and t; see study_kinematics.io)",
+            line=1,
         )
     sep, names = _split_header(lines[header_no].strip())
     roles: dict[str, int] = {}
@@ -764,17 +849,22 @@ def _read_csv(path: str, text: str, tolerance: float, duplicates: str, notes: _N
     if missing:
         raise TrajectoryError(
             path,
-            f"the header names no column for {', '.join(missing)} (found: {', '.join(repr(n) for n in names)}; "
+            f"the header names no column for {', '.join(missing)} (found: "
+            f"{', '.join(repr(n) for n in names)}; "
             "see study_kinematics.io for the accepted names)",
             line=header_no + 1,
         )
     wanted = [roles[r] for r in ("t", "x", "y", "z", "qw", "qx", "qy", "qz") if r in roles]
-    fast = _fast_numbers(text, sep=sep, columns=len(names), start=header_no + 1, usecols=wanted, progress=progress)
+    fast = _fast_numbers(
+        text, sep=sep, columns=len(names), start=header_no + 1, usecols=wanted, progress=progress
+    )
     if fast is None:
         table = _data_lines(text, sep, start=header_no + 1, progress=progress)
         for fields, no in zip(table.rows, table.lines):
             if len(fields) != len(names):
-                raise TrajectoryError(path, f"{len(fields)} values under a header of {len(names)} columns", line=no)
+                raise TrajectoryError(
+                    path, f"{len(fields)} values under a header of {len(names)} columns", line=no
+                )
         picked = _Table([[f[k] for k in wanted] for f in table.rows], table.lines)
         cols = " ".join(names[k] for k in wanted)
         fast = _numbers(path, picked, len(wanted), cols, "csv"), table.lines
@@ -785,19 +875,28 @@ def _read_csv(path: str, text: str, tolerance: float, duplicates: str, notes: _N
 
 
 def _rigid_matrices(
-    path: str, M: NDArray[np.float64], where: Callable[[int], str], line_of: Callable[[int], int | None], tolerance: float, notes: _Notes
+    path: str,
+    M: NDArray[np.float64],
+    where: Callable[[int], str],
+    line_of: Callable[[int], int | None],
+    tolerance: float,
+    notes: _Notes,
 ) -> NDArray[np.float64]:
     """``(N, 3, 4)`` or ``(N, 4, 4)`` matrices as poses ``(N, 4, 4)``: finite, last row
     ``[0, 0, 0, 1]``, rotation blocks made orthonormal."""
     bad = np.flatnonzero(~np.isfinite(M).all(axis=(1, 2)))
     if bad.size:
         i = int(bad[0])
-        raise TrajectoryError(path, "the matrix has a value that is not a finite number", line=line_of(i), index=i)
+        raise TrajectoryError(
+            path, "the matrix has a value that is not a finite number", line=line_of(i), index=i
+        )
     if M.shape[1] == 4:
         off = np.flatnonzero(np.max(np.abs(M[:, 3] - [0.0, 0.0, 0.0, 1.0]), axis=1) > 1e-9)
         if off.size:
             i = int(off[0])
-            raise TrajectoryError(path, f"the last row is {M[i, 3].tolist()}, not [0, 0, 0, 1]", line=line_of(i), index=i)
+            raise TrajectoryError(
+                path, f"the last row is {M[i, 3].tolist()}, not [0, 0, 0, 1]", line=line_of(i), index=i
+            )
     R = _nearest_rotations(path, np.ascontiguousarray(M[:, :3, :3]), where, line_of, tolerance, notes)
     return _matrices(R, M[:, :3, 3])
 
@@ -812,7 +911,9 @@ def _times_with_lines(path: Path) -> tuple[NDArray[np.float64], NDArray[np.int64
         except ValueError as e:
             raise TrajectoryError(path, f"not a readable .npy file ({e})") from None
         if a.ndim != 1 or not np.issubdtype(a.dtype, np.number) or np.iscomplexobj(a):
-            raise TrajectoryError(path, f"a times .npy must hold real numbers of shape (N,), not {a.dtype} of shape {a.shape}")
+            raise TrajectoryError(
+                path, f"a times .npy must hold real numbers of shape (N,), not {a.dtype} of shape {a.shape}"
+            )
         a = a.astype(np.float64)
         bad = np.flatnonzero(~np.isfinite(a))
         if bad.size:
@@ -833,7 +934,9 @@ def read_times(path: str | os.PathLike[str]) -> NDArray[np.float64]:
     return _times_with_lines(Path(path))[0]
 
 
-def _with_times(traj: Trajectory, times: ArrayLike | str | os.PathLike[str] | None, duplicates: str, notes: _Notes) -> Trajectory:
+def _with_times(
+    traj: Trajectory, times: ArrayLike | str | os.PathLike[str] | None, duplicates: str, notes: _Notes
+) -> Trajectory:
     """``traj`` (from a format without time stamps) with the times given by the user: an
     array, or a times file whose lines the errors name."""
     if times is None:
@@ -863,7 +966,9 @@ def _with_times(traj: Trajectory, times: ArrayLike | str | os.PathLike[str] | No
     return Trajectory(traj.poses[keep], t[keep], traj.format, traj.path, kept_lines, tp)
 
 
-def _read_kitti(path: str, text: str, tolerance: float, notes: _Notes, progress: Progress | None) -> Trajectory:
+def _read_kitti(
+    path: str, text: str, tolerance: float, notes: _Notes, progress: Progress | None
+) -> Trajectory:
     fast = _fast_numbers(text, sep=None, columns=12, progress=progress)
     if fast is None:
         table = _data_lines(text, None, progress=progress)
@@ -871,7 +976,12 @@ def _read_kitti(path: str, text: str, tolerance: float, notes: _Notes, progress:
     v = fast[0]
     lines = np.asarray(fast[1], dtype=np.int64)
     poses = _rigid_matrices(
-        path, v.reshape(-1, 3, 4), lambda i: f"line {int(lines[i])}", lambda i: int(lines[i]), tolerance, notes
+        path,
+        v.reshape(-1, 3, 4),
+        lambda i: f"line {int(lines[i])}",
+        lambda i: int(lines[i]),
+        tolerance,
+        notes,
     )
     return Trajectory(poses, None, "kitti", Path(path), lines)
 
@@ -881,9 +991,18 @@ def _read_npy(path: str, tolerance: float, notes: _Notes) -> Trajectory:
         a = np.load(path, allow_pickle=False)
     except ValueError as e:
         raise TrajectoryError(path, f"not a readable .npy file ({e})") from None
-    if a.ndim != 3 or a.shape[1:] not in ((4, 4), (3, 4)) or not np.issubdtype(a.dtype, np.number) or np.iscomplexobj(a):
-        raise TrajectoryError(path, f"expected real poses of shape (N, 4, 4) or (N, 3, 4), got {a.dtype} of shape {a.shape}")
-    poses = _rigid_matrices(path, a.astype(np.float64), lambda i: f"pose {i}", lambda i: None, tolerance, notes)
+    if (
+        a.ndim != 3
+        or a.shape[1:] not in ((4, 4), (3, 4))
+        or not np.issubdtype(a.dtype, np.number)
+        or np.iscomplexobj(a)
+    ):
+        raise TrajectoryError(
+            path, f"expected real poses of shape (N, 4, 4) or (N, 3, 4), got {a.dtype} of shape {a.shape}"
+        )
+    poses = _rigid_matrices(
+        path, a.astype(np.float64), lambda i: f"pose {i}", lambda i: None, tolerance, notes
+    )
     return Trajectory(poses, None, "npy", Path(path))
 
 
@@ -896,7 +1015,9 @@ def _read_json(path: str, text: str, tolerance: float, duplicates: str, notes: _
     times: Any = None
     if isinstance(data, dict):
         if "poses" not in data:
-            raise TrajectoryError(path, f"a JSON object with the key 'poses' expected, found the keys {sorted(data)}")
+            raise TrajectoryError(
+                path, f"a JSON object with the key 'poses' expected, found the keys {sorted(data)}"
+            )
         if "times" in data and "params" in data:
             raise TrajectoryError(path, "both 'times' and 'params' given; give one")
         times = data.get("times", data.get("params"))
@@ -908,7 +1029,9 @@ def _read_json(path: str, text: str, tolerance: float, duplicates: str, notes: _
     except (ValueError, TypeError):
         raise TrajectoryError(path, "'poses' is not a list of 4x4 matrices of numbers") from None
     if a.ndim != 3 or a.shape[1:] not in ((4, 4), (3, 4)):
-        raise TrajectoryError(path, f"'poses' must be N matrices 4x4 (or 3x4), got an array of shape {a.shape}")
+        raise TrajectoryError(
+            path, f"'poses' must be N matrices 4x4 (or 3x4), got an array of shape {a.shape}"
+        )
     poses = _rigid_matrices(path, a, lambda i: f"pose {i}", lambda i: None, tolerance, notes)
     t = None
     if times is not None:
@@ -1035,7 +1158,9 @@ def _atomic_files(paths: Sequence[Path]) -> Iterator[list[IO[bytes]]]:
         raise
 
 
-def _write_rows(f: IO[bytes], values: NDArray[Any], line: str, progress: Progress | None, done: int = 0, total: int = 0) -> None:
+def _write_rows(
+    f: IO[bytes], values: NDArray[Any], line: str, progress: Progress | None, done: int = 0, total: int = 0
+) -> None:
     """Write ``values`` (N, k) with the %-format ``line`` (one row, ending in a newline), in
     blocks of ``_CHUNK`` rows."""
     n = len(values)
@@ -1047,7 +1172,9 @@ def _write_rows(f: IO[bytes], values: NDArray[Any], line: str, progress: Progres
             progress(done + start + len(block), total)
 
 
-def _validated(poses: ArrayLike, times: ArrayLike | None) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+def _validated(
+    poses: ArrayLike, times: ArrayLike | None
+) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
     T = np.asarray(poses, dtype=np.float64)
     if T.ndim != 3 or T.shape[1:] != (4, 4):
         raise ValueError(f"expected poses of shape (N, 4, 4), got {T.shape}")
@@ -1057,7 +1184,11 @@ def _validated(poses: ArrayLike, times: ArrayLike | None) -> tuple[NDArray[np.fl
     dev, det = _gram_deviation(T[:, :3, :3])
     bad = np.flatnonzero((dev > 1e-6) | (det < 0))
     if bad.size:
-        raise TrajectoryError(None, "the rotation block is not a rotation (max|RᵀR - I| > 1e-6 or a reflection)", index=int(bad[0]))
+        raise TrajectoryError(
+            None,
+            "the rotation block is not a rotation (max|RᵀR - I| > 1e-6 or a reflection)",
+            index=int(bad[0]),
+        )
     t = None
     if times is not None:
         t = np.asarray(times, dtype=np.float64)
@@ -1098,7 +1229,10 @@ def write(
     if isinstance(poses, MotionSpline):
         fmt = "motion" if format is None else format.lower()
         if fmt != "motion":
-            raise ValueError(f"a MotionSpline is written in the format 'motion', not {fmt!r}; write motion.poses for others")
+            raise ValueError(
+                f"a MotionSpline is written in the format 'motion', not {fmt!r}; write motion.poses for "
+                "others"
+            )
         if times is not None:
             raise ValueError("a motion carries its parameters; times= is not used for format 'motion'")
         with _atomic_files([p]) as (f,):
@@ -1120,14 +1254,18 @@ def write(
         q = _quaternions_from_rotations(T[:, :3, :3]) if n else np.zeros((0, 4))
         pos = T[:, :3, 3]
     if fmt == "npy":
-        files = [p] + ([Path(times_path) if times_path is not None else times_path_for(p)] if t is not None else [])
+        files = [p] + (
+            [Path(times_path) if times_path is not None else times_path_for(p)] if t is not None else []
+        )
         with _atomic_files(files) as handles:
             np.save(handles[0], T)
             if t is not None:
                 _write_rows(handles[1], t[:, None], "%r\n", None)
         return files
     if fmt == "kitti":
-        files = [p] + ([Path(times_path) if times_path is not None else times_path_for(p)] if t is not None else [])
+        files = [p] + (
+            [Path(times_path) if times_path is not None else times_path_for(p)] if t is not None else []
+        )
         with _atomic_files(files) as handles:
             _write_rows(handles[0], T[:, :3, :].reshape(n, 12), " ".join([g] * 12) + "\n", progress)
             if t is not None:

@@ -14,10 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import study_kinematics as sk
 from conftest import POSES
 from scipy.spatial.transform import Rotation
-
-import study_kinematics as sk
 from study_kinematics import cli
 from study_kinematics import io as tio
 
@@ -39,7 +38,9 @@ def screw_motion(n: int = 61, rate: float = 30.0) -> tuple[np.ndarray, np.ndarra
 def write_tum(path: Path, t: np.ndarray, P: np.ndarray) -> Path:
     """A TUM file written by numpy and scipy (not by our writer)."""
     q = Rotation.from_matrix(P[:, :3, :3]).as_quat()
-    np.savetxt(path, np.column_stack([t, P[:, :3, 3], q]), fmt="%.17g", header="timestamp tx ty tz qx qy qz qw")
+    np.savetxt(
+        path, np.column_stack([t, P[:, :3, 3], q]), fmt="%.17g", header="timestamp tx ty tz qx qy qz qw"
+    )
     return path
 
 
@@ -106,11 +107,20 @@ def test_python_m_study_kinematics_runs_the_same_command(tmp_path: Path) -> None
 
 
 def test_kitti_with_its_times_file(tmp_path: Path) -> None:
-    t, P = screw_motion(41, 10.0)
+    _, P = screw_motion(41, 10.0)
     np.savetxt(tmp_path / "00.txt", P[:, :3, :].reshape(-1, 12), fmt="%.12e")
     np.savetxt(tmp_path / "times.txt", np.arange(41) / 10.0, fmt="%.6e")  # KITTI's: seconds from the start
     out = tmp_path / "00_dense.txt"
-    r = run("interpolate", str(tmp_path / "00.txt"), "--input-times", str(tmp_path / "times.txt"), "-o", str(out), "--rate", "50")
+    r = run(
+        "interpolate",
+        str(tmp_path / "00.txt"),
+        "--input-times",
+        str(tmp_path / "times.txt"),
+        "-o",
+        str(out),
+        "--rate",
+        "50",
+    )
     assert r.returncode == 0, r.stderr
     assert f"wrote {out} and {tmp_path / '00_dense.times.txt'} (kitti): 201 poses at 50 Hz" in r.stdout
     dense = np.loadtxt(out).reshape(-1, 3, 4)
@@ -126,7 +136,10 @@ def test_kitti_with_its_times_file(tmp_path: Path) -> None:
 def test_euroc_csv_and_npy_inputs(tmp_path: Path) -> None:
     t, P = screw_motion(31)
     q = Rotation.from_matrix(P[:, :3, :3]).as_quat(scalar_first=True)
-    rows = [f"{int(round(ti * 1e9))}," + ",".join(repr(float(x)) for x in [*p, *qq]) for ti, p, qq in zip(t, P[:, :3, 3], q)]
+    rows = [
+        f"{round(ti * 1e9)}," + ",".join(repr(float(x)) for x in [*p, *qq])
+        for ti, p, qq in zip(t, P[:, :3, 3], q)
+    ]
     head = "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []"
     (tmp_path / "data.csv").write_text(head + "\n" + "\n".join(rows) + "\n")
     r = run("interpolate", str(tmp_path / "data.csv"), "-o", str(tmp_path / "out.csv"), "--rate", "100")
@@ -147,10 +160,16 @@ def test_bad_files_exit_1_naming_file_and_line_and_write_nothing(tmp_path: Path)
     t, P = screw_motion(10)
     good = write_tum(tmp_path / "good.txt", t, P).read_text().splitlines()
     cases = {
-        "columns.txt": (good[:4] + [" ".join(good[4].split()[:7])] + good[5:], "line 5: 7 values, a TUM line has 8"),
+        "columns.txt": (
+            good[:4] + [" ".join(good[4].split()[:7])] + good[5:],
+            "line 5: 7 values, a TUM line has 8",
+        ),
         "number.txt": (good[:3] + [good[3].replace(" ", " x", 1)] + good[4:], "line 4: 'x"),
         "order.txt": (good[:6] + [good[7], good[6]] + good[8:], "line 8: time stamps must increase"),
-        "zero.txt": (good[:2] + [" ".join(good[2].split()[:4] + ["0"] * 4)] + good[3:], "line 3: the quaternion is zero"),
+        "zero.txt": (
+            good[:2] + [" ".join(good[2].split()[:4] + ["0"] * 4)] + good[3:],
+            "line 3: the quaternion is zero",
+        ),
     }
     for name, (lines, expected) in cases.items():
         (tmp_path / name).write_text("\n".join(lines) + "\n")
@@ -161,7 +180,13 @@ def test_bad_files_exit_1_naming_file_and_line_and_write_nothing(tmp_path: Path)
         assert str(tmp_path / name) in line and expected in line, line
         assert "Traceback" not in r.stderr
         assert not out.exists()
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["columns.txt", "good.txt", "number.txt", "order.txt", "zero.txt"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "columns.txt",
+        "good.txt",
+        "number.txt",
+        "order.txt",
+        "zero.txt",
+    ]
 
 
 def test_real_motion_capture_ground_truth_resampled(tmp_path: Path) -> None:
@@ -181,10 +206,14 @@ def test_real_motion_capture_ground_truth_resampled(tmp_path: Path) -> None:
     # the output at 200 Hz against the 100 Hz input: equal where the time stamps agree
     common, i_in, i_out = np.intersect1d(np.round(inp.times, 4), np.round(res.times, 4), return_indices=True)
     assert len(common) > 300
-    np.testing.assert_allclose(res.poses[i_out][:, :3, 3], inp.poses[i_in][:, :3, 3], atol=1e-5)  # 0.1 ms of 0.6 m/s
+    np.testing.assert_allclose(
+        res.poses[i_out][:, :3, 3], inp.poses[i_in][:, :3, 3], atol=1e-5
+    )  # 0.1 ms of 0.6 m/s
 
 
-def test_method_and_ends_are_passed_to_the_construction(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_method_and_ends_are_passed_to_the_construction(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     t, P = screw_motion(31)
     src = write_tum(tmp_path / "a.txt", t, P)
     outputs = {}
@@ -193,16 +222,32 @@ def test_method_and_ends_are_passed_to_the_construction(tmp_path: Path, capsys: 
         ("natural", ["--ends", "natural"], "(cubic, natural ends)"),
         ("qb", ["--method", "qb"], "(qb)"),
     ]:
-        status, out, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / f"{name}.txt"), "--count", "40", *extra)
+        status, out, err = call(
+            capsys, "interpolate", str(src), "-o", str(tmp_path / f"{name}.txt"), "--count", "40", *extra
+        )
         assert status == 0, err
         assert shown in out, out
         outputs[name] = tio.read(tmp_path / f"{name}.txt").poses
     # three different motions through the same poses
     assert not np.allclose(outputs["natural"], outputs["default"], atol=1e-6)
     assert not np.allclose(outputs["qb"], outputs["default"], atol=1e-6)
-    status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "c.txt"), "--count", "40", "--method", "qb", "--ends", "rest")
+    status, _, err = call(
+        capsys,
+        "interpolate",
+        str(src),
+        "-o",
+        str(tmp_path / "c.txt"),
+        "--count",
+        "40",
+        "--method",
+        "qb",
+        "--ends",
+        "rest",
+    )
     assert status == 2 and "--ends is for the cubic construction" in err
-    status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "c.txt"), "--count", "40", "--ends", "periodic")
+    status, _, err = call(
+        capsys, "interpolate", str(src), "-o", str(tmp_path / "c.txt"), "--count", "40", "--ends", "periodic"
+    )
     assert status == 1 and "cannot build the motion through the poses of" in one_line_error(err)
     assert not (tmp_path / "c.txt").exists()
 
@@ -252,7 +297,10 @@ def test_version(capsys: pytest.CaptureFixture[str]) -> None:
         (["interpolate", "IN", "-o", "OUT"], "one of the arguments --rate --count --times is required"),
         (["interpolate", "IN", "-o", "OUT", "--rate", "1", "--count", "3"], "not allowed with argument"),
         (["interpolate", "IN", "-o", "OUT", "--rate", "1", "--format", "ply"], "invalid choice: 'ply'"),
-        (["interpolate", "IN", "-o", "OUT", "--rate", "1", "--max-speed-ratio", "-3"], "expected a number > 0 or 'none'"),
+        (
+            ["interpolate", "IN", "-o", "OUT", "--rate", "1", "--max-speed-ratio", "-3"],
+            "expected a number > 0 or 'none'",
+        ),
         (["frobnicate"], "invalid choice: 'frobnicate'"),
         ([], "the following arguments are required: COMMAND"),
     ],
@@ -265,29 +313,47 @@ def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str], args: list[str]
 def test_usage_errors_found_after_reading_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     t, P = screw_motion(10)
     src = write_tum(tmp_path / "a.txt", t, P)
-    status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "o.dat"), "--count", "5", "--format", "ply")
+    status, _, err = call(
+        capsys, "interpolate", str(src), "-o", str(tmp_path / "o.dat"), "--count", "5", "--format", "ply"
+    )
     assert status == 2
     status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "o.txt"), "--rate", "0")
     assert status == 2 and "--rate must be a positive number" in err
-    status, _, err = call(capsys, "interpolate", str(src), "--input-times", str(src), "-o", str(tmp_path / "o.txt"), "--rate", "5")
+    status, _, err = call(
+        capsys,
+        "interpolate",
+        str(src),
+        "--input-times",
+        str(src),
+        "-o",
+        str(tmp_path / "o.txt"),
+        "--rate",
+        "5",
+    )
     assert status == 2 and "--input-times is for kitti and npy input" in err
     np.save(tmp_path / "p.npy", P)
-    status, _, err = call(capsys, "interpolate", str(tmp_path / "p.npy"), "-o", str(tmp_path / "o.tum"), "--count", "5")
+    status, _, err = call(
+        capsys, "interpolate", str(tmp_path / "p.npy"), "-o", str(tmp_path / "o.tum"), "--count", "5"
+    )
     assert status == 2 and "has no time stamps and the tum format needs them" in one_line_error(err)
     (tmp_path / "seven.txt").write_text("1 2 3 4 5 6 7\n")
     status, _, err = call(capsys, "info", str(tmp_path / "seven.txt"))
-    assert status == 2 and "give format=" in err and "--input-format" in err
+    assert status == 2 and "give --input-format (one of tum, kitti" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "p.npy", "seven.txt"]
 
 
-def test_the_input_is_not_overwritten_unless_asked(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_the_input_is_not_overwritten_unless_asked(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     t, P = screw_motion(10)
     src = write_tum(tmp_path / "a.txt", t, P)
     before = src.read_text()
     status, _, err = call(capsys, "interpolate", str(src), "-o", str(src), "--count", "30")
     assert status == 2 and "is the input file" in err and "--overwrite-input" in err
     assert src.read_text() == before
-    status, _, err = call(capsys, "interpolate", str(src), "-o", str(src), "--count", "30", "--overwrite-input")
+    status, _, err = call(
+        capsys, "interpolate", str(src), "-o", str(src), "--count", "30", "--overwrite-input"
+    )
     assert status == 0, err
     assert len(tio.read(src)) == 30
 
@@ -296,23 +362,36 @@ def test_times_file_for_the_output(tmp_path: Path, capsys: pytest.CaptureFixture
     t, P = screw_motion(31)
     src = write_tum(tmp_path / "a.txt", t, P)
     stamps = tmp_path / "camera.txt"
-    stamps.write_text("# camera frames\n" + "\n".join(repr(float(x)) for x in T0 + np.array([0.1, 0.25, 0.5, 0.9])) + "\n")
-    status, out, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "cam.tum"), "--times", str(stamps))
+    stamps.write_text(
+        "# camera frames\n" + "\n".join(repr(float(x)) for x in T0 + np.array([0.1, 0.25, 0.5, 0.9])) + "\n"
+    )
+    status, out, err = call(
+        capsys, "interpolate", str(src), "-o", str(tmp_path / "cam.tum"), "--times", str(stamps)
+    )
     assert status == 0, err
     assert f"4 poses at the 4 times of {stamps}" in out
     cam = tio.read(tmp_path / "cam.tum")
     np.testing.assert_allclose(cam.times, T0 + np.array([0.1, 0.25, 0.5, 0.9]), rtol=0, atol=1e-6)
     np.testing.assert_allclose(cam.poses[[0, 2]], P[[3, 15]], atol=1e-6)  # 0.1 s and 0.5 s are input times
     stamps.write_text(f"{T0 + 0.5!r}\n{T0 + 0.9!r}\n{T0 + 3.5!r}\n")
-    status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "late.tum"), "--times", str(stamps))
-    assert status == 1 and f"{stamps}, line 3: the time {T0 + 3.5!r} is outside the trajectory's span" in one_line_error(err)
+    status, _, err = call(
+        capsys, "interpolate", str(src), "-o", str(tmp_path / "late.tum"), "--times", str(stamps)
+    )
+    assert (
+        status == 1
+        and f"{stamps}, line 3: the time {T0 + 3.5!r} is outside the trajectory's span" in one_line_error(err)
+    )
     stamps.write_text(f"{T0 + 0.5!r}\n{T0 + 0.2!r}\n")
-    status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "late.tum"), "--times", str(stamps))
+    status, _, err = call(
+        capsys, "interpolate", str(src), "-o", str(tmp_path / "late.tum"), "--times", str(stamps)
+    )
     assert status == 1 and f"{stamps}, line 2: the times must increase" in err
     assert not (tmp_path / "late.tum").exists()
 
 
-def test_warnings_are_one_line_each_and_verbose_shows_the_traceback(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_warnings_are_one_line_each_and_verbose_shows_the_traceback(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     t, P = screw_motion(10)
     lines = write_tum(tmp_path / "a.txt", t, P).read_text().splitlines()
     f = lines[3].split()
@@ -321,9 +400,17 @@ def test_warnings_are_one_line_each_and_verbose_shows_the_traceback(tmp_path: Pa
     (tmp_path / "a.txt").write_text("\n".join(lines) + "\n")
     status, _, err = call(capsys, "info", str(tmp_path / "a.txt"))
     assert status == 0
-    assert err.count("\n") == 1 and err.startswith("study-kinematics: warning: ") and "normalised (line 4;" in err
+    assert (
+        err.count("\n") == 1
+        and err.startswith("study-kinematics: warning: ")
+        and "normalised (line 4;" in err
+    )
     status, _, err = call(capsys, "info", str(tmp_path / "missing.txt"))
-    assert status == 1 and one_line_error(err) == f"study-kinematics: error: {tmp_path / 'missing.txt'}: No such file or directory"
+    assert (
+        status == 1
+        and one_line_error(err)
+        == f"study-kinematics: error: {tmp_path / 'missing.txt'}: No such file or directory"
+    )
     status, _, err = call(capsys, "-v", "info", str(tmp_path / "missing.txt"))
     assert status == 1 and "Traceback (most recent call last)" in err
     status, _, err = call(capsys, "info", "-v", str(tmp_path / "missing.txt"))
@@ -339,14 +426,23 @@ def test_info_report(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None
     assert f"{src}: tum, 27 poses (lines 2-28)" in out
     assert "span 1 s; rate 30 Hz" in out
     assert "gaps: 1 step(s) longer than twice the median; the longest 0.1667 s after line 11" in out
-    steps = np.degrees(2 * np.arcsin(np.linalg.norm(P[keep][1:, :3, :3] - P[keep][:-1, :3, :3], axis=(1, 2)) / (2 * np.sqrt(2))))
+    steps = np.degrees(
+        2
+        * np.arcsin(
+            np.linalg.norm(P[keep][1:, :3, :3] - P[keep][:-1, :3, :3], axis=(1, 2)) / (2 * np.sqrt(2))
+        )
+    )
     assert f"largest rotation step: {steps.max():.4g} deg, from line 11 to line 12" in out
     assert "image: general (Study's quadric M6)" in out
 
 
-def test_info_recognises_spherical_and_planar_data(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_info_recognises_spherical_and_planar_data(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     n = 12
-    R = Rotation.from_rotvec(np.outer(np.arange(n), [0.1, 0.25, 0.3]) + np.outer(np.sin(np.arange(n)), [0.2, 0, 0])).as_matrix()
+    R = Rotation.from_rotvec(
+        np.outer(np.arange(n), [0.1, 0.25, 0.3]) + np.outer(np.sin(np.arange(n)), [0.2, 0, 0])
+    ).as_matrix()
     b, c = np.array([0.3, 0.1, -0.2]), np.array([1.0, 2.0, 3.0])
     S = np.tile(np.eye(4), (n, 1, 1))
     S[:, :3, :3] = R
@@ -365,7 +461,7 @@ def test_info_recognises_spherical_and_planar_data(tmp_path: Path, capsys: pytes
 
 
 def test_image_residuals() -> None:
-    t, P = screw_motion(20)
+    _, P = screw_motion(20)
     sphere, planar = cli._image_residuals(P)
     assert sphere > 1e-3 and planar > 1e-3
     Q = P.copy()
@@ -377,19 +473,41 @@ def test_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     pytest.importorskip("matplotlib")
     t, P = screw_motion(31)
     src = write_tum(tmp_path / "a.txt", t, P)
-    status, out, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "b.txt"), "--rate", "60", "--plot", str(tmp_path / "m.png"))
+    status, out, err = call(
+        capsys,
+        "interpolate",
+        str(src),
+        "-o",
+        str(tmp_path / "b.txt"),
+        "--rate",
+        "60",
+        "--plot",
+        str(tmp_path / "m.png"),
+    )
     assert status == 0, err
     assert (tmp_path / "m.png").read_bytes().startswith(PNG)
     assert f"picture written to {tmp_path / 'm.png'}" in out
 
 
-def test_plot_without_matplotlib_is_a_clear_error(tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+def test_plot_without_matplotlib_is_a_clear_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
     t, P = screw_motion(10)
     src = write_tum(tmp_path / "a.txt", t, P)
     monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib raises ImportError
     monkeypatch.delitem(sys.modules, "study_kinematics.plot", raising=False)
     monkeypatch.delattr(sk, "plot", raising=False)
-    status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "b.txt"), "--rate", "60", "--plot", str(tmp_path / "m.png"))
+    status, _, err = call(
+        capsys,
+        "interpolate",
+        str(src),
+        "-o",
+        str(tmp_path / "b.txt"),
+        "--rate",
+        "60",
+        "--plot",
+        str(tmp_path / "m.png"),
+    )
     assert status == 1 and "--plot needs matplotlib" in err and "pip install 'study-kinematics[plot]'" in err
     assert not (tmp_path / "b.txt").exists()
 
@@ -398,13 +516,25 @@ def test_a_saved_motion_is_evaluated_as_saved(tmp_path: Path, capsys: pytest.Cap
     t, P = screw_motion(9)
     m = sk.MotionSpline(P, t - t[0])
     (tmp_path / "m.json").write_text(m.to_json())
-    status, out, err = call(capsys, "interpolate", str(tmp_path / "m.json"), "-o", str(tmp_path / "o.json"), "--count", "17")
+    status, out, err = call(
+        capsys, "interpolate", str(tmp_path / "m.json"), "-o", str(tmp_path / "o.json"), "--count", "17"
+    )
     assert status == 0, err
     assert "motion: the saved motion" in out
     back = tio.read(tmp_path / "o.json")
     assert back.format == "json"
     np.testing.assert_array_equal(back.poses, m.matrices(np.linspace(*m.parameter_range, 17)))
-    status, out, err = call(capsys, "interpolate", str(tmp_path / "m.json"), "-o", str(tmp_path / "n.json"), "--count", "3", "--format", "motion")
+    status, out, err = call(
+        capsys,
+        "interpolate",
+        str(tmp_path / "m.json"),
+        "-o",
+        str(tmp_path / "n.json"),
+        "--count",
+        "3",
+        "--format",
+        "motion",
+    )
     assert status == 0, err
     assert sk.MotionSpline.from_json((tmp_path / "n.json").read_text()).to_json() == m.to_json()
 
@@ -444,7 +574,17 @@ def test_progress_bar_is_not_drawn_when_stderr_is_not_a_terminal(tmp_path: Path)
     src = write_tum(tmp_path / "a.txt", t, P)
     env = dict(os.environ, COLUMNS="80")
     r = subprocess.run(
-        [sys.executable, "-m", "study_kinematics", "interpolate", str(src), "-o", str(tmp_path / "b.txt"), "--rate", "20000"],
+        [
+            sys.executable,
+            "-m",
+            "study_kinematics",
+            "interpolate",
+            str(src),
+            "-o",
+            str(tmp_path / "b.txt"),
+            "--rate",
+            "20000",
+        ],
         capture_output=True,
         text=True,
         timeout=300,

@@ -15,10 +15,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import study_kinematics as sk
 from conftest import POSES
 from scipy.spatial.transform import Rotation
-
-import study_kinematics as sk
 from study_kinematics import io as tio
 
 N = 40
@@ -48,7 +47,11 @@ def write_text(path: Path, text: str) -> Path:
 
 def tum_text(t: np.ndarray, p: np.ndarray, q_xyzw: np.ndarray) -> str:
     rows = np.column_stack([t, p, q_xyzw])
-    return "# timestamp tx ty tz qx qy qz qw\n" + "\n".join(" ".join(repr(float(x)) for x in r) for r in rows) + "\n"
+    return (
+        "# timestamp tx ty tz qx qy qz qw\n"
+        + "\n".join(" ".join(repr(float(x)) for x in r) for r in rows)
+        + "\n"
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -56,7 +59,7 @@ def tum_text(t: np.ndarray, p: np.ndarray, q_xyzw: np.ndarray) -> str:
 
 
 def test_tum_from_numpy_is_scalar_last_like_scipy(tmp_path: Path) -> None:
-    t, T, R, p = trajectory()
+    t, _, R, p = trajectory()
     f = tmp_path / "gt.txt"
     np.savetxt(f, np.column_stack([t, p, R.as_quat()]), fmt="%.17g", header="timestamp tx ty tz qx qy qz qw")
     tr = tio.read(f)
@@ -69,13 +72,25 @@ def test_tum_from_numpy_is_scalar_last_like_scipy(tmp_path: Path) -> None:
 
 
 def test_euroc_from_csv_module_is_scalar_first_like_scipy(tmp_path: Path) -> None:
-    t, T, R, p = trajectory()
+    t, _, R, p = trajectory()
     ns = np.round(t * 1e9).astype(np.int64)
     f = tmp_path / "data.csv"
     with open(f, "w", newline="") as out:
         w = csv.writer(out)
         # the ground-truth files have 17 columns: the extra ones (velocity, biases) are ignored
-        w.writerow(["#timestamp", " p_RS_R_x [m]", " p_RS_R_y [m]", " p_RS_R_z [m]", " q_RS_w []", " q_RS_x []", " q_RS_y []", " q_RS_z []", " v_RS_R_x [m s^-1]"])
+        w.writerow(
+            [
+                "#timestamp",
+                " p_RS_R_x [m]",
+                " p_RS_R_y [m]",
+                " p_RS_R_z [m]",
+                " q_RS_w []",
+                " q_RS_x []",
+                " q_RS_y []",
+                " q_RS_z []",
+                " v_RS_R_x [m s^-1]",
+            ]
+        )
         for k in range(N):
             w.writerow([int(ns[k]), *map(num, p[k]), *map(num, R[k].as_quat(scalar_first=True)), "0.5"])
     tr = tio.read(f)
@@ -86,7 +101,7 @@ def test_euroc_from_csv_module_is_scalar_first_like_scipy(tmp_path: Path) -> Non
 
 
 def test_kitti_from_numpy_rows_of_the_3x4_matrix(tmp_path: Path) -> None:
-    t, T, R, p = trajectory()
+    t, T, _, _ = trajectory()
     f = tmp_path / "00.txt"
     np.savetxt(f, T[:, :3, :].reshape(N, 12), fmt="%.17g")
     times = tmp_path / "times.txt"
@@ -99,14 +114,26 @@ def test_kitti_from_numpy_rows_of_the_3x4_matrix(tmp_path: Path) -> None:
 
 
 def test_csv_with_named_columns_in_any_order_and_units(tmp_path: Path) -> None:
-    t, T, R, p = trajectory()
+    t, _, R, p = trajectory()
     q = R.as_quat()
     f = tmp_path / "poses.csv"
     with open(f, "w", newline="") as out:
         w = csv.writer(out)
-        w.writerow(["frame", "quat_w", "position_x", "position_y", "position_z", "quat_x", "quat_y", "quat_z", "timestamp [ns]"])
+        w.writerow(
+            [
+                "frame",
+                "quat_w",
+                "position_x",
+                "position_y",
+                "position_z",
+                "quat_x",
+                "quat_y",
+                "quat_z",
+                "timestamp [ns]",
+            ]
+        )
         for k in range(N):
-            w.writerow([f"f{k}", num(q[k, 3]), *map(num, p[k]), *map(num, q[k, :3]), int(round(t[k] * 1e9))])
+            w.writerow([f"f{k}", num(q[k, 3]), *map(num, p[k]), *map(num, q[k, :3]), round(t[k] * 1e9)])
     tr = tio.read(f)
     assert tr.format == "csv"
     np.testing.assert_allclose(tr.poses[:, :3, :3], R.as_matrix(), atol=1e-14)
@@ -119,13 +146,16 @@ def test_csv_with_named_columns_in_any_order_and_units(tmp_path: Path) -> None:
     [
         ("t x y z qx qy qz qw", " "),
         ("time\ttx\tty\ttz\tqx\tqy\tqz\tqw", "\t"),
-        ("%time;field.pose.position.x;field.pose.position.y;field.pose.position.z;"
-         "field.pose.orientation.x;field.pose.orientation.y;field.pose.orientation.z;field.pose.orientation.w", ";"),
+        (
+            "%time;field.pose.position.x;field.pose.position.y;field.pose.position.z;"
+            "field.pose.orientation.x;field.pose.orientation.y;field.pose.orientation.z;field.pose.orientation.w",
+            ";",
+        ),
         ("t_ms,p_x,p_y,p_z,q_x,q_y,q_z,q_w", ","),
     ],
 )
 def test_csv_header_names_and_separators(tmp_path: Path, header: str, sep: str) -> None:
-    t, T, R, p = trajectory(5)
+    t, _, R, p = trajectory(5)
     scale = 1e3 if header.startswith("t_ms") else 1.0
     rows = [sep.join(repr(float(x)) for x in [t[k] * scale, *p[k], *R[k].as_quat()]) for k in range(5)]
     f = write_text(tmp_path / "a.csv", "# exported by a test\n" + header + "\n" + "\n".join(rows) + "\n")
@@ -143,7 +173,7 @@ def test_csv_without_time(tmp_path: Path) -> None:
 
 
 def test_npy_and_json_from_numpy(tmp_path: Path) -> None:
-    t, T, R, p = trajectory()
+    t, T, _, _ = trajectory()
     np.save(tmp_path / "a.npy", T)
     tr = tio.read(tmp_path / "a.npy")
     assert tr.format == "npy" and tr.times is None and tr.where(3) == "pose 3"
@@ -154,7 +184,9 @@ def test_npy_and_json_from_numpy(tmp_path: Path) -> None:
     np.testing.assert_array_equal(tio.read(tmp_path / "a.npy", times=tmp_path / "t.npy").times, t)
     np.testing.assert_array_equal(tio.read(tmp_path / "a.npy", times=t).times, t)
 
-    (tmp_path / "a.json").write_text(json.dumps({"description": "d", "times": t.tolist(), "poses": T.tolist()}))
+    (tmp_path / "a.json").write_text(
+        json.dumps({"description": "d", "times": t.tolist(), "poses": T.tolist()})
+    )
     tr = tio.read(tmp_path / "a.json")
     assert tr.format == "json" and tr.description == "d"
     np.testing.assert_allclose(tr.poses, T, atol=1e-15)
@@ -211,13 +243,19 @@ def test_euroc_writer_read_by_numpy_and_scipy(tmp_path: Path) -> None:
     ns = np.array([int(x.split(",")[0]) for x in lines[1:]])
     np.testing.assert_array_equal(ns, np.round(t * 1e9).astype(np.int64))
     np.testing.assert_allclose(a[:, 1:4], p, rtol=1e-11)
-    np.testing.assert_allclose(Rotation.from_quat(a[:, 4:8], scalar_first=True).as_matrix(), R.as_matrix(), atol=1e-11)
+    np.testing.assert_allclose(
+        Rotation.from_quat(a[:, 4:8], scalar_first=True).as_matrix(), R.as_matrix(), atol=1e-11
+    )
 
 
 def test_kitti_writer_and_its_times_file(tmp_path: Path) -> None:
     t, T, _, _ = trajectory()
     files = tio.write(tmp_path / "o.txt", T, t, "kitti")
-    assert files == [tmp_path / "o.txt", tmp_path / "o.times.txt"] == [tmp_path / "o.txt", tio.times_path_for(tmp_path / "o.txt")]
+    assert (
+        files
+        == [tmp_path / "o.txt", tmp_path / "o.times.txt"]
+        == [tmp_path / "o.txt", tio.times_path_for(tmp_path / "o.txt")]
+    )
     np.testing.assert_allclose(np.loadtxt(files[0]).reshape(N, 3, 4), T[:, :3, :], rtol=1e-11, atol=1e-12)
     np.testing.assert_array_equal(np.loadtxt(files[1]), t)
     assert tio.write(tmp_path / "p.txt", T, None, "kitti") == [tmp_path / "p.txt"]
@@ -227,9 +265,10 @@ def test_kitti_writer_and_its_times_file(tmp_path: Path) -> None:
 
 
 def test_csv_json_npy_writers_read_by_independent_code(tmp_path: Path) -> None:
-    t, T, R, p = trajectory()
+    t, T, R, _ = trajectory()
     tio.write(tmp_path / "o.csv", T, t)
-    rows = list(csv.DictReader(open(tmp_path / "o.csv")))
+    with open(tmp_path / "o.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
     assert list(rows[0]) == ["t", "x", "y", "z", "qx", "qy", "qz", "qw"]
     q = np.array([[float(r[k]) for k in ("qx", "qy", "qz", "qw")] for r in rows])
     np.testing.assert_allclose(Rotation.from_quat(q).as_matrix(), R.as_matrix(), atol=1e-11)
@@ -241,7 +280,17 @@ def test_csv_json_npy_writers_read_by_independent_code(tmp_path: Path) -> None:
     np.testing.assert_array_equal(np.loadtxt(files[1]), t)
 
 
-@pytest.mark.parametrize(("fmt", "name"), [("tum", "a.tum"), ("kitti", "a.txt"), ("euroc", "a.csv"), ("csv", "a.csv"), ("npy", "a.npy"), ("json", "a.json")])
+@pytest.mark.parametrize(
+    ("fmt", "name"),
+    [
+        ("tum", "a.tum"),
+        ("kitti", "a.txt"),
+        ("euroc", "a.csv"),
+        ("csv", "a.csv"),
+        ("npy", "a.npy"),
+        ("json", "a.json"),
+    ],
+)
 @pytest.mark.parametrize("digits", [12, 17])
 def test_round_trip_every_format(tmp_path: Path, fmt: str, name: str, digits: int) -> None:
     t, T, _, _ = trajectory()
@@ -264,10 +313,16 @@ def test_round_trip_every_format(tmp_path: Path, fmt: str, name: str, digits: in
 def test_quaternion_conversion_on_hard_rotations(tmp_path: Path) -> None:
     """Half-turns about every axis, tiny angles and random ones: the TUM writer's quaternions
     give scipy's matrices, and read back."""
-    rotvecs = np.concatenate([
-        np.pi * np.eye(3), -np.pi * np.eye(3), np.pi * np.array([[1.0, 1.0, 0.0], [0.0, 1.0, -1.0]]) / np.sqrt(2),
-        1e-9 * np.eye(3), np.zeros((1, 3)), Rotation.random(50, random_state=5).as_rotvec(),
-    ])
+    rotvecs = np.concatenate(
+        [
+            np.pi * np.eye(3),
+            -np.pi * np.eye(3),
+            np.pi * np.array([[1.0, 1.0, 0.0], [0.0, 1.0, -1.0]]) / np.sqrt(2),
+            1e-9 * np.eye(3),
+            np.zeros((1, 3)),
+            Rotation.random(50, random_state=5).as_rotvec(),
+        ]
+    )
     R = Rotation.from_rotvec(rotvecs)
     T = np.tile(np.eye(4), (len(R), 1, 1))
     T[:, :3, :3] = R.as_matrix()
@@ -298,7 +353,9 @@ def test_guess_format(tmp_path: Path, name: str, content: str, expected: str) ->
     assert tio.guess_format(write_text(tmp_path / name, content)) == expected
 
 
-@pytest.mark.parametrize(("name", "content"), [("a.txt", "1 2 3 4 5 6 7\n"), ("a.csv", "1,2,3,4,5,6,7,8\n"), ("a.txt", "")])
+@pytest.mark.parametrize(
+    ("name", "content"), [("a.txt", "1 2 3 4 5 6 7\n"), ("a.csv", "1,2,3,4,5,6,7,8\n"), ("a.txt", "")]
+)
 def test_undecided_format_asks_for_format(tmp_path: Path, name: str, content: str) -> None:
     f = write_text(tmp_path / name, content)
     with pytest.raises(tio.UnknownFormatError, match=r"give format= \(one of tum, kitti"):
@@ -313,10 +370,10 @@ def test_guess_format_for_writing(tmp_path: Path) -> None:
     assert g(tmp_path / "o.txt", for_writing=True, preferred="kitti") == "kitti"
     assert g(tmp_path / "o.json", for_writing=True) == "json"
     assert g(tmp_path / "o.traj", for_writing=True, preferred="tum") == "tum"
-    with pytest.raises(tio.UnknownFormatError, match="'.txt'; give format="):
+    with pytest.raises(tio.UnknownFormatError, match=r"'\.txt'; give format="):
         g(tmp_path / "o.txt", for_writing=True)
     _, T, _, _ = trajectory(3)
-    with pytest.raises(tio.UnknownFormatError, match="o.txt"):
+    with pytest.raises(tio.UnknownFormatError, match=r"o\.txt"):
         tio.write(tmp_path / "o.txt", T, np.arange(3.0))
 
 
@@ -349,7 +406,11 @@ def test_tum_errors_name_file_and_line(tmp_path: Path) -> None:
     assert e.line == 3 and "'abc' is not a number (ty)" in str(e)
     e = bad(tmp_path, "\n".join(lines[:5] + [lines[5].rsplit(" ", 1)[0] + " nan"]), format="tum")
     assert e.line == 6 and "'nan' is not a finite number (qw)" in str(e)
-    e = bad(tmp_path, "\n".join(lines[:2] + [" ".join(lines[2].split()[:4] + ["0", "0", "0", "0"])] + lines[3:]), format="tum")
+    e = bad(
+        tmp_path,
+        "\n".join(lines[:2] + [" ".join(lines[2].split()[:4] + ["0", "0", "0", "0"])] + lines[3:]),
+        format="tum",
+    )
     assert e.line == 3 and "the quaternion is zero" in str(e) and e.index == 1
 
 
@@ -363,7 +424,9 @@ def test_time_stamps_decreasing_and_repeated(tmp_path: Path) -> None:
     e = bad(tmp_path, "\n".join(repeat), duplicates="error")
     assert e.line == 5 and "repeats that of line 4" in str(e)
     f = write_text(tmp_path / "dup.txt", "\n".join(repeat))
-    with pytest.warns(tio.DuplicateTimeWarning, match=r"dup.txt: 1 pose\(s\) with a repeated time stamp dropped \(line 5;"):
+    with pytest.warns(
+        tio.DuplicateTimeWarning, match=r"dup.txt: 1 pose\(s\) with a repeated time stamp dropped \(line 5;"
+    ):
         tr = tio.read(f)
     assert len(tr) == 5 and 5 not in tr.lines.tolist()
     with pytest.raises(ValueError, match="duplicates must be"):
@@ -381,21 +444,28 @@ def test_non_unit_quaternion_is_normalised_with_a_warning(tmp_path: Path) -> Non
     np.testing.assert_allclose(tr.poses[:, :3, :3], R.as_matrix(), atol=1e-14)
     q[3] *= 1.5
     f = write_text(tmp_path / "b.txt", tum_text(t, p, q))
-    with pytest.warns(tio.QuaternionNormalizedWarning, match=r"b.txt: 1 quaternion\(s\) .* normalised \(line 5; largest \|norm - 1\| = 0.5"):
+    with pytest.warns(
+        tio.QuaternionNormalizedWarning,
+        match=r"b.txt: 1 quaternion\(s\) .* normalised \(line 5; largest \|norm - 1\| = 0.5",
+    ):
         tr = tio.read(f)
-    np.testing.assert_allclose(tr.poses[:, :3, :3], Rotation.from_quat(q).as_matrix(), atol=1e-14)  # scipy normalises too
+    np.testing.assert_allclose(
+        tr.poses[:, :3, :3], Rotation.from_quat(q).as_matrix(), atol=1e-14
+    )  # scipy normalises too
     assert issubclass(tio.QuaternionNormalizedWarning, tio.TrajectoryWarning)
     assert issubclass(tio.TrajectoryWarning, UserWarning)
 
 
 def test_kitti_rotation_repaired_or_rejected(tmp_path: Path) -> None:
-    _, T, R, _ = trajectory(4)
+    _, T, _, _ = trajectory(4)
     rows = T[:, :3, :].reshape(4, 12).copy()
     noisy = rows.copy()
     noisy[2, [0, 5]] += 1e-2  # line 3: far from orthonormal
     f = tmp_path / "k.txt"
     np.savetxt(f, noisy, fmt="%.17g")
-    with pytest.warns(tio.RotationOrthonormalizedWarning, match=r"k.txt: 1 rotation block\(s\) .* \(line 3; largest"):
+    with pytest.warns(
+        tio.RotationOrthonormalizedWarning, match=r"k.txt: 1 rotation block\(s\) .* \(line 3; largest"
+    ):
         tr = tio.read(f)
     M = noisy[2].reshape(3, 4)[:, :3]
     u, _, vt = np.linalg.svd(M)
@@ -413,7 +483,12 @@ def test_kitti_rotation_repaired_or_rejected(tmp_path: Path) -> None:
     np.savetxt(f, singular, fmt="%.17g")
     with pytest.raises(tio.TrajectoryError, match=r"k.txt, line 4: the rotation block is singular"):
         tio.read(f)
-    e = bad(tmp_path, "\n".join(" ".join(["1"] * (12 if k != 2 else 11)) for k in range(4)), name="k2.txt", format="kitti")
+    e = bad(
+        tmp_path,
+        "\n".join(" ".join(["1"] * (12 if k != 2 else 11)) for k in range(4)),
+        name="k2.txt",
+        format="kitti",
+    )
     assert e.line == 3 and "11 values, a KITTI line has 12" in str(e)
 
 
@@ -445,18 +520,26 @@ def test_csv_errors(tmp_path: Path) -> None:
 def test_npy_json_and_motion_errors(tmp_path: Path) -> None:
     _, T, _, _ = trajectory(4)
     np.save(tmp_path / "a.npy", T[:, :3, :3])
-    with pytest.raises(tio.TrajectoryError, match=r"a.npy: expected real poses of shape \(N, 4, 4\) or \(N, 3, 4\), got float64 of shape \(4, 3, 3\)"):
+    with pytest.raises(
+        tio.TrajectoryError,
+        match=r"a.npy: expected real poses of shape \(N, 4, 4\) or \(N, 3, 4\), got float64 of shape \(4, 3, 3\)",
+    ):
         tio.read(tmp_path / "a.npy")
     U = T.copy()
     U[2, 3] = [0.0, 0.0, 1.0, 1.0]
     np.save(tmp_path / "a.npy", U)
-    with pytest.raises(tio.TrajectoryError, match=r"a.npy, pose 2: the last row is \[0.0, 0.0, 1.0, 1.0\], not \[0, 0, 0, 1\]") as info:
+    with pytest.raises(
+        tio.TrajectoryError,
+        match=r"a.npy, pose 2: the last row is \[0.0, 0.0, 1.0, 1.0\], not \[0, 0, 0, 1\]",
+    ) as info:
         tio.read(tmp_path / "a.npy")
     assert info.value.index == 2 and info.value.line is None
     U = T.copy()
     U[1, 0, 3] = np.inf
     np.save(tmp_path / "a.npy", U)
-    with pytest.raises(tio.TrajectoryError, match=r"a.npy, pose 1: the matrix has a value that is not a finite number"):
+    with pytest.raises(
+        tio.TrajectoryError, match=r"a.npy, pose 1: the matrix has a value that is not a finite number"
+    ):
         tio.read(tmp_path / "a.npy")
     e = bad(tmp_path, '{"poses": [\n  [1, 2\n', name="a.json")
     assert e.line == 3 and "not JSON" in str(e)
@@ -464,7 +547,9 @@ def test_npy_json_and_motion_errors(tmp_path: Path) -> None:
     assert "a JSON object with the key 'poses' expected, found the keys ['pose']" in str(e)
     e = bad(tmp_path, json.dumps({"times": [0, 1], "poses": T.tolist()}), name="a.json")
     assert "2 times for 4 poses" in str(e)
-    e = bad(tmp_path, json.dumps({"times": [0, 1, 1, 2], "poses": T.tolist()}), name="a.json", duplicates="error")
+    e = bad(
+        tmp_path, json.dumps({"times": [0, 1, 1, 2], "poses": T.tolist()}), name="a.json", duplicates="error"
+    )
     assert e.index == 2 and "a.json, pose 2: the time stamp 1.0 repeats that of pose 1" in str(e)
     m = sk.MotionSpline(sk.io.read(POSES).poses) if POSES.exists() else None
     if m is not None:
@@ -481,7 +566,9 @@ def test_times_file_errors(tmp_path: Path) -> None:
     with pytest.raises(tio.TrajectoryError, match=r"t.txt: 3 times for the 4 poses of .*a.npy"):
         tio.read(tmp_path / "a.npy", times=times)
     write_text(times, "# times\n0\n1\n0.5\n3\n")
-    with pytest.raises(tio.TrajectoryError, match=r"t.txt, line 4: time stamps must increase: 0.5 follows 1.0 \(line 3\)"):
+    with pytest.raises(
+        tio.TrajectoryError, match=r"t.txt, line 4: time stamps must increase: 0.5 follows 1.0 \(line 3\)"
+    ):
         tio.read(tmp_path / "a.npy", times=times)
     write_text(times, "0\n1\n2 3\n3\n")
     with pytest.raises(tio.TrajectoryError, match=r"t.txt, line 3: 2 values"):
@@ -494,7 +581,7 @@ def test_times_file_errors(tmp_path: Path) -> None:
 
 def test_not_text_and_missing_files(tmp_path: Path) -> None:
     (tmp_path / "b.txt").write_bytes(b"1 2 \xff\xfe")
-    with pytest.raises(tio.TrajectoryError, match="b.txt: not a text file"):
+    with pytest.raises(tio.TrajectoryError, match=r"b\.txt: not a text file"):
         tio.read(tmp_path / "b.txt", "tum")
     with pytest.raises(FileNotFoundError):
         tio.read(tmp_path / "missing.txt")
@@ -504,7 +591,13 @@ def test_not_text_and_missing_files(tmp_path: Path) -> None:
 
 def test_error_attributes_and_pickling() -> None:
     e = tio.TrajectoryError("x.txt", "it is wrong", line=3, index=1)
-    assert (e.path, e.line, e.index, e.reason, str(e)) == ("x.txt", 3, 1, "it is wrong", "x.txt, line 3: it is wrong")
+    assert (e.path, e.line, e.index, e.reason, str(e)) == (
+        "x.txt",
+        3,
+        1,
+        "it is wrong",
+        "x.txt, line 3: it is wrong",
+    )
     f = pickle.loads(pickle.dumps(e))
     assert type(f) is tio.TrajectoryError and str(f) == str(e) and f.line == 3
     assert str(tio.TrajectoryError(None, "no pose", index=4)) == "<data>, pose 4: no pose"
@@ -602,7 +695,11 @@ def test_real_tum_ground_truth() -> None:
             warnings.simplefilter("always")
             tr = tio.read(f)
         assert tr.format == "tum" and len(tr) > 2900
-        assert all(issubclass(w.category, tio.DuplicateTimeWarning) for w in caught), [str(w.message) for w in caught]
+        assert all(issubclass(w.category, tio.DuplicateTimeWarning) for w in caught), [
+            str(w.message) for w in caught
+        ]
         assert np.all(np.diff(tr.times) > 0)
         R = tr.poses[:, :3, :3]
-        np.testing.assert_allclose(np.einsum("nki,nkj->nij", R, R), np.broadcast_to(np.eye(3), R.shape), atol=1e-14)
+        np.testing.assert_allclose(
+            np.einsum("nki,nkj->nij", R, R), np.broadcast_to(np.eye(3), R.shape), atol=1e-14
+        )
