@@ -122,7 +122,6 @@ __all__ = [
 FORMATS = ("tum", "kitti", "euroc", "csv", "npy", "json", "motion")
 """The formats :func:`read` and :func:`write` know."""
 
-Format = Literal["tum", "kitti", "euroc", "csv", "npy", "json", "motion"]
 Progress = Callable[[int, int], None]
 """A progress callback, called as ``progress(done, total)`` during long reads and writes."""
 
@@ -598,12 +597,13 @@ def _guess_text(text: str) -> str | None:
         return "euroc"
     if data is None:
         return None
-    if "," in data or "\t" in data or ";" in data or not all(_is_number(f) for f in data.split()):
-        fields = re.split(r"[,;\t]", data) if re.search(r"[,;\t]", data) else data.split()
-        # a header line (names, not numbers) before the data: our csv
-        return "csv" if not all(_is_number(f.strip()) for f in fields if f.strip()) else None
-    n = len(data.split())
-    return {8: "tum", 12: "kitti"}.get(n)
+    separated = re.search(r"[,;]", data) is not None
+    fields = [f.strip() for f in re.split(r"[,;]", data)] if separated else data.split()
+    if not all(_is_number(f) for f in fields if f):
+        return "csv"  # a header of names before the numbers
+    if separated:
+        return None  # numbers separated by commas without a header: EuRoC's or someone's own
+    return {8: "tum", 12: "kitti"}.get(len(fields))  # spaces or tabs
 
 
 def guess_format(
@@ -711,48 +711,29 @@ def _read_euroc(
         _fast_numbers(text, sep=",", columns=8, usecols=[0], dtype=np.int64, at_least=True) if fast else None
     )
     if fast is not None and stamps is not None:
-        ns_fast = stamps[0][:, 0]
-        return _pose_rows(
-            path,
-            ns_fast.astype(np.float64) * 1e-9,
-            fast[0][:, 0:3],
-            fast[0][:, 3:7],
-            fast[1],
-            tolerance,
-            duplicates,
-            notes,
-            "euroc",
-        )
-    table = _data_lines(text, ",", progress=progress)
-    columns = "timestamp[ns] p_x p_y p_z q_w q_x q_y q_z"
-    for fields, no in zip(table.rows, table.lines):
-        if len(fields) < 8:
-            raise TrajectoryError(
-                path,
-                f"{len(fields)} values, an EuRoC line has at least 8 ({columns.replace(' ', ', ')})",
-                line=no,
-            )
-    head = _Table([r[:8] for r in table.rows], table.lines)
-    ns = np.zeros(len(head.rows), dtype=np.int64)
-    for r, (fields, no) in enumerate(zip(head.rows, head.lines)):
-        try:
-            ns[r] = int(fields[0])
-        except ValueError:
-            raise TrajectoryError(
-                path, f"{fields[0]!r} is not a time stamp in integer nanoseconds", line=no
-            ) from None
-    v = _numbers(path, _Table([r[1:] for r in head.rows], head.lines), 7, columns.split(" ", 1)[1], "EuRoC")
-    return _pose_rows(
-        path,
-        ns.astype(np.float64) * 1e-9,
-        v[:, 0:3],
-        v[:, 3:7],
-        head.lines,
-        tolerance,
-        duplicates,
-        notes,
-        "euroc",
-    )
+        ns, v, lines = stamps[0][:, 0], fast[0], fast[1]
+    else:  # the line-by-line reading, which names the line that the fast one refused
+        table = _data_lines(text, ",", progress=progress)
+        columns = "timestamp[ns] p_x p_y p_z q_w q_x q_y q_z"
+        for fields, no in zip(table.rows, table.lines):
+            if len(fields) < 8:
+                raise TrajectoryError(
+                    path,
+                    f"{len(fields)} values, an EuRoC line has at least 8 ({columns.replace(' ', ', ')})",
+                    line=no,
+                )
+        ns = np.zeros(len(table.rows), dtype=np.int64)
+        for r, (fields, no) in enumerate(zip(table.rows, table.lines)):
+            try:
+                ns[r] = int(fields[0])
+            except ValueError:
+                raise TrajectoryError(
+                    path, f"{fields[0]!r} is not a time stamp in integer nanoseconds", line=no
+                ) from None
+        head = _Table([r[1:8] for r in table.rows], table.lines)
+        v, lines = _numbers(path, head, 7, columns.split(" ", 1)[1], "EuRoC"), table.lines
+    t = ns.astype(np.float64) * 1e-9
+    return _pose_rows(path, t, v[:, 0:3], v[:, 3:7], lines, tolerance, duplicates, notes, "euroc")
 
 
 _TIME_WORDS = {"t", "time", "times", "timestamp", "timestamps", "stamp"}
@@ -1253,21 +1234,13 @@ def write(
     if fmt in ("tum", "euroc", "csv"):
         q = _quaternions_from_rotations(T[:, :3, :3]) if n else np.zeros((0, 4))
         pos = T[:, :3, 3]
-    if fmt == "npy":
-        files = [p] + (
-            [Path(times_path) if times_path is not None else times_path_for(p)] if t is not None else []
-        )
+    if fmt in ("kitti", "npy"):
+        files = [p] + ([Path(times_path or times_path_for(p))] if t is not None else [])
         with _atomic_files(files) as handles:
-            np.save(handles[0], T)
-            if t is not None:
-                _write_rows(handles[1], t[:, None], "%r\n", None)
-        return files
-    if fmt == "kitti":
-        files = [p] + (
-            [Path(times_path) if times_path is not None else times_path_for(p)] if t is not None else []
-        )
-        with _atomic_files(files) as handles:
-            _write_rows(handles[0], T[:, :3, :].reshape(n, 12), " ".join([g] * 12) + "\n", progress)
+            if fmt == "npy":
+                np.save(handles[0], T)
+            else:
+                _write_rows(handles[0], T[:, :3, :].reshape(n, 12), " ".join([g] * 12) + "\n", progress)
             if t is not None:
                 _write_rows(handles[1], t[:, None], "%r\n", None)
         return files
@@ -1282,12 +1255,10 @@ def write(
         elif fmt == "euroc":
             assert t is not None
             f.write(f"{_EUROC_HEADER}\n".encode())
-            ns = np.round(t * 1e9).astype(np.int64)
-            # integers and floats in one %-format: an object array keeps each as it is
-            rows_o = np.empty((n, 8), dtype=object)
-            rows_o[:, 0] = ns.tolist()
-            rows_o[:, 1:] = np.column_stack([pos, q])
-            _write_rows(f, rows_o, "%d," + ",".join([g] * 7) + "\n", progress)
+            # Nanoseconds as whole floats: "%d" writes a whole float's exact integer value (at
+            # 1e18 ns a float64 is an integer, the nearest to t * 1e9)
+            rows = np.column_stack([np.round(t * 1e9), pos, q])
+            _write_rows(f, rows, "%d," + ",".join([g] * 7) + "\n", progress)
         elif fmt == "csv":
             f.write((("t," if t is not None else "") + "x,y,z,qx,qy,qz,qw\n").encode())
             cols = [pos, q[:, [1, 2, 3, 0]]]
