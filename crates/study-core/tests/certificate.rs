@@ -58,8 +58,52 @@ struct Interval<'a, T> {
     chord: f64,
 }
 
+/// The data of a motion as the definition of the speed ratio needs it: the length scale and
+/// the chord rate (chord over parameter span) of every data interval `[t_j, t_{j+1}]`.
+struct Data {
+    len: f64,
+    params: Vec<f64>,
+    rates: Vec<f64>,
+}
+
+impl Data {
+    fn of<T: Real>(m: &MotionSpline<T>) -> Self {
+        let len = m.length_scale().to_f64();
+        let params: Vec<f64> = m.params().iter().map(|t| t.to_f64()).collect();
+        let mats: Vec<[[f64; 4]; 4]> = m
+            .poses()
+            .iter()
+            .map(|p| p.to_matrix().map(|r| r.map(|v| v.to_f64())))
+            .collect();
+        let rates = (0..params.len() - 1)
+            .map(|j| chord(&mats[j], &mats[j + 1], len) / (params[j + 1] - params[j]))
+            .collect();
+        Data { len, params, rates }
+    }
+
+    /// No data: the chord of `Segment::quality`, the segment on its own.
+    fn plain(len: f64) -> Self {
+        Data {
+            len,
+            params: Vec::new(),
+            rates: Vec::new(),
+        }
+    }
+
+    /// The largest chord rate of the data intervals that touch `[a, b]`: a knot interval's
+    /// chord counts as at least that rate times its span (a pause in the data is measured
+    /// against the motion around it).
+    fn rate_floor(&self, a: f64, b: f64) -> f64 {
+        (0..self.rates.len())
+            .filter(|&j| self.params[j + 1] >= a && self.params[j] <= b)
+            .map(|j| self.rates[j])
+            .fold(0.0, f64::max)
+    }
+}
+
 impl<'a, T: Real> Interval<'a, T> {
-    fn all(segment: &'a Segment<T>, len: f64) -> Option<[Self; 2]> {
+    fn all(segment: &'a Segment<T>, data: &Data) -> Option<[Self; 2]> {
+        let len = data.len;
         let floor = T::EPSILON.to_f64() * 1e3;
         let make = |k: usize| -> Option<Self> {
             let (a, b) = segment.pieces()[k].interval();
@@ -70,7 +114,9 @@ impl<'a, T: Real> Interval<'a, T> {
                     .ok()
                     .map(|m| m.map(|r| r.map(|v| v.to_f64())))
             };
-            let c = chord(&m(a)?, &m(b)?, len).max(floor);
+            let c = chord(&m(a)?, &m(b)?, len)
+                .max(floor)
+                .max(data.rate_floor(a, b) * (b - a));
             Some(Interval {
                 segment,
                 start: a,
@@ -134,8 +180,8 @@ impl<'a, T: Real> Interval<'a, T> {
 }
 
 /// The densely evaluated largest ratio of a segment, and where.
-fn segment_max<T: Real>(s: &Segment<T>, len: f64) -> (f64, f64) {
-    match Interval::all(s, len) {
+fn segment_max<T: Real>(s: &Segment<T>, data: &Data) -> (f64, f64) {
+    match Interval::all(s, data) {
         Some([a, b]) => {
             let (x, y) = (a.dense_max(), b.dense_max());
             if x.0 >= y.0 { x } else { y }
@@ -145,8 +191,8 @@ fn segment_max<T: Real>(s: &Segment<T>, len: f64) -> (f64, f64) {
 }
 
 /// The ratio at `t` of segment `s` (of the knot interval that contains `t`).
-fn ratio_at<T: Real>(s: &Segment<T>, len: f64, t: f64) -> f64 {
-    let Some(iv) = Interval::all(s, len) else {
+fn ratio_at<T: Real>(s: &Segment<T>, data: &Data, t: f64) -> f64 {
+    let Some(iv) = Interval::all(s, data) else {
         return f64::INFINITY;
     };
     // At the middle knot the two intervals' ratios differ (length over chord): the larger.
@@ -303,7 +349,7 @@ fn check_verdict<T: Real>(
         tally.other.fetch_add(1, Ordering::Relaxed);
         return;
     };
-    let len = free.length_scale().to_f64();
+    let data = Data::of(&free);
     let segs = free.segments();
     let passed = match &gated {
         Ok(m) => {
@@ -318,7 +364,7 @@ fn check_verdict<T: Real>(
             ..
         }) => {
             tally.swings.fetch_add(1, Ordering::Relaxed);
-            let r = ratio_at(&segs[*segment], len, *parameter);
+            let r = ratio_at(&segs[*segment], &data, *parameter);
             assert!(
                 *ratio > limit && r > limit * (1.0 - rel),
                 "{what}: witness at t = {parameter} of segment {segment}: {ratio} (dense formula {r}), limit {limit}"
@@ -331,7 +377,7 @@ fn check_verdict<T: Real>(
             parameter,
         }) => {
             tally.undecided.fetch_add(1, Ordering::Relaxed);
-            let (r, at) = segment_max(&segs[*segment], len);
+            let (r, at) = segment_max(&segs[*segment], &data);
             assert!(
                 r > 0.9 * limit && *bound >= limit,
                 "{what}: undecided at t = {parameter} (bound {bound}) far from the limit {limit}: the largest ratio is {r} at {at}"
@@ -345,7 +391,7 @@ fn check_verdict<T: Real>(
         Err(e) => panic!("{what}: the gate alone fails with {e:?}"),
     };
     for (i, s) in segs[..passed].iter().enumerate() {
-        let (r, at) = segment_max(s, len);
+        let (r, at) = segment_max(s, &data);
         assert!(
             r <= limit * (1.0 + rel),
             "{what}: accepted segment {i} reaches {r} at t = {at}, limit {limit}"
@@ -510,7 +556,7 @@ fn the_pick_and_place_loop_is_rejected_at_a_point_above_the_limit() {
                 k[0] <= parameter && parameter <= k[2],
                 "{parameter} outside {k:?}"
             );
-            assert!(ratio_at(s, free.length_scale(), parameter) > 25.0);
+            assert!(ratio_at(s, &Data::of(&free), parameter) > 25.0);
         }
         other => panic!("expected MotionSwings, got {other:?}"),
     }
@@ -537,7 +583,8 @@ fn quality_laws<T: Real>(
         let Ok(m) = MotionSpline::new(poses, None, &options.with_max_speed_ratio(None)) else {
             continue;
         };
-        let len = m.length_scale().to_f64();
+        // Segment::quality measures the segment on its own: no rate floor.
+        let data = Data::plain(m.length_scale().to_f64());
         for s in m.segments() {
             let Ok(q) = s.quality(samples, m.length_scale()) else {
                 continue;
@@ -548,7 +595,7 @@ fn quality_laws<T: Real>(
             let k = s.knots().map(|v| v.to_f64());
             for &f in probes {
                 let t = k[0] + f * (k[2] - k[0]);
-                let r = ratio_at(s, len, t);
+                let r = ratio_at(s, &data, t);
                 if r.is_finite() {
                     prop_assert!(
                         r <= up * (1.0 + rel) + rel,
@@ -556,7 +603,7 @@ fn quality_laws<T: Real>(
                     );
                 }
             }
-            let at = ratio_at(s, len, q.worst_parameter.to_f64());
+            let at = ratio_at(s, &data, q.worst_parameter.to_f64());
             prop_assert!(
                 (at - low).abs() <= rel * (1.0 + low) * 10.0,
                 "the value found {low} is not the motion's {at} at {:?}",

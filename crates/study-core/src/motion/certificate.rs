@@ -173,10 +173,9 @@ pub(crate) fn bound<T: Real>(
     if !(pp2.is_finite() && dd2.is_finite() && nn > T::ZERO && nn.is_finite()) {
         return None;
     }
-    let m = q
-        .iter()
-        .fold(T::from_f64(f64::INFINITY), |m, qi| m.min(dot4(&qi[..4], &n)))
-        / nn;
+    let m = q.iter().fold(T::from_f64(f64::INFINITY), |m, qi| {
+        m.min(dot4(&qi[..4], &n))
+    }) / nn;
     // |p(u)|² ≥ m² on the convex hull; less the rounding of m.
     let g_lo = if m > T::ZERO { m * m } else { T::ZERO } - eps * pp2;
     let tiny = T::EPSILON * T::from_f64(64.0);
@@ -187,7 +186,8 @@ pub(crate) fn bound<T: Real>(
     // of p·(d - μ0 p) = h - μ0 g (degree 8).
     let mu0 = dot4(&q[2][..4], &q[2][4..]) / dot4(&q[2][..4], &q[2][..4]);
     let mu0 = if mu0.is_finite() { mu0 } else { T::ZERO };
-    let dhat: [[T; 4]; 5] = core::array::from_fn(|i| core::array::from_fn(|k| q[i][4 + k] - mu0 * q[i][k]));
+    let dhat: [[T; 4]; 5] =
+        core::array::from_fn(|i| core::array::from_fn(|k| q[i][4 + k] - mu0 * q[i][k]));
     let pw = product_weights::<T>();
     let mut hh = [T::ZERO; 9];
     for i in 0..5 {
@@ -271,36 +271,55 @@ pub(crate) fn bound<T: Real>(
 /// `speed ≤ 2 sqrt((H_p P)² + ((H_p D (1 + 2 P² / m²) + H_d P) / L)²) / m²`.
 pub(crate) fn quick_bound<T: Real>(b: &[[T; 8]; 5], inv_len: T) -> Option<T> {
     let eps = T::EPSILON * T::from_f64(ROUNDING);
+    // The primal parts (a translation leaves them alone): sizes and the supporting plane.
+    let (mut pmax2, mut dorig2) = (T::ZERO, T::ZERO);
+    let mut n = [T::ZERO; 4];
+    for bi in b {
+        pmax2 = pmax2.max(dot4(&bi[..4], &bi[..4]));
+        dorig2 = dorig2.max(dot4(&bi[4..], &bi[4..]));
+        for k in 0..4 {
+            n[k] += bi[k];
+        }
+    }
+    let nn = dot4(&n, &n).sqrt();
+    let pm = pmax2.sqrt();
+    let m = b.iter().fold(T::from_f64(f64::INFINITY), |m, bi| {
+        m.min(dot4(&bi[..4], &n))
+    }) / nn
+        - eps * pm;
+    let m2 = m * m;
+    // Where |p| varies much along the piece (the weights of a QB-curve) the norms below
+    // count the radial part of ṗ too, and the bound would be loose: leave it to `bound`.
+    if !(m > T::ZERO && nn.is_finite() && pmax2 <= T::TWO * m2) {
+        return None;
+    }
+    let tiny = T::EPSILON * T::from_f64(64.0);
+    if !(m2 > tiny * tiny * (pmax2 + dorig2) && m2 > T::MIN_POSITIVE / T::EPSILON) {
+        return None;
+    }
     let p0 = &b[0];
     let ip0 = T::ONE / dot4(&p0[..4], &p0[..4]);
-    // vec(p̄_0 d_0), Hamilton product with the conjugate of p_0.
-    let (a, d) = (p0, &p0[4..]);
+    // f = -vec(p̄_0 d_0) / |p_0|² (Hamilton product with the conjugate of p_0 first).
+    let (a, d) = (&p0[..4], &p0[4..]);
     let f = [
-        -(a[0] * d[1] - a[1] * d[0] - a[2] * d[3] + a[3] * d[2]) * ip0,
-        -(a[0] * d[2] + a[1] * d[3] - a[2] * d[0] - a[3] * d[1]) * ip0,
-        -(a[0] * d[3] - a[1] * d[2] + a[2] * d[1] - a[3] * d[0]) * ip0,
+        -((a[0] * d[1] - a[1] * d[0]) + (a[3] * d[2] - a[2] * d[3])) * ip0,
+        -((a[0] * d[2] - a[2] * d[0]) + (a[1] * d[3] - a[3] * d[1])) * ip0,
+        -((a[0] * d[3] - a[3] * d[0]) + (a[2] * d[1] - a[1] * d[2])) * ip0,
     ];
     let nf = sq3(f).sqrt();
-    // The translated points: d_i + p_i f (f a pure quaternion).
+    // The translated points d_i + p_i f (f a pure quaternion), then the hodograph's sizes.
     let mut q = *b;
-    let (mut pmax2, mut dmax2, mut dorig2) = (T::ZERO, T::ZERO, T::ZERO);
-    let mut n = [T::ZERO; 4];
+    let mut dmax2 = T::ZERO;
     for qi in q.iter_mut() {
         let a = [qi[0], qi[1], qi[2], qi[3]];
-        dorig2 = dorig2.max(dot4(&qi[4..], &qi[4..]));
         qi[4] += -a[1] * f[0] - a[2] * f[1] - a[3] * f[2];
         qi[5] += a[0] * f[0] + a[2] * f[2] - a[3] * f[1];
         qi[6] += a[0] * f[1] - a[1] * f[2] + a[3] * f[0];
         qi[7] += a[0] * f[2] + a[1] * f[1] - a[2] * f[0];
-        pmax2 = pmax2.max(dot4(&a, &a));
         dmax2 = dmax2.max(dot4(&qi[4..], &qi[4..]));
-        for k in 0..4 {
-            n[k] += a[k];
-        }
     }
-    let (pm, dorig) = (pmax2.sqrt(), dorig2.sqrt());
     // Rounding of the translation and of the differences below.
-    let slack_d = eps * (dorig + pm * nf);
+    let slack_d = eps * (dorig2.sqrt() + pm * nf);
     let dm = dmax2.sqrt() + slack_d;
     let (mut hp2, mut hd2) = (T::ZERO, T::ZERO);
     for j in 0..4 {
@@ -311,19 +330,6 @@ pub(crate) fn quick_bound<T: Real>(b: &[[T; 8]; 5], inv_len: T) -> Option<T> {
     let four = T::from_f64(4.0);
     let hp = four * (hp2.sqrt() + eps * pm);
     let hd = four * (hd2.sqrt() + slack_d);
-    let nn = dot4(&n, &n).sqrt();
-    let m = q.iter().fold(T::from_f64(f64::INFINITY), |m, qi| {
-        m.min(dot4(&qi[..4], &n))
-    }) / nn
-        - eps * pm;
-    if !(m > T::ZERO && nn.is_finite()) {
-        return None;
-    }
-    let m2 = m * m;
-    let tiny = T::EPSILON * T::from_f64(64.0);
-    if !(m2 > tiny * tiny * (pmax2 + dorig2) && m2 > T::MIN_POSITIVE / T::EPSILON) {
-        return None;
-    }
     let wn = hp * pm;
     let vn = (hp * dm * (T::ONE + T::TWO * pmax2 / m2) + hd * pm) * inv_len;
     let speed =
