@@ -47,8 +47,9 @@ flock 9 2>/dev/null || true  # one run at a time per checkout
 rm -rf "$WORK"
 mkdir -p "$WORK/dist"
 
-step "README links are absolute (they render on PyPI and crates.io)"
+step "README links are absolute (they render on PyPI and crates.io); CHANGELOG.md has $VERSION"
 "${CONTENTS[@]}" readme
+grep -q "^## \[$VERSION\]" CHANGELOG.md || fail "CHANGELOG.md has no entry '## [$VERSION]' for the version in Cargo.toml"
 
 step "crate: cargo package and cargo publish --dry-run -p study-core (build the archive; no upload)"
 # --allow-dirty: check the working tree as it is (a release is published from a clean one).
