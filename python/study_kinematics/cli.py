@@ -119,12 +119,8 @@ class ProgressBar:
 # Shared pieces
 
 
-def _warn(message: str) -> None:
-    print(f"{PROG}: warning: {message}", file=sys.stderr)
-
-
 @contextmanager
-def _warnings_as_lines() -> Iterator[None]:
+def _warnings_as_lines(prog: str) -> Iterator[None]:
     """Show the repairs of the readers (and other warnings) as one line each on stderr."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -132,13 +128,16 @@ def _warnings_as_lines() -> Iterator[None]:
             yield
         finally:
             for w in caught:
-                _warn(str(w.message))
+                print(f"{prog}: warning: {_one_line(str(w.message))}", file=sys.stderr)
 
 
-def _read(path: str, fmt: str | None, times: str | None, duplicates: str) -> tio.Trajectory:
+def _read(args: argparse.Namespace) -> tio.Trajectory:
+    """The input trajectory of ``args`` (``input``, ``input_format``, ``input_times``,
+    ``duplicates``), with the readers' warnings shown as lines."""
+    path, fmt, times, duplicates = args.input, args.input_format, args.input_times, args.duplicates
     if times is not None and fmt not in (None, "kitti", "npy"):
         raise UsageError(f"--input-times is for kitti and npy input, not {fmt}")
-    with ProgressBar(f"reading {Path(path).name}") as bar, _warnings_as_lines():
+    with ProgressBar(f"reading {Path(path).name}") as bar, _warnings_as_lines(args.prog):
         try:
             guessed = tio.guess_format(path) if fmt is None else fmt
         except tio.UnknownFormatError as e:
@@ -281,9 +280,8 @@ def _speeds(motion: MotionSpline, lo: float, hi: float, n_poses: int) -> tuple[f
     body = np.empty((count, 6))
     with ProgressBar("sampling the speeds") as bar:
         for a in range(0, count, 100_000):
-            body[a : a + 100_000] = motion.twists(
-                ts[a : a + 100_000], frame="body"
-            )  # |Rᵀω| = |ω|, |Rᵀṗ| = |ṗ|
+            # body twists: |Rᵀω| = |ω| and |Rᵀṗ| = |ṗ|, the speed of the moving origin
+            body[a : a + 100_000] = motion.twists(ts[a : a + 100_000], frame="body")
             bar(a + 100_000, count)
     w = np.linalg.norm(body[:, :3], axis=1)
     v = np.linalg.norm(body[:, 3:], axis=1)
@@ -384,7 +382,7 @@ def interpolate(args: argparse.Namespace) -> int:
     """The ``interpolate`` subcommand."""
     plot = _import_plot() if args.plot else None
     inp, out = Path(args.input), Path(args.output)
-    traj = _read(args.input, args.input_format, args.input_times, args.duplicates)
+    traj = _read(args)
     n = len(traj)
     if n < 2:
         raise DataError(f"{inp}: {_count(n)}; a motion needs at least 2")
@@ -402,7 +400,10 @@ def interpolate(args: argparse.Namespace) -> int:
         how = "built"
     built = time.perf_counter() - start
     lo, hi = motion.parameter_range
-    ts, phrase = _output_times(args, traj, lo + t_offset, hi + t_offset)
+    # The span in the file's own numbers, so that its first and last time stamps are inside it
+    # exactly (lo + t_offset may differ from them in the last bit)
+    first, last = (float(traj.times[0]), float(traj.times[-1])) if traj.times is not None else (lo, hi)
+    ts, phrase = _output_times(args, traj, first, last)
 
     preferred = traj.format if traj.format != "motion" else None
     try:
@@ -545,7 +546,7 @@ def _image(traj: tio.Trajectory) -> str:
 
 def info(args: argparse.Namespace) -> int:
     """The ``info`` subcommand."""
-    traj = _read(args.input, args.input_format, args.input_times, args.duplicates)
+    traj = _read(args)
     n = len(traj)
     lines = (
         ""
@@ -631,12 +632,12 @@ def _first_sentence(text: str) -> str | None:
     return first if 0 < len(first) <= 90 else (first[:87] + "..." if first else None)
 
 
-def demo(poses_path: str | None, out: str | None, speed: bool) -> int:
+def demo(poses_path: str | None, out: str | None, speed: bool, prog: str = PROG) -> int:
     """Interpolate the shipped poses (flange poses of a UR5e arm during a spray-painting pass,
     time stamps as parameters) or ``poses_path``, print what was checked (the interpolation
     error at the poses, the continuity of pose and twist at the joints between segments, the
     time taken, the quality), and draw the motion to ``out``. Returns 1 if a check fails."""
-    with _warnings_as_lines():
+    with _warnings_as_lines(prog):
         data = load_poses(poses_path)
     poses = np.asarray(data["poses"], dtype=np.float64)
     params = np.asarray(data["params"], dtype=np.float64) if data.get("params") is not None else None
@@ -938,7 +939,7 @@ def _parser(prog: str) -> argparse.ArgumentParser:
         default=None,
         help="a trajectory file (any format of interpolate) instead of the shipped poses",
     )
-    p.set_defaults(run=lambda a: demo(a.poses, None if a.no_plot else a.out, not a.no_speed))
+    p.set_defaults(run=lambda a: demo(a.poses, None if a.no_plot else a.out, not a.no_speed, a.prog))
     return parser
 
 
@@ -949,6 +950,7 @@ def main(argv: list[str] | None = None, prog: str = PROG) -> int:
         args = parser.parse_args(argv)
     except SystemExit as e:  # --help, --version (0) and usage errors (2)
         return e.code if isinstance(e.code, int) else EXIT_USAGE
+    args.prog = prog
     try:
         status: int = args.run(args)
         return status

@@ -373,6 +373,13 @@ def test_times_file_for_the_output(tmp_path: Path, capsys: pytest.CaptureFixture
     cam = tio.read(tmp_path / "cam.tum")
     np.testing.assert_allclose(cam.times, T0 + np.array([0.1, 0.25, 0.5, 0.9]), rtol=0, atol=1e-6)
     np.testing.assert_allclose(cam.poses[[0, 2]], P[[3, 15]], atol=1e-6)  # 0.1 s and 0.5 s are input times
+    # the first and last time stamps of the input are inside the span, whatever their last bit
+    stamps.write_text(f"{float(t[0])!r}\n{float(t[-1])!r}\n")
+    status, _, err = call(
+        capsys, "interpolate", str(src), "-o", str(tmp_path / "ends.tum"), "--times", str(stamps)
+    )
+    assert status == 0, err
+    np.testing.assert_allclose(tio.read(tmp_path / "ends.tum").poses, P[[0, -1]], atol=1e-12)
     stamps.write_text(f"{T0 + 0.5!r}\n{T0 + 0.9!r}\n{T0 + 3.5!r}\n")
     status, _, err = call(
         capsys, "interpolate", str(src), "-o", str(tmp_path / "late.tum"), "--times", str(stamps)
