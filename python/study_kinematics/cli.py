@@ -510,10 +510,10 @@ def _image_residuals(poses: NDArray[np.float64]) -> tuple[float, float]:
     sphere = float(np.max(np.abs(A @ x + t.reshape(-1)))) / size
     turns = (R[1:] - R[0]).reshape(-1, 3)
     if np.max(np.abs(turns), initial=0.0) < 1e-12:  # pure translations: any axis; the plane of the moves
-        n_w = np.linalg.svd(t - t[0])[2][-1]
+        n_w = np.linalg.svd(t - t[0], full_matrices=False)[2][-1]
         turn_residual = 0.0
     else:
-        _, s, vt = np.linalg.svd(turns)
+        _, s, vt = np.linalg.svd(turns, full_matrices=False)
         n_w = R[0] @ vt[-1]
         turn_residual = float(s[-1])
     planar = max(turn_residual, float(np.ptp(t @ n_w)) / size)

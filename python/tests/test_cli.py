@@ -467,6 +467,21 @@ def test_info_recognises_spherical_and_planar_data(
     assert status == 0 and "image: planar: the poses move in one plane (the cylinder Z^3)" in out
 
 
+def test_info_on_long_trajectories(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """50,000 poses, turning and only translating: the fits stay small (no N x N matrices)."""
+    n = 50_000
+    s = np.linspace(0.0, 10.0, n)
+    P = np.tile(np.eye(4), (n, 1, 1))
+    P[:, :3, 3] = np.column_stack([np.cos(s), np.sin(s), 0.1 * s])
+    np.save(tmp_path / "moves.npy", P)
+    P[:, :3, :3] = Rotation.from_rotvec(np.outer(s, [0.1, 0.2, 0.3])).as_matrix()
+    np.save(tmp_path / "turns.npy", P)
+    for name in ("moves.npy", "turns.npy"):
+        status, out, err = call(capsys, "info", str(tmp_path / name))
+        assert status == 0, err
+        assert f"{name}: npy, 50000 poses" in out and "image: " in out
+
+
 def test_image_residuals() -> None:
     _, P = screw_motion(20)
     sphere, planar = cli._image_residuals(P)
