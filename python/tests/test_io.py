@@ -551,6 +551,24 @@ def test_npy_json_and_motion_errors(tmp_path: Path) -> None:
         tmp_path, json.dumps({"times": [0, 1, 1, 2], "poses": T.tolist()}), name="a.json", duplicates="error"
     )
     assert e.index == 2 and "a.json, pose 2: the time stamp 1.0 repeats that of pose 1" in str(e)
+    e = bad(
+        tmp_path,
+        json.dumps({"times": [0, 1, 2, 3], "params": [0, 1, 2, 3], "poses": T.tolist()}),
+        name="a.json",
+    )
+    assert "both 'times' and 'params' given" in str(e)
+    e = bad(tmp_path, json.dumps({"poses": [[[1, 0], [0, 1]]]}), name="a.json")
+    assert "'poses' must be N matrices 4x4 (or 3x4), got an array of shape (1, 2, 2)" in str(e)
+    e = bad(tmp_path, json.dumps({"poses": [["a"] * 4] * 4}), name="a.json")
+    assert "'poses' is not a list of 4x4 matrices of numbers" in str(e)
+    e = bad(tmp_path, json.dumps({"times": ["x", 1, 2, 3], "poses": T.tolist()}), name="a.json")
+    assert "the times are not a list of numbers" in str(e)
+    np.save(tmp_path / "good.npy", T)
+    np.save(tmp_path / "t.npy", np.zeros((4, 1)))
+    with pytest.raises(
+        tio.TrajectoryError, match=r"t\.npy: a times \.npy must hold real numbers of shape \(N,\)"
+    ):
+        tio.read(tmp_path / "good.npy", times=tmp_path / "t.npy")
     m = sk.MotionSpline(sk.io.read(POSES).poses) if POSES.exists() else None
     if m is not None:
         d = json.loads(m.to_json())
