@@ -71,18 +71,24 @@ def quaternion_from_study(a: ArrayLike) -> tuple[_F64, _F64]: ...
 def study_from_dual_quaternion(dq: ArrayLike) -> _F64: ...
 def dual_quaternion_from_study(a: ArrayLike) -> _F64: ...
 
+_End = Literal["not-a-knot", "natural", "rest", "periodic"]
+
 @final
 class Segment:
-    """One segment of a MotionSpline: the quartic QB-curve over ``[t_2i, t_2i+2]``."""
+    """One segment of a MotionSpline: the cubic over ``[t_i, t_i+1]`` (method "cubic") or the
+    quartic QB-curve over ``[t_2i, t_2i+2]`` (method "qb")."""
 
     @property
     def index(self) -> int: ...
     @property
     def params(self) -> _F64: ...
     @property
+    def method(self) -> Literal["cubic", "qb"]: ...
+    @property
     def control_points(self) -> _F64: ...
     @property
     def bezier_points(self) -> _F64: ...
+    def curve_on_quadric(self) -> _F64: ...
     def point_path_bezier(self, X: ArrayLike) -> _F64: ...
     def matrices(self, t: ArrayLike) -> _F64: ...
     def study(self, t: ArrayLike) -> _F64: ...
@@ -90,17 +96,21 @@ class Segment:
 
 @final
 class MotionSpline:
-    """A rational spline motion through given poses (section 4, Algorithm 1)."""
+    """A rational spline motion through given poses: the C2 cubic spline in Study's image space
+    (method "cubic", the default) or the paper's Algorithm 1 (method "qb")."""
 
     def __new__(
         cls,
         poses: ArrayLike,
         params: ArrayLike | Literal["uniform", "chord"] | None = None,
         *,
-        continuity: Literal["C1", "GC1"] = "C1",
+        method: Literal["cubic", "qb"] = "cubic",
+        ends: _End | tuple[_End | ArrayLike, _End | ArrayLike] | None = None,
+        closure_tolerance: float | None = None,
+        continuity: Literal["C1", "GC1"] | None = None,
         design_parameters: ArrayLike | None = None,
         end_poses: ArrayLike | None = None,
-        image: Literal["auto", "study", "sphere", "cylinder"] = "auto",
+        image: Literal["auto", "study", "sphere", "cylinder"] | None = None,
         length_scale: float = 1.0,
         tolerance: float | None = None,
         image_tolerance: float | None = None,
@@ -122,7 +132,11 @@ class MotionSpline:
     @property
     def image(self) -> Literal["study", "sphere", "cylinder"]: ...
     @property
-    def continuity(self) -> Literal["C1", "GC1"]: ...
+    def method(self) -> Literal["cubic", "qb"]: ...
+    @property
+    def continuity(self) -> Literal["C2", "C1", "GC1"]: ...
+    @property
+    def ends(self) -> tuple[_End | _F64, _End | _F64] | None: ...
     @property
     def parameter_range(self) -> tuple[float, float]: ...
     @property

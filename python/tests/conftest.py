@@ -83,7 +83,8 @@ def increasing_params(draw: st.DrawFn, n: int) -> np.ndarray:
 
 
 def build(poses: np.ndarray, params: Any = None, **kwargs: Any) -> Any:
-    """MotionSpline(...), rejecting (hypothesis) the rare draw that is exactly degenerate.
+    """MotionSpline(..., method="qb") unless another method is asked for, rejecting
+    (hypothesis) the rare draw that is exactly degenerate.
 
     The laws hold for every motion Algorithm 1 builds, so the quality limit is off unless
     asked for (random screws change handedness often, and then the motion loops)."""
@@ -92,6 +93,7 @@ def build(poses: np.ndarray, params: Any = None, **kwargs: Any) -> Any:
     import study_kinematics as sk
 
     kwargs.setdefault("max_speed_ratio", None)
+    kwargs.setdefault("method", "qb")
     try:
         return sk.MotionSpline(poses, params, **kwargs)
     except sk.DegenerateError:

@@ -30,11 +30,11 @@ def test_hierarchy() -> None:
 @pytest.mark.parametrize(
     ("call", "message"),
     [
-        (lambda: sk.MotionSpline(np.zeros((3, 4))), "expected poses of shape (N, 4, 4), got (3, 4)"),
-        (lambda: sk.MotionSpline(np.zeros((3, 3, 3))), "expected poses of shape (N, 4, 4), got (3, 3, 3)"),
-        (lambda: sk.MotionSpline(general_poses(), np.zeros((5, 1))), "expected params of shape (N,), got (5, 1)"),
-        (lambda: sk.MotionSpline(general_poses(), design_parameters=np.zeros(2)), "expected design_parameters of shape (N_joints, 2), got (2,)"),
-        (lambda: sk.MotionSpline(general_poses(), end_poses=np.zeros((3, 4, 4))), "expected end_poses of shape (2, 4, 4), got (3, 4, 4)"),
+        (lambda: sk.MotionSpline(np.zeros((3, 4)), method="qb"), "expected poses of shape (N, 4, 4), got (3, 4)"),
+        (lambda: sk.MotionSpline(np.zeros((3, 3, 3)), method="qb"), "expected poses of shape (N, 4, 4), got (3, 3, 3)"),
+        (lambda: sk.MotionSpline(general_poses(), np.zeros((5, 1)), method="qb"), "expected params of shape (N,), got (5, 1)"),
+        (lambda: sk.MotionSpline(general_poses(), design_parameters=np.zeros(2), method="qb"), "expected design_parameters of shape (N_joints, 2), got (2,)"),
+        (lambda: sk.MotionSpline(general_poses(), end_poses=np.zeros((3, 4, 4)), method="qb"), "expected end_poses of shape (2, 4, 4), got (3, 4, 4)"),
         (lambda: sk.study_from_matrix(np.eye(3)), "expected T of shape (..., 4, 4), got (3, 3)"),
         (lambda: sk.matrix_from_study(np.zeros(7)), "expected a of shape (..., 8), got (7,)"),
         (lambda: sk.matrix_from_study(1.0), "expected a of shape (..., 8), got ()"),
@@ -42,7 +42,7 @@ def test_hierarchy() -> None:
         (lambda: sk.multiply(np.zeros((3, 8)), np.zeros((4, 8))), "leading axes do not broadcast together: a (3,), b (4,)"),
         (lambda: sk.change_frames(np.eye(1, 8)[0], fixed=np.eye(3)), "expected fixed of shape (..., 4, 4), got (3, 3)"),
         (lambda: sk.study_from_quaternion([1.0, 0.0, 0.0]), "expected q of shape (..., 4), got (3,)"),
-        (lambda: sk.MotionSpline(general_poses()).points(1.0, [1.0, 2.0]), "expected X of shape (..., 3), got (2,)"),
+        (lambda: sk.MotionSpline(general_poses(), method="qb").points(1.0, [1.0, 2.0]), "expected X of shape (..., 3), got (2,)"),
     ],
 )
 def test_wrong_shapes_are_value_errors(call: object, message: str) -> None:
@@ -79,15 +79,15 @@ def test_bad_options_are_value_errors() -> None:
         ({"max_speed_ratio": 0.0}, "max_speed_ratio must be a number > 0 or None"),
     ]:
         with pytest.raises(ValueError, match=re.escape(text)) as info:
-            sk.MotionSpline(P, **kwargs)  # type: ignore[arg-type]
+            sk.MotionSpline(P, **kwargs, method="qb")  # type: ignore[arg-type]
         assert not isinstance(info.value, sk.StudyError)
-    m = sk.MotionSpline(P)
+    m = sk.MotionSpline(P, method="qb")
     with pytest.raises(ValueError, match='frame must be "spatial" or "body"'):
         m.twists(1.0, frame="world")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="tol must be"):
         sk.is_conjugate(np.ones(8), np.ones(8), tol=-1.0)
     with pytest.raises(TypeError):
-        sk.MotionSpline(P, continuity=1)  # type: ignore[arg-type]
+        sk.MotionSpline(P, continuity=1, method="qb")  # type: ignore[arg-type]
 
 
 def bad_pose(kind: str) -> np.ndarray:
@@ -118,14 +118,14 @@ def bad_pose(kind: str) -> np.ndarray:
 def test_bad_poses_are_pose_errors_naming_the_index(kind: str, text: str) -> None:
     P = general_poses()
     P[2] = bad_pose(kind)
-    for call in (lambda: sk.study_from_matrix(P), lambda: sk.MotionSpline(P)):
+    for call in (lambda: sk.study_from_matrix(P), lambda: sk.MotionSpline(P, method="qb")):
         with pytest.raises(sk.PoseError) as info:
             call()
         assert str(info.value).startswith(text)
         assert info.value.index == 2
         assert info.value.kind == ("NotOrthonormal" if kind == "sheared" else kind)
     with pytest.raises(sk.PoseError, match=re.escape("end_poses: pose 1")):
-        sk.MotionSpline(general_poses(), end_poses=np.stack([np.eye(4), bad_pose(kind)]))
+        sk.MotionSpline(general_poses(), end_poses=np.stack([np.eye(4), bad_pose(kind)]), method="qb")
     with pytest.raises(sk.PoseError, match=re.escape("fixed: pose 0")):
         sk.change_frames(np.eye(1, 8)[0], fixed=bad_pose(kind))
 
@@ -160,32 +160,32 @@ def test_invalid_rotation() -> None:
 
 def test_too_few_poses() -> None:
     with pytest.raises(sk.PoseError, match=re.escape("too few poses: got 2, need at least 3")) as info:
-        sk.MotionSpline(general_poses(2))
+        sk.MotionSpline(general_poses(2), method="qb")
     assert info.value.kind == "TooFewPoses"
     with pytest.raises(sk.PoseError, match="got 0"):
-        sk.MotionSpline(np.zeros((0, 4, 4)))
+        sk.MotionSpline(np.zeros((0, 4, 4)), method="qb")
 
 
 def test_parameter_errors_name_the_index() -> None:
     P = general_poses()
     with pytest.raises(sk.ParameterError, match=re.escape("length mismatch: expected 5, got 4")):
-        sk.MotionSpline(P, [0.0, 1.0, 2.0, 3.0])
+        sk.MotionSpline(P, [0.0, 1.0, 2.0, 3.0], method="qb")
     with pytest.raises(sk.ParameterError, match=re.escape("parameter 3 is NaN or infinite")) as info:
-        sk.MotionSpline(P, [0.0, 1.0, 2.0, np.nan, 4.0])
+        sk.MotionSpline(P, [0.0, 1.0, 2.0, np.nan, 4.0], method="qb")
     assert info.value.index == 3 and info.value.kind == "NonFiniteParameter"
     with pytest.raises(sk.ParameterError, match=re.escape("parameters must increase strictly: t[2] <= t[1]")) as info:
-        sk.MotionSpline(P, [0.0, 1.0, 1.0, 3.0, 4.0])
+        sk.MotionSpline(P, [0.0, 1.0, 1.0, 3.0, 4.0], method="qb")
     assert info.value.index == 2
     with pytest.raises(sk.ParameterError, match=re.escape("design parameter s_(0,3) = 2.5 at joint 0 must lie strictly between t[1] and t[2]")):
-        sk.MotionSpline(P, design_parameters=[[2.5, 2.5]])
+        sk.MotionSpline(P, design_parameters=[[2.5, 2.5]], method="qb")
     with pytest.raises(sk.ParameterError, match=re.escape("design parameter s_(1,1) = 3.5 at joint 0")):
-        sk.MotionSpline(P, design_parameters=[[1.5, 3.5]])
+        sk.MotionSpline(P, design_parameters=[[1.5, 3.5]], method="qb")
     with pytest.raises(sk.ParameterError, match=re.escape("length mismatch: expected 1, got 2")):
-        sk.MotionSpline(P, design_parameters=[[1.5, 2.5], [1.5, 2.5]])
+        sk.MotionSpline(P, design_parameters=[[1.5, 2.5], [1.5, 2.5]], method="qb")
 
 
 def test_evaluation_outside_the_range() -> None:
-    m = sk.MotionSpline(general_poses())
+    m = sk.MotionSpline(general_poses(), method="qb")
     with pytest.raises(sk.ParameterError, match=re.escape("evaluation parameter 5 is outside")):
         m.matrices(5.0)
     for f in (m.matrices, m.study, m.twists, lambda t: m.points(t, np.zeros(3))):
@@ -209,23 +209,23 @@ def test_degenerate_configurations() -> None:
     R[:3, 3] = axis_point - R[:3, :3] @ axis_point
     P[2] = T0 @ R
     with pytest.raises(sk.DegenerateError) as info:
-        sk.MotionSpline(P)
+        sk.MotionSpline(P, method="qb")
     assert info.value.kind == "Conjugate"
     assert "pose 0 and pose 2 are conjugate on the quadric" in str(info.value)
     assert "pure rotation" in str(info.value)
     # All poses with one orientation.
     shifts = np.array([pose(np.zeros(3), np.array([i, i * i, 0.5 * i])) for i in range(5)])
     with pytest.raises(sk.DegenerateError) as info:
-        sk.MotionSpline(shifts)
+        sk.MotionSpline(shifts, method="qb")
     assert info.value.kind == "PureTranslations"
 
 
 def test_image_mismatch() -> None:
     with pytest.raises(sk.ImageError, match="the poses do not fit the sphere S\\^3") as info:
-        sk.MotionSpline(general_poses(), image="sphere")
+        sk.MotionSpline(general_poses(), image="sphere", method="qb")
     assert info.value.kind == "ImageMismatch" and info.value.index is not None
     with pytest.raises(sk.ImageError, match="hypercylinder"):
-        sk.MotionSpline(general_poses(), image="cylinder")
+        sk.MotionSpline(general_poses(), image="cylinder", method="qb")
 
 
 @given(hnp.arrays(np.float64, hnp.array_shapes(min_dims=0, max_dims=4, min_side=0, max_side=9)), hnp.arrays(np.float64, hnp.array_shapes(min_dims=0, max_dims=3, min_side=0, max_side=9)))
@@ -264,7 +264,7 @@ def test_no_input_crashes(x: np.ndarray, y: np.ndarray) -> None:
 
 @given(st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=0, max_size=6))
 def test_no_evaluation_parameter_crashes(ts: list[float]) -> None:
-    m = sk.MotionSpline(general_poses())
+    m = sk.MotionSpline(general_poses(), method="qb")
     for f in (m.matrices, m.study, m.twists, lambda t: m.points(t, np.zeros((2, 3)))):
         try:
             f(ts)
@@ -280,6 +280,6 @@ def test_huge_results_are_memory_errors_not_crashes() -> None:
         sk.multiply(a, b)
     with pytest.raises(MemoryError):
         sk.change_frames(a[:, :, :8], moving=np.zeros((1, 200_000, 4, 4)) + np.eye(4))
-    m = sk.MotionSpline(general_poses())
+    m = sk.MotionSpline(general_poses(), method="qb")
     with pytest.raises(MemoryError):
         m.points(np.zeros(400_000), np.zeros((400_000, 3)))

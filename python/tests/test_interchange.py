@@ -24,18 +24,32 @@ from conftest import POSES, REPO, projective_distance
 import study_kinematics as sk
 
 VECTORS = REPO / "tests" / "vectors"
-SAVED = ["motion_c1.json", "motion_sphere_gc1.json"]
+SAVED = ["motion_c1.json", "motion_sphere_gc1.json", "motion_cubic.json"]
 """Written by ``cargo run -p study-core --features serde --example save_motion``."""
 
 
 def build_like(d: dict[str, Any]) -> sk.MotionSpline:
     """The motion a saved dict describes, built in Python through the ordinary constructor."""
+    if d.get("method", "qb") == "cubic":
+        def end(e: Any) -> Any:
+            return e if isinstance(e, str) else [*e["twist"]["angular"], *e["twist"]["linear"]]
+
+        c = d["cubic"]
+        return sk.MotionSpline(
+            d["poses"],
+            d["params"],
+            method="cubic",
+            ends=(end(c["start"]), end(c["end"])),
+            closure_tolerance=c["closure_tolerance"],
+            max_speed_ratio=d["max_speed_ratio"],
+        )
     return sk.MotionSpline(
         d["poses"],
         d["params"],
+        method="qb",
         continuity=d["continuity"],
-        design_parameters=d["design_parameters"],
-        end_poses=d["end_poses"],
+        design_parameters=d.get("design_parameters"),
+        end_poses=d.get("end_poses"),
         image=d["image_choice"],
         tolerance=d["tolerance"],
         image_tolerance=d["image_tolerance"],
@@ -70,7 +84,7 @@ def assert_same_motion(a: sk.MotionSpline, b: sk.MotionSpline) -> None:
 @pytest.fixture(scope="module")
 def ur5() -> sk.MotionSpline:
     d = json.loads(POSES.read_text(encoding="utf-8"))
-    return sk.MotionSpline(d["poses"], d["params"])
+    return sk.MotionSpline(d["poses"], d["params"], method="qb")
 
 
 @pytest.fixture(scope="module")
@@ -78,11 +92,11 @@ def with_options() -> sk.MotionSpline:
     """Every option of the schema: user design parameters, end poses, GC1, no quality limit."""
     d = json.loads(POSES.read_text(encoding="utf-8"))
     P, t = np.asarray(d["poses"]), np.asarray(d["params"])
-    ends = sk.MotionSpline(P, t).matrices([0.3, t[-1] - 0.3])
+    ends = sk.MotionSpline(P, t, method="qb").matrices([0.3, t[-1] - 0.3])
     design = [[1.0, 1.5], [2.2, 3.0], [3.7, 4.3]]
     return sk.MotionSpline(
         P, t, continuity="GC1", design_parameters=design, end_poses=ends, image="study", max_speed_ratio=None
-    )
+    , method="qb")
 
 
 # --- Rust <-> Python through files -------------------------------------------------------
@@ -102,6 +116,17 @@ def test_rust_file_evaluates_like_the_python_build(name: str) -> None:
     text = (VECTORS / name).read_text(encoding="utf-8")
     loaded = sk.MotionSpline.from_json(text)
     assert_same_motion(loaded, build_like(json.loads(text)))
+
+
+def test_version_1_files_still_load(ur5: sk.MotionSpline) -> None:
+    """A file of schema version 1 (before the cubic construction) loads as the paper's
+    construction and is written again as version 2."""
+    text = (VECTORS / "motion_c1_v1.json").read_text(encoding="utf-8")
+    assert '"method"' not in text
+    loaded = sk.MotionSpline.from_json(text)
+    assert loaded.method == "qb"
+    assert_same_motion(loaded, ur5)
+    assert json.loads(loaded.to_json())["version"] == 2
 
 
 def test_rust_file_is_the_shipped_ur5e_motion(ur5: sk.MotionSpline) -> None:
@@ -132,13 +157,14 @@ def test_json_round_trip(ur5: sk.MotionSpline, with_options: sk.MotionSpline, in
 
 def test_json_header_and_compact_form(ur5: sk.MotionSpline) -> None:
     text = ur5.to_json()
-    assert text.startswith('{"format":"study-motion","version":1,"image":"study","poses":[[[')
+    assert text.startswith('{"format":"study-motion","version":2,"method":"qb","image":"study","poses":[[[')
     d = json.loads(text)
+    # Options that are not given (design parameters, end poses) are absent.
     assert set(d) == {
-        "format", "version", "image", "poses", "params", "continuity", "design_parameters",
-        "end_poses", "image_choice", "tolerance", "image_tolerance", "max_speed_ratio", "segments",
+        "format", "version", "method", "image", "poses", "params", "continuity",
+        "image_choice", "tolerance", "image_tolerance", "max_speed_ratio", "segments",
     }
-    assert set(d["segments"][0]) == {"knots", "pieces", "control_points"}
+    assert set(d["segments"][0]) == {"knots", "pieces", "control_points", "method"}
     assert set(d["segments"][0]["pieces"][0]) == {"start", "end", "coefficients"}
 
 
@@ -217,7 +243,7 @@ def test_spherical_and_planar_motions_round_trip() -> None:
         T[:3, 3] = [i, 0.3 * i * i, 0.0]
         pla.append(T)
     for poses, image in ((sph, "sphere"), (pla, "cylinder")):
-        m = sk.MotionSpline(poses)
+        m = sk.MotionSpline(poses, method="qb")
         assert m.image == image
         assert_same_motion(sk.MotionSpline.from_json(m.to_json()), m)
         assert_same_motion(pickle.loads(pickle.dumps(m)), m)
@@ -264,7 +290,8 @@ TAMPERED: list[tuple[str, tuple[Any, ...], Any, type[sk.StudyError], str | None,
     ("coefficient", ("segments", 1, "pieces", 0, "coefficients", 2, 5), "scale", sk.FormatError, "InvalidData", None),
     ("control point", ("segments", 0, "control_points", 1, 3), "scale", sk.FormatError, "InvalidData", None),
     ("knot", ("segments", 2, "knots", 1), "scale", sk.FormatError, "InvalidData", None),
-    ("version", ("version",), 2, sk.FormatError, "InvalidData", None),
+    ("version", ("version",), 3, sk.FormatError, "InvalidData", None),
+    ("method", ("method",), "cubic", sk.FormatError, "InvalidData", None),
     ("format tag", ("format",), "something-else", sk.FormatError, "InvalidData", None),
     ("image", ("image",), "sphere", sk.FormatError, "InvalidData", None),
     ("unknown image", ("image",), "torus", sk.FormatError, "InvalidData", None),

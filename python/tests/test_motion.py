@@ -113,7 +113,7 @@ def test_segments_carry_the_poses_as_control_points(P: np.ndarray) -> None:
 
 def test_shapes_of_evaluation() -> None:
     P = np.array([pose(np.array([0.1, 0.2, 0.3]) * i, np.array([i, i * i * 0.2, 0.1])) for i in range(5)])
-    m = sk.MotionSpline(P)
+    m = sk.MotionSpline(P, method="qb")
     assert m.matrices(1.5).shape == (4, 4)
     assert m.matrices([1.5]).shape == (1, 4, 4)
     assert m.matrices(np.zeros((2, 3))).shape == (2, 3, 4, 4)
@@ -130,29 +130,29 @@ def test_shapes_of_evaluation() -> None:
     assert "MotionSpline(5 poses, 2 segments" in repr(m)
     assert repr(m.segments[0]).startswith("Segment(index=0")
     # float32 poses and parameters
-    m32 = sk.MotionSpline(P.astype(np.float32), np.arange(5, dtype=np.float32))
+    m32 = sk.MotionSpline(P.astype(np.float32), np.arange(5, dtype=np.float32), method="qb")
     np.testing.assert_allclose(m32.matrices(m.params), P, atol=1e-6)
 
 
 def test_explicit_design_parameters_equal_the_defaults() -> None:
     P = np.array([pose(np.array([0.3, 0.1, 0.5]) * i, np.array([i, np.sin(i), 0.2 * i])) for i in range(7)])
-    m = sk.MotionSpline(P)
+    m = sk.MotionSpline(P, method="qb")
     # Uniform parameters: s_{i,3} = t_{2i+1.5}, and its C1 partner s_{i+1,1} = t_{2i+2.5}.
-    m2 = sk.MotionSpline(P, design_parameters=[[1.5, 2.5], [3.5, 4.5]])
+    m2 = sk.MotionSpline(P, design_parameters=[[1.5, 2.5], [3.5, 4.5]], method="qb")
     ts = np.linspace(0, 6, 50)
     np.testing.assert_allclose(m2.matrices(ts), m.matrices(ts), atol=1e-13)
-    g = sk.MotionSpline(P, continuity="GC1", design_parameters=[[1.5, 2.5], [3.5, 4.5]])
+    g = sk.MotionSpline(P, continuity="GC1", design_parameters=[[1.5, 2.5], [3.5, 4.5]], method="qb")
     np.testing.assert_allclose(g.matrices(ts), m.matrices(ts), atol=1e-13)
-    other = sk.MotionSpline(P, design_parameters=[[1.2, 2.9], [3.7, 4.1]])
+    other = sk.MotionSpline(P, design_parameters=[[1.2, 2.9], [3.7, 4.1]], method="qb")
     np.testing.assert_allclose(other.matrices(other.params), P, atol=1e-10)
     assert np.abs(other.matrices(ts) - m.matrices(ts)).max() > 1e-3
 
 
 def test_end_poses_shape_the_ends_only() -> None:
     P = np.array([pose(np.array([0.3, 0.1, 0.5]) * i, np.array([i, np.sin(i), 0.2 * i])) for i in range(7)])
-    m = sk.MotionSpline(P)
+    m = sk.MotionSpline(P, method="qb")
     ends = np.stack([pose(np.array([0.1, 0.05, 0.25]), np.array([0.4, 0.6, 0.1])), pose(np.array([1.6, 0.5, 2.6]), np.array([5.5, -0.5, 1.1]))])
-    e = sk.MotionSpline(P, end_poses=ends)
+    e = sk.MotionSpline(P, end_poses=ends, method="qb")
     np.testing.assert_allclose(e.matrices(e.params), P, atol=1e-10)
     ts = np.linspace(2.0, 4.0, 9)  # the middle segment does not change
     np.testing.assert_allclose(e.matrices(ts), m.matrices(ts), atol=1e-12)
@@ -161,8 +161,8 @@ def test_end_poses_shape_the_ends_only() -> None:
 
 def test_parameter_rules() -> None:
     P = np.array([pose(np.array([0.0, 0.0, 0.4]) * i, np.array([2.0 * i, 0.3 * i * i, 0.2 * i])) for i in range(5)])
-    np.testing.assert_array_equal(sk.MotionSpline(P, "uniform").params, np.arange(5.0))
-    chord = sk.MotionSpline(P, "chord", length_scale=2.0)
+    np.testing.assert_array_equal(sk.MotionSpline(P, "uniform", method="qb").params, np.arange(5.0))
+    chord = sk.MotionSpline(P, "chord", length_scale=2.0, method="qb")
     t = chord.params
     assert t[0] == 0.0 and np.all(np.diff(t) > 0)
     steps = [np.hypot(0.4, np.linalg.norm(P[i + 1, :3, 3] - P[i, :3, 3]) / 2.0) for i in range(4)]
@@ -179,25 +179,25 @@ def test_the_kinematic_image_is_chosen_from_the_data() -> None:
         T = np.eye(4)
         T[:3, :3], T[:3, 3] = R, centre - R @ centre  # turns about the centre
         spherical.append(T)
-    m = sk.MotionSpline(np.array(spherical))
+    m = sk.MotionSpline(np.array(spherical), method="qb")
     assert m.image == "sphere"
     np.testing.assert_allclose(m.matrices(m.params), spherical, atol=1e-10)
     # every pose keeps the centre fixed, and so does the motion
     np.testing.assert_allclose(m.points(np.linspace(0, 6, 13), centre), np.tile(centre, (13, 1)), atol=1e-10)
     planar = np.array([pose(np.array([0, 0, 0.5 * i + 0.1 * i * i]), np.array([i, np.cos(i), 0.0])) for i in range(7)])
-    mp = sk.MotionSpline(planar)
+    mp = sk.MotionSpline(planar, method="qb")
     assert mp.image == "cylinder"
     path = mp.points(np.linspace(0, 6, 13), [[0.3, 0.2, 0.0], [0.0, 0.0, 1.0]])
     np.testing.assert_allclose(path[:, 0, 2], 0.0, atol=1e-12)  # stays in its plane
     np.testing.assert_allclose(path[:, 1, 2], 1.0, atol=1e-12)
     with pytest.raises(sk.DegenerateError):
-        sk.MotionSpline(planar, image="study")
+        sk.MotionSpline(planar, image="study", method="qb")
 
 
 def test_shipped_poses(ur5_poses: dict[str, object]) -> None:
     P = np.asarray(ur5_poses["poses"])
     t = np.asarray(ur5_poses["params"])
-    m = sk.MotionSpline(P, t)
+    m = sk.MotionSpline(P, t, method="qb")
     np.testing.assert_allclose(m.matrices(t), P, atol=1e-12)
     for left, right in zip(m.segments[:-1], m.segments[1:]):
         tj = left.params[2]
@@ -209,7 +209,7 @@ def test_poses_quality_and_pickling(ur5_poses: dict[str, object]) -> None:
 
     P = np.asarray(ur5_poses["poses"])
     t = np.asarray(ur5_poses["params"])
-    m = sk.MotionSpline(P, t, continuity="GC1", design_parameters=None)
+    m = sk.MotionSpline(P, t, continuity="GC1", design_parameters=None, method="qb")
     np.testing.assert_allclose(m.poses, P, atol=1e-12)
     q = m.quality()
     assert set(q) == {
@@ -226,6 +226,6 @@ def test_poses_quality_and_pickling(ur5_poses: dict[str, object]) -> None:
     ts = np.linspace(t[0], t[-1], 77)
     np.testing.assert_array_equal(back.matrices(ts), m.matrices(ts))
     ends = m.matrices([0.3, t[-1] - 0.3])
-    e = sk.MotionSpline(P, t, design_parameters=[[1.0, 1.5], [2.2, 3.0], [3.7, 4.3]], end_poses=ends, image="study", max_speed_ratio=None)
+    e = sk.MotionSpline(P, t, design_parameters=[[1.0, 1.5], [2.2, 3.0], [3.7, 4.3]], end_poses=ends, image="study", max_speed_ratio=None, method="qb")
     back = pickle.loads(pickle.dumps(e))
     np.testing.assert_array_equal(back.matrices(ts), e.matrices(ts))

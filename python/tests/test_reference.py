@@ -40,9 +40,9 @@ def test_spline_vectors(reference: dict[str, Any], k: int) -> None:
     poses, params = np.array(case["poses"]), np.array(case["params"])
     # The vectors reproduce the paper's construction whatever its quality (the seven-pose
     # splines loop, which the default quality check rejects: see below), as in Rust.
-    auto = sk.MotionSpline(poses, params, continuity=case["continuity"], max_speed_ratio=None)
+    auto = sk.MotionSpline(poses, params, continuity=case["continuity"], max_speed_ratio=None, method="qb")
     assert auto.image == case["image"], f"{name}: automatic image"
-    m = sk.MotionSpline(poses, params, continuity=case["continuity"], image=case["image"], max_speed_ratio=None)
+    m = sk.MotionSpline(poses, params, continuity=case["continuity"], image=case["image"], max_speed_ratio=None, method="qb")
     assert m.continuity == case["continuity"].upper()
     scale = 1.0 + np.abs(poses[:, :3, 3]).max()
     ts = np.array(case["t"])
@@ -70,11 +70,11 @@ def test_default_quality_check_on_the_vectors(reference: dict[str, Any], k: int)
     poses, params = np.array(case["poses"]), np.array(case["params"])
     if case["name"].startswith("seven poses"):
         with pytest.raises(sk.DegenerateError, match="swings away between the poses") as info:
-            sk.MotionSpline(poses, params, continuity=case["continuity"])
+            sk.MotionSpline(poses, params, continuity=case["continuity"], method="qb")
         assert info.value.kind == "MotionSwings" and info.value.index is not None
         assert "change handedness" in str(info.value)
-        m = sk.MotionSpline(poses, params, continuity=case["continuity"], max_speed_ratio=None)
+        m = sk.MotionSpline(poses, params, continuity=case["continuity"], max_speed_ratio=None, method="qb")
         assert m.quality()["speed_ratio"] > 25.0
     else:
-        m = sk.MotionSpline(poses, params, continuity=case["continuity"])
+        m = sk.MotionSpline(poses, params, continuity=case["continuity"], method="qb")
         assert m.quality()["speed_ratio"] <= 25.0

@@ -469,9 +469,13 @@ impl PyMotionSpline {
                 Method::Qb => "cubic",
             };
             return Err(PyValueError::new_err(format!(
-                "{} {} an option of method=\"{other}\", not of method=\"{}\"",
+                "{} {} of method=\"{other}\", not of method=\"{}\"",
                 foreign.join(", "),
-                if foreign.len() == 1 { "is" } else { "are" },
+                if foreign.len() == 1 {
+                    "is an option"
+                } else {
+                    "are options"
+                },
                 method.name()
             )));
         }
