@@ -236,8 +236,8 @@ def _output_times(
             raise UsageError(f"--rate {args.rate:g} gives {count} poses; that is more than 50 million")
         return start + np.arange(count) / args.rate, f"at {args.rate:g} Hz"
     if args.count is not None:
-        if args.count < 2:
-            raise UsageError(f"--count must be at least 2, got {args.count}")
+        if not 2 <= args.count <= 50_000_000:
+            raise UsageError(f"--count must be from 2 to 50 million, got {args.count}")
         return np.linspace(start, end, args.count), "evenly spaced over the span"
     path = Path(args.times)
     ts, lines = tio._times_with_lines(path)
@@ -776,6 +776,16 @@ def _speed_limit(text: str) -> float | None:
     return value
 
 
+def _digits(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer from 1 to 17, got {text!r}") from None
+    if not 1 <= value <= 17:
+        raise argparse.ArgumentTypeError(f"expected an integer from 1 to 17, got {text!r}")
+    return value
+
+
 def _parser(prog: str) -> argparse.ArgumentParser:
     # -v before or after the command; the commands' copy has no default, so that it does not
     # undo a -v given before the command
@@ -883,7 +893,7 @@ def _parser(prog: str) -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--digits",
-        type=int,
+        type=_digits,
         default=12,
         metavar="D",
         help="significant digits of the numbers written (default 12; 17: exact)",

@@ -301,6 +301,10 @@ def test_version(capsys: pytest.CaptureFixture[str]) -> None:
             ["interpolate", "IN", "-o", "OUT", "--rate", "1", "--max-speed-ratio", "-3"],
             "expected a number > 0 or 'none'",
         ),
+        (
+            ["interpolate", "IN", "-o", "OUT", "--rate", "1", "--digits", "20"],
+            "expected an integer from 1 to 17",
+        ),
         (["frobnicate"], "invalid choice: 'frobnicate'"),
         ([], "the following arguments are required: COMMAND"),
     ],
@@ -319,6 +323,8 @@ def test_usage_errors_found_after_reading_exit_2(tmp_path: Path, capsys: pytest.
     assert status == 2
     status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "o.txt"), "--rate", "0")
     assert status == 2 and "--rate must be a positive number" in err
+    status, _, err = call(capsys, "interpolate", str(src), "-o", str(tmp_path / "o.txt"), "--count", "1")
+    assert status == 2 and "--count must be from 2 to 50 million" in err
     status, _, err = call(
         capsys,
         "interpolate",
