@@ -169,10 +169,6 @@ def _build(
         kwargs["max_speed_ratio"] = max_speed_ratio
     try:
         return MotionSpline(traj.poses, params, **kwargs)
-    except TypeError as e:
-        if kwargs and "keyword" in str(e):
-            raise UsageError(f"this build of study_kinematics does not take {', '.join(kwargs)}: {e}") from e
-        raise
     except StudyError as e:
         where = ""
         if (
@@ -452,15 +448,15 @@ def interpolate(args: argparse.Namespace) -> int:
     w, tw, v, tv = _speeds(motion, lo, hi, n)
     quality = motion.quality()
     unit = "s" if traj.times is not None else "parameter unit"
-    method = getattr(motion, "method", None)
-    ends = getattr(motion, "ends", None)
-    if method is not None and ends is not None:
-        method += f", {ends[0]} ends" if ends[0] == ends[1] else f", ends {ends[0]} and {ends[1]}"
+    construction: str = motion.method
+    if motion.ends is not None:
+        start_end, end_end = (e if isinstance(e, str) else "given-twist" for e in motion.ends)
+        construction += f", {start_end} ends" if start_end == end_end else f", ends {start_end} and {end_end}"
 
     span = f", {hi - lo:.6g} {unit}" + (_rate_text(traj.times) if traj.times is not None else "")
     print(f"read {inp} ({traj.format}): {n} poses{span}")
     print(
-        f"motion: {how}{f' ({method})' if method else ''} on the {motion.image} image, "
+        f"motion: {how} ({construction}) on the {motion.image} image, "
         f"{len(motion.segments)} segments, in {built * 1e3:.1f} ms"
     )
     files = " and ".join(str(p) for p in written)
@@ -479,9 +475,12 @@ def interpolate(args: argparse.Namespace) -> int:
         print(f"  (the motion's parameter is the time minus {_fmt_time(t_offset)} s)")
     if plot is not None:
         start = time.perf_counter()
-        kind = getattr(motion, "method", "qb")
         fig = _figure(
-            plot, motion, traj, t_offset, f"{inp.name}: {n} poses, {kind} motion on the {motion.image} image"
+            plot,
+            motion,
+            traj,
+            t_offset,
+            f"{inp.name}: {n} poses, {motion.method} motion on the {motion.image} image",
         )
         with tio._atomic_files([Path(args.plot)]) as (f,):
             fig.savefig(f, format="png", dpi=120)
@@ -533,9 +532,8 @@ def _image(traj: tio.Trajectory) -> str:
     sphere, planar = _image_residuals(traj.poses)
     fits = f"residuals relative to the data's size: spherical {sphere:.2g}, planar {planar:.2g}"
     params = traj.times - traj.times[0] if traj.times is not None else None
-    qb: dict[str, Any] = {"method": "qb"}  # the construction that chooses an image
-    try:
-        image = MotionSpline(traj.poses, params, max_speed_ratio=None, **qb).image
+    try:  # the QB construction chooses an image (the cubic one works on every image alike)
+        image = MotionSpline(traj.poses, params, method="qb", max_speed_ratio=None).image
     except StudyError as e:
         # Decided from the fits, with the library's tolerance of recognition (1e-9)
         image = "sphere" if sphere < 1e-9 else "cylinder" if planar < 1e-9 else "study"
@@ -652,7 +650,7 @@ def demo(poses_path: str | None, out: str | None, speed: bool, prog: str = PROG)
         print(f"cannot build the motion: {type(e).__name__}: {e}", file=sys.stderr)
         return 1
     built = time.perf_counter() - start
-    method = getattr(motion, "method", "qb")
+    method = motion.method
     shape = "quartic QB-curves" if method == "qb" else "cubic in Study coordinates"
     print(
         f"\n{motion.continuity} motion ({method} construction) on the {motion.image} image: "
