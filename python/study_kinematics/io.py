@@ -477,13 +477,17 @@ def _data_lines(text: str, sep: str | None, start: int = 0, progress: Progress |
     return _Table(rows, numbers)
 
 
+def _values(n: int) -> str:
+    return "1 value" if n == 1 else f"{n} values"
+
+
 def _numbers(path: str, table: _Table, count: int, columns: str, fmt: str) -> NDArray[np.float64]:
     """The fields as an ``(N, count)`` float array; a line with another number of fields, a
     field that is not a number and a number that is not finite are errors naming the line."""
     for fields, no in zip(table.rows, table.lines):
         if len(fields) != count:
             raise TrajectoryError(
-                path, f"{len(fields)} values, a {fmt} line has {count} ({columns})", line=no
+                path, f"{_values(len(fields))}, a {fmt} line has {count} ({columns})", line=no
             )
     if not table.rows:
         return np.zeros((0, count))
@@ -719,7 +723,7 @@ def _read_euroc(
             if len(fields) < 8:
                 raise TrajectoryError(
                     path,
-                    f"{len(fields)} values, an EuRoC line has at least 8 ({columns.replace(' ', ', ')})",
+                    f"{_values(len(fields))}, an EuRoC line has at least 8 ({columns.replace(' ', ', ')})",
                     line=no,
                 )
         ns = np.zeros(len(table.rows), dtype=np.int64)
@@ -844,7 +848,7 @@ def _read_csv(
         for fields, no in zip(table.rows, table.lines):
             if len(fields) != len(names):
                 raise TrajectoryError(
-                    path, f"{len(fields)} values under a header of {len(names)} columns", line=no
+                    path, f"{_values(len(fields))} under a header of {len(names)} columns", line=no
                 )
         picked = _Table([[f[k] for k in wanted] for f in table.rows], table.lines)
         cols = " ".join(names[k] for k in wanted)
