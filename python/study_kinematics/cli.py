@@ -137,7 +137,8 @@ def _read(args: argparse.Namespace) -> tio.Trajectory:
     path, fmt, times, duplicates = args.input, args.input_format, args.input_times, args.duplicates
     if times is not None and fmt not in (None, "kitti", "npy"):
         raise UsageError(f"--input-times is for kitti and npy input, not {fmt}")
-    with ProgressBar(f"reading {Path(path).name}") as bar, _warnings_as_lines(args.prog):
+    # the bar is cleared before the warnings are printed
+    with _warnings_as_lines(args.prog), ProgressBar(f"reading {Path(path).name}") as bar:
         try:
             guessed = tio.guess_format(path) if fmt is None else fmt
         except tio.UnknownFormatError as e:
