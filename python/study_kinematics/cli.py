@@ -70,23 +70,32 @@ class DataError(Exception):
 # Progress bar
 
 
+PROGRESS_DELAY = 1.0
+"""Seconds of work before a progress bar is drawn."""
+
+
 class ProgressBar:
     """A one-line progress bar on a terminal's stderr, for work that takes a while.
 
     Called as ``bar(done, total)``. Nothing is drawn unless ``stream`` is a terminal, nor before
-    ``delay`` seconds have passed since the bar was made, so short work and redirected output
-    stay clean. ``close()`` (or leaving the ``with`` block) clears the line.
+    ``delay`` seconds (default :data:`PROGRESS_DELAY`) have passed since the bar was made, so
+    short work and redirected output stay clean. ``close()`` (or leaving the ``with`` block) clears the line.
     """
 
     WIDTH = 30
 
     def __init__(
-        self, label: str, stream: TextIO | None = None, *, delay: float = 1.0, enabled: bool | None = None
+        self,
+        label: str,
+        stream: TextIO | None = None,
+        *,
+        delay: float | None = None,
+        enabled: bool | None = None,
     ):
         self.label = label
         self.stream = stream if stream is not None else sys.stderr
         self.enabled = self.stream.isatty() if enabled is None else enabled
-        self.delay = delay
+        self.delay = PROGRESS_DELAY if delay is None else delay
         self.start = time.monotonic()
         self.drawn_at: float | None = None
 
@@ -94,8 +103,11 @@ class ProgressBar:
         if not self.enabled:
             return
         now = time.monotonic()
-        if now - self.start < self.delay or (self.drawn_at is not None and now - self.drawn_at < 0.1):
-            return
+        finished = done >= total
+        if now - self.start < self.delay or (
+            not finished and self.drawn_at is not None and now - self.drawn_at < 0.1
+        ):
+            return  # too early, or drawn less than 0.1 s ago (the end is always drawn)
         frac = min(max(done / total, 0.0), 1.0) if total > 0 else 1.0
         filled = int(frac * self.WIDTH)
         self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (self.WIDTH - filled)}] {frac * 100:3.0f}%")

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import io as stdio
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -597,26 +596,17 @@ def test_progress_bar_only_on_a_terminal_and_after_the_delay() -> None:
     assert piped.getvalue() == ""
 
 
-def test_progress_bar_is_not_drawn_when_stderr_is_not_a_terminal(tmp_path: Path) -> None:
+@pytest.mark.parametrize("tty", [True, False])
+def test_the_command_draws_progress_only_on_a_terminal(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, tty: bool
+) -> None:
     t, P = screw_motion(61)
     src = write_tum(tmp_path / "a.txt", t, P)
-    env = dict(os.environ, COLUMNS="80")
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "study_kinematics",
-            "interpolate",
-            str(src),
-            "-o",
-            str(tmp_path / "b.txt"),
-            "--rate",
-            "20000",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env=env,
-    )
-    assert r.returncode == 0, r.stderr
-    assert "\r" not in r.stderr and r.stderr == ""
+    monkeypatch.setattr(cli, "PROGRESS_DELAY", 0.0)  # as if every step took over a second
+    err = FakeTerminal(tty)
+    monkeypatch.setattr(sys, "stderr", err)
+    assert cli.main(["interpolate", str(src), "-o", str(tmp_path / "b.txt"), "--rate", "200000"]) == 0
+    if tty:
+        assert "\rwriting b.txt [" in err.getvalue() and "100%" in err.getvalue()
+    else:
+        assert err.getvalue() == ""
