@@ -62,12 +62,13 @@ CRATE="$CARGO_TARGET_DIR/package/study-core-$VERSION.crate"
 [ -f "$CRATE" ] || fail "no $CRATE after cargo package"
 "${CONTENTS[@]}" crate "$CRATE"
 
-step "crate: the unpacked archive's tests (few proptest cases: the laws ran already)"
+step "crate: the unpacked archive's tests, optimised (few proptest cases: the laws ran already)"
 # --touch: fresh modification times, so that cargo rebuilds the unpacked sources (the
-# archive's are fixed); the dependencies come from the shared target directory.
+# archive's are fixed); the dependencies come from the shared target directory. --release:
+# the numeric tests run 20x faster optimised, which more than pays for the optimised build.
 tar -xzf "$CRATE" -C "$WORK" --touch
 (cd "$WORK/study-core-$VERSION" && PROPTEST_CASES="${CHECK_PACKAGES_PROPTEST_CASES:-16}" \
-    cargo test --locked --features serde --quiet)
+    cargo test --release --locked --features serde --quiet)
 
 step "crate: the unpacked archive builds for thumbv7em-none-eabihf (no_std, libm)"
 rustup target add thumbv7em-none-eabihf >/dev/null 2>&1 || true
