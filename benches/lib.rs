@@ -149,7 +149,56 @@ pub fn isometries(n: usize, seed: u64) -> Vec<Isometry3<f64>> {
         .collect()
 }
 
-/// The C¹ motion through `n` poses of the walk at the parameters `0, 1, …, n - 1`.
+/// The default (cubic) motion through `n` poses of the walk at the parameters `0, 1, …, n - 1`.
+///
+/// # Panics
+/// If the motion cannot be built (it can for the shipped seed).
+#[must_use]
+pub fn cubic_motion<T: Real>(n: usize) -> MotionSpline<T> {
+    let poses = poses::<T>(n, SEED);
+    MotionSpline::new(&poses, None, &MotionOptions::default()).expect("motion builds")
+}
+
+/// The floor of the cubic construction: a cubic in `R^8` by Horner in a local parameter, then
+/// eq. (7), stored. `coeffs[k]` is the coefficient of `u^k`, `u = (t - start) * inv_span`.
+pub fn cubic_floor_loop(
+    coeffs: &[[f64; 8]; 4],
+    start: f64,
+    inv_span: f64,
+    ts: &[f64],
+    out: &mut [[[f64; 4]; 4]],
+) {
+    for (t, o) in ts.iter().zip(out.iter_mut()) {
+        let u = (*t - start) * inv_span;
+        let mut a = coeffs[3];
+        for k in (0..3).rev() {
+            for i in 0..8 {
+                a[i] = a[i] * u + coeffs[k][i];
+            }
+        }
+        *o = study_to_matrix(&a);
+    }
+}
+
+/// Power-basis coefficients of the first cubic of a cubic motion (real data for
+/// [`cubic_floor_loop`]), over the motion's range like [`floor_coefficients`].
+#[must_use]
+pub fn cubic_floor_coefficients(m: &MotionSpline<f64>) -> ([[f64; 8]; 4], f64, f64) {
+    let b = m.segments()[0].control_points();
+    let mut c = [[0.0; 8]; 4];
+    for i in 0..8 {
+        let (b0, b1, b2, b3) = (b[0][i], b[1][i], b[2][i], b[3][i]);
+        c[0][i] = b0;
+        c[1][i] = 3.0 * (b1 - b0);
+        c[2][i] = 3.0 * (b2 - 2.0 * b1 + b0);
+        c[3][i] = b3 - 3.0 * b2 + 3.0 * b1 - b0;
+    }
+    let (lo, hi) = m.parameter_range();
+    (c, lo, 1.0 / (hi - lo))
+}
+
+/// The C¹ motion of the paper's Algorithm 1 through `n` poses of the walk at the parameters
+/// `0, 1, …, n - 1`.
 ///
 /// # Panics
 /// If the motion cannot be built (it can for the shipped seed).

@@ -13,8 +13,9 @@ use nalgebra::Matrix4;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 use study_benches::{
-    SEED, dual_quaternions, floor_coefficients, floor_loop, isometries, lerp_slerp_into, motion,
-    motion_parameters, sclerp_into,
+    SEED, cubic_floor_coefficients, cubic_floor_loop, cubic_motion, dual_quaternions,
+    floor_coefficients, floor_loop, isometries, lerp_slerp_into, motion, motion_parameters,
+    sclerp_into,
 };
 use study_core::{MotionCurve, MotionSpline, Real, Segment, matrices_into_threads};
 
@@ -189,6 +190,26 @@ fn summary(n: usize, rounds: usize) {
         )
         .expect("in range")
     };
+    let cubic = cubic_motion::<f64>(POSES);
+    let ts_cubic = motion_parameters(&cubic, n, true);
+    let (ccoeffs, cstart, cinv) = cubic_floor_coefficients(&cubic);
+    let mut ours_cubic = || {
+        cubic
+            .matrices_into(
+                black_box(&ts_cubic),
+                black_box(&mut out_ptr.borrow_mut()[..]),
+            )
+            .expect("in range")
+    };
+    let mut cubic_floor = || {
+        cubic_floor_loop(
+            black_box(&ccoeffs),
+            cstart,
+            cinv,
+            black_box(&ts_cubic),
+            &mut out_ptr.borrow_mut()[..],
+        )
+    };
     let mut floor = || {
         floor_loop(
             black_box(&coeffs),
@@ -216,6 +237,8 @@ fn summary(n: usize, rounds: usize) {
         rounds,
         &mut [
             &mut ours,
+            &mut ours_cubic,
+            &mut cubic_floor,
             &mut ours_unsorted,
             &mut ours32,
             &mut ours32_unsorted,
@@ -228,6 +251,8 @@ fn summary(n: usize, rounds: usize) {
     let ns = |d: Duration| d.as_secs_f64() * 1e9 / n as f64;
     let names = [
         "study-core matrices_into f64, sorted",
+        "study-core matrices_into f64, sorted, cubic (the default)",
+        "cubic floor: Horner R^8 (degree 3) + eq. (7), f64",
         "study-core matrices_into f64, unsorted",
         "study-core matrices_into f32, sorted",
         "study-core matrices_into f32, unsorted",
@@ -237,7 +262,7 @@ fn summary(n: usize, rounds: usize) {
         "study-core matrices_into_threads f64, sorted (all cores)",
     ];
     let ours_ns = ns(t[0]);
-    let (floor_ns, sclerp_ns, lerp_ns) = (ns(t[4]), ns(t[5]), ns(t[6]));
+    let (floor_ns, sclerp_ns, lerp_ns) = (ns(t[6]), ns(t[7]), ns(t[8]));
     println!();
     if n < BATCH {
         println!("(smoke test of the summary: small batch, numbers not meaningful)");
@@ -270,6 +295,17 @@ fn summary(n: usize, rounds: usize) {
     if n < BATCH {
         return;
     }
+    let cubic_within = ns(t[1]) / ns(t[2]);
+    println!(
+        "study-core f64 sorted batch of the default (cubic) motion: {cubic_within:.2}x the cubic \
+         floor (goal <= 1.3: {}), {:.2}x faster than nalgebra ScLERP",
+        if cubic_within <= 1.3 {
+            "met"
+        } else {
+            "NOT met"
+        },
+        sclerp_ns / ns(t[1])
+    );
     let within = ours_ns / floor_ns;
     let faster = sclerp_ns / ours_ns;
     println!(
