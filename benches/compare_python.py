@@ -833,7 +833,7 @@ def report(
         c = checks[p.key]
         add(f"| {p.label} | {c['knot_error']:.1e} | {c['frame_deviation']:.1e} |")
     add("")
-    add("### Targets of issue 5")
+    add("### Targets (issue 11: the default cubic construction; issue 5 before it)")
     add("")
     if rust_ns is not None:
         r = ours * 1e9 / rust_ns
@@ -847,7 +847,7 @@ def report(
                 f"- Python `matrices(ts, out=buf)` (one buffer, as the Rust batch is timed) / "
                 f"Rust batch: {r:.2f} (goal ≤ 2: {_goal(r <= 2.0)})."
             )
-    for key, goal in (("scipy", 20.0), ("pytransform3d", 30.0)):
+    for key, goal in (("scipy", 30.0), ("pytransform3d", 100.0)):
         if key in evaluation:
             r = evaluation[key]["s_per_pose"] / ours
             line = f"- faster than {key}: {r:.2f}x (goal ≥ {goal:g}: {_goal(r >= goal)})"
@@ -860,7 +860,7 @@ def report(
             r = construction[("scipy", n)] / construction[("ours", n)]
             add(
                 f"- construction at {n:,} poses, scipy per pose / ours per pose: {r:.2f} "
-                f"(goal ≥ 5: {_goal(r >= 5.0)})."
+                f"(goal ≥ 20 at 1,001 poses: {_goal(r >= 20.0) if n == 1001 else 'no goal'})."
             )
     if missing:
         add("")

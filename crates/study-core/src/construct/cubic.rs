@@ -27,7 +27,7 @@
 //! independent of where the data lie.
 
 use crate::construct::algorithm1::check_parameters;
-use crate::construct::image::{Canonicalizer, PoseStatistics, study_frame_with};
+use crate::construct::image::{Canonicalizer, study_frame_of_positions};
 use crate::geometry::bezier::{elevate_cubic, split_cubic};
 use crate::geometry::quartic::Quartic;
 use crate::motion::quality::{gate, rate_floors};
@@ -202,9 +202,8 @@ pub(crate) fn build<T: Real>(
         });
     }
     let nodes = &mut nodes[..poses.len()];
-    let stats = PoseStatistics::new(poses);
-    let length = stats.unit_of_length();
-    let frame = study_frame_with(&stats);
+    let frame = study_frame_of_positions(poses);
+    let length = frame.scale;
     let canonical = Canonical {
         forward: FrameChange::new(&frame.fixed, &frame.moving),
         back: FrameChange::new(&frame.fixed.inverse(), &frame.moving.inverse()),
@@ -243,8 +242,14 @@ pub(crate) fn build<T: Real>(
     } else {
         solve_open(params, nodes, options, v0, vn);
     }
+    // Back to Study coordinates, points and slopes alike (the map is linear): then every
+    // segment's control points are formed there.
+    for node in nodes.iter_mut() {
+        node.point = canonical.to_study(&node.point);
+        node.slope = canonical.to_study(&node.slope);
+    }
     for i in 0..n {
-        let segment = segment(params, &nodes[i], &nodes[i + 1], i, &canonical);
+        let segment = segment(params, &nodes[i], &nodes[i + 1], i);
         if let Some(limit) = limit {
             let floors = rate_floors(&segment, poses, params, length);
             gate(&segment, i, limit, length, floors)?;
@@ -508,17 +513,17 @@ fn solve_periodic<T: Real>(params: &[T], nodes: &mut [CubicNode<T>], sign: T) {
     nodes[m].slope = nodes[0].slope.map(|v| sign * v);
 }
 
-/// Step 3: the segment over `[t_i, t_{i+1}]`: the cubic Hermite piece of the two nodes as
-/// Bézier points `y_i, y_i + h k_i / 3, y_{i+1} - h k_{i+1} / 3, y_{i+1}`, carried back to
-/// Study coordinates (a linear map: the same curve), split at the middle of the interval and
-/// stored as quartics (degree elevation, exact), so that every construction's segments are
-/// evaluated alike.
+/// Step 3: the segment over `[t_i, t_{i+1}]` of two nodes (in Study coordinates): the cubic
+/// Hermite piece as Bézier points `y_i, y_i + h k_i / 3, y_{i+1} - h k_{i+1} / 3, y_{i+1}`,
+/// split at the middle of the interval and stored as quartics (degree elevation, exact), so
+/// that every construction's segments are evaluated alike. Both pieces get one scale (the
+/// largest control coordinate of the cubic becomes 1; the halves' points are convex
+/// combinations of the cubic's, so none exceeds 1).
 fn segment<T: Real>(
     params: &[T],
     left: &CubicNode<T>,
     right: &CubicNode<T>,
     i: usize,
-    canonical: &Canonical<T>,
 ) -> Segment<T> {
     let (t0, t1) = (params[i], params[i + 1]);
     let third = (t1 - t0) / T::from_f64(3.0);
@@ -528,8 +533,13 @@ fn segment<T: Real>(
         core::array::from_fn(|c| y0[c] + third * k0[c]),
         core::array::from_fn(|c| y1[c] - third * k1[c]),
         *y1,
-    ]
-    .map(|y| canonical.to_study(&y));
+    ];
+    let big = b.iter().flatten().fold(T::ZERO, |m, v| m.max(v.abs()));
+    let scale = if big > T::ZERO && big.is_finite() {
+        T::ONE / big
+    } else {
+        T::ONE
+    };
     let mid = t0 + (t1 - t0) * T::HALF;
     let [l, r] = split_cubic(&b);
     let mut control_points = [[T::ZERO; 8]; 5];
@@ -537,8 +547,8 @@ fn segment<T: Real>(
     Segment {
         knots: [t0, mid, t1],
         pieces: [
-            Quartic::from_bezier(t0, mid, elevate_cubic(&l)),
-            Quartic::from_bezier(mid, t1, elevate_cubic(&r)),
+            Quartic::from_scaled_bezier(t0, mid, elevate_cubic(&l), scale),
+            Quartic::from_scaled_bezier(mid, t1, elevate_cubic(&r), scale),
         ],
         control_points,
         method: Method::Cubic,

@@ -454,6 +454,25 @@ pub(crate) fn study_frame_with<T: Real>(stats: &PoseStatistics<T>) -> CanonicalF
     }
 }
 
+/// [`study_frame`] from the positions alone (what the cubic construction needs: no rotation
+/// statistics).
+pub(crate) fn study_frame_of_positions<T: Real>(poses: &[Displacement<T>]) -> CanonicalFrame<T> {
+    let mean = mean_translation(poses);
+    let l = largest_distance(poses, &mean);
+    CanonicalFrame {
+        kind: ImageKind::Study,
+        fixed: Displacement::from_translation(mean.map(|v| -v)),
+        moving: Displacement::identity(),
+        residual: T::ZERO,
+        worst_pose: 0,
+        scale: if l > T::ZERO && l.is_finite() {
+            l
+        } else {
+            T::ONE
+        },
+    }
+}
+
 /// The [`length_scale`], or 1 if the positions coincide.
 #[cfg(feature = "alloc")]
 pub(crate) fn unit_of_length<T: Real>(poses: &[Displacement<T>]) -> T {

@@ -89,7 +89,7 @@ impl<T: Real, const D: usize> Quartic<T, D> {
     /// The curve with the Bézier control points `b_0 … b_4` over `[t_start, t_end]`,
     /// rescaled so that the largest control coordinate has magnitude 1 (a projective curve:
     /// the scale is free).
-    pub(crate) fn from_bezier(t_start: T, t_end: T, mut b: [[T; D]; 5]) -> Self {
+    pub(crate) fn from_bezier(t_start: T, t_end: T, b: [[T; D]; 5]) -> Self {
         // The largest magnitude, per coordinate first (independent chains, vectorised).
         let mut lanes = [T::ZERO; D];
         for c in &b {
@@ -103,17 +103,20 @@ impl<T: Real, const D: usize> Quartic<T, D> {
         } else {
             T::ONE
         };
-        for (k, c) in b.iter_mut().enumerate() {
-            let w = s * T::from_f64(BINOM4[k]);
-            for v in c.iter_mut() {
-                *v *= w;
-            }
-        }
+        Self::from_scaled_bezier(t_start, t_end, b, s)
+    }
+
+    /// The curve with the Bézier control points `scale · b_k` over `[t_start, t_end]`.
+    pub(crate) fn from_scaled_bezier(t_start: T, t_end: T, b: [[T; D]; 5], scale: T) -> Self {
+        let weighted = core::array::from_fn(|k| {
+            let w = scale * T::from_f64(BINOM4[k]);
+            b[k].map(|v| v * w)
+        });
         Self {
             start: t_start,
             end: t_end,
             inv_span: T::ONE / (t_end - t_start),
-            weighted: b,
+            weighted,
         }
     }
 
