@@ -449,7 +449,14 @@ def interpolate(args: argparse.Namespace) -> int:
             written = tio.write(out, motion)
         else:
             written = tio.write(
-                out, poses_out, times_out, fmt, times_path=times_file, digits=args.digits, progress=bar
+                out,
+                poses_out,
+                times_out,
+                fmt,
+                times_path=times_file,
+                description=f"{len(ts)} poses of a {motion.method} motion through the poses of {inp.name}",
+                digits=args.digits,
+                progress=bar,
             )
     wrote = time.perf_counter() - start
 

@@ -549,7 +549,9 @@ def test_a_saved_motion_is_evaluated_as_saved(tmp_path: Path, capsys: pytest.Cap
     assert status == 0, err
     assert "motion: the saved motion" in out
     back = tio.read(tmp_path / "o.json")
-    assert back.format == "json"
+    assert (
+        back.format == "json" and back.description == "17 poses of a cubic motion through the poses of m.json"
+    )
     np.testing.assert_array_equal(back.poses, m.matrices(np.linspace(*m.parameter_range, 17)))
     status, out, err = call(
         capsys,
