@@ -53,10 +53,66 @@ def pose(axis: Any, angle: float, p: Any) -> np.ndarray:
 # --- the figures -------------------------------------------------------------------------
 
 
+def angular_speed(matrices: Callable[[np.ndarray], np.ndarray], ts: np.ndarray) -> np.ndarray:
+    """|ω| of a motion given by its matrices, by central differences (the same rule for every
+    motion compared, ours and scipy's)."""
+    h = 1e-5 * (ts[-1] - ts[0])
+    inner = np.clip(ts, ts[0] + h, ts[-1] - h)
+    Ra, Rb = matrices(inner + h)[:, :3, :3], matrices(inner - h)[:, :3, :3]
+    rel = np.einsum("nji,njk->nik", Rb, Ra)
+    return np.asarray(Rotation.from_matrix(rel).magnitude() / (2 * h))
+
+
+def constructions() -> Figure:
+    """The default (cubic) against the paper's Algorithm 1 on the pick-and-place cycle, with
+    scipy's splines for reference."""
+    P, t = load("pick_and_place.json")
+    cubic = sk.MotionSpline(P, t)
+    qb = sk.MotionSpline(P, t, method="qb", max_speed_ratio=None)
+    fig = Figure(figsize=(12.0, 7.6), layout="constrained")
+    grid = fig.add_gridspec(2, 2, height_ratios=(2.0, 1.0))
+    ts = np.linspace(t[0], t[-1], 6000)
+    for col, (m, label) in enumerate(
+        ((qb, 'method="qb" (Algorithm 1), built with max_speed_ratio=None'), (cubic, "the default, method=\"cubic\""))
+    ):
+        ax = fig.add_subplot(grid[0, col], projection="3d")
+        path = m.points(ts, [0.0, 0.0, 0.0])
+        ax.plot(path[:, 0], path[:, 1], path[:, 2], color="black", linewidth=1.0, label="path of the flange origin")
+        draw_frames(ax, P, 0.06, linewidth=2.0, alpha=1.0)
+        ax.scatter(P[:, 0, 3], P[:, 1, 3], P[:, 2, 3], color="black", s=14, depthshade=False, label="the poses")
+        equal_3d(ax, np.concatenate([path, P[:, :3, 3]]))
+        ax.legend(fontsize=8, loc="upper left")
+        ax.set_title(f"{label}\ncertified speed ratio ≤ {m.quality()['speed_ratio_upper']:.3g}", fontsize=10)
+    rot = RotationSpline(t, Rotation.from_matrix(P[:, :3, :3]))
+    pos = CubicSpline(t, P[:, :3, 3])
+
+    def scipy_matrices(x: np.ndarray) -> np.ndarray:
+        out = np.tile(np.eye(4), (len(x), 1, 1))
+        out[:, :3, :3] = rot(x).as_matrix()
+        out[:, :3, 3] = pos(x)
+        return out
+
+    ax = fig.add_subplot(grid[1, :])
+    for f, label, style in (
+        (qb.matrices, "Algorithm 1", dict(color="tab:red", linewidth=1.0)),
+        (cubic.matrices, "the cubic (default)", dict(color="black", linewidth=1.6)),
+        (scipy_matrices, "scipy RotationSpline + CubicSpline", dict(color="tab:blue", linewidth=1.0, linestyle="--")),
+    ):
+        ax.plot(ts, angular_speed(f, ts), label=label, **style)
+    for ti in t:
+        ax.axvline(ti, color="0.85", linewidth=0.6, zorder=0)
+    ax.set_yscale("log")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("angular speed (rad/s)")
+    ax.legend(fontsize=8, loc="upper right")
+    fig.suptitle("A UR5e pick-and-place cycle (tests/data/pick_and_place.json): Algorithm 1 loops, the cubic does not")
+    return fig
+
+
 def ur5e_motion() -> Figure:
     """The C1 motion through the shipped UR5e poses, in the manner of the paper's Figure 3."""
     P, t = load("poses.json")
-    m = sk.MotionSpline(P, t)
+    m = sk.MotionSpline(P, t, method="qb")
     return plot_motion(
         m,
         poses=P,
@@ -70,7 +126,7 @@ def ur5e_motion() -> Figure:
 def c1_vs_gc1() -> Figure:
     """GC1 (the paper's plain choice) against C1 (the default), same poses and parameters."""
     P, t = load("poses.json")
-    motions = [sk.MotionSpline(P, t, continuity=c) for c in ("GC1", "C1")]
+    motions = [sk.MotionSpline(P, t, continuity=c, method="qb") for c in ("GC1", "C1")]
     fig = Figure(figsize=(11.0, 7.0), layout="constrained")
     grid = fig.add_gridspec(2, 2, height_ratios=(1.0, 1.1))
     joint = float(motions[0].segments[0].params[2])
@@ -128,8 +184,8 @@ def frame_invariance() -> Figure:
     # The frames of the guide's section 4: a new base frame and a tool 0.3 m from the flange.
     F = pose([0.0, 0.0, 1.0], 1.0, [1.0, 2.0, 0.5])
     G = pose([0.3, -0.5, 0.2], 0.6, [0.0, 0.0, 0.3])
-    ours = sk.MotionSpline(P, t).matrices(ts)
-    ours_fg = sk.MotionSpline(F @ P @ G, t).matrices(ts)
+    ours = sk.MotionSpline(P, t, method="qb").matrices(ts)
+    ours_fg = sk.MotionSpline(F @ P @ G, t, method="qb").matrices(ts)
     sp, sp_fg = scipy_motion(P, t)(ts), scipy_motion(F @ P @ G, t)(ts)
 
     def deviation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -152,7 +208,7 @@ def frame_invariance() -> Figure:
     worst_ours, worst_scipy = [], []
     for L in lengths:
         GL = pose([0.3, -0.5, 0.2], 0.6, [0.0, 0.0, L])
-        worst_ours.append(np.abs(sk.MotionSpline(F @ P @ GL, t).matrices(ts) - F @ ours @ GL).max())
+        worst_ours.append(np.abs(sk.MotionSpline(F @ P @ GL, t, method="qb").matrices(ts) - F @ ours @ GL).max())
         worst_scipy.append(np.abs(scipy_motion(F @ P @ GL, t)(ts) - F @ sp @ GL).max())
     ax = fig.add_subplot(1, 2, 2)
     ax.loglog(lengths, np.maximum(worst_ours, floor), "o-", color="black", label="study_kinematics")
@@ -185,7 +241,7 @@ def planar_poses() -> np.ndarray:
 def sphere_and_plane() -> Figure:
     sph, c = spherical_poses()
     pla = planar_poses()
-    ms, mp = sk.MotionSpline(sph), sk.MotionSpline(pla)
+    ms, mp = sk.MotionSpline(sph, method="qb"), sk.MotionSpline(pla, method="qb")
     fig = Figure(figsize=(11.0, 5.2), layout="constrained")
 
     ax = fig.add_subplot(1, 2, 1, projection="3d")
@@ -241,7 +297,7 @@ def loop() -> Figure:
         (("poses.json", "tests/data/poses.json: one handedness"), ("pick_and_place.json", "tests/data/pick_and_place.json: handedness changes"))
     ):
         P, t = load(name)
-        m = sk.MotionSpline(P, t, max_speed_ratio=None)
+        m = sk.MotionSpline(P, t, max_speed_ratio=None, method="qb")
         q = m.quality()
         ax = fig.add_subplot(grid[0, col], projection="3d")
         ts = np.linspace(t[0], t[-1], 4000)
@@ -266,7 +322,7 @@ def bernstein8(s: np.ndarray) -> np.ndarray:
 def rational_export() -> Figure:
     """The path of a tool point as exact rational Bézier curves of degree 8, one per segment."""
     P, t = load("poses.json")
-    m = sk.MotionSpline(P, t)
+    m = sk.MotionSpline(P, t, method="qb")
     X = np.array([0.0, 0.0, 0.1])
     fig = Figure(figsize=(11.0, 5.0), layout="constrained")
     ax = fig.add_subplot(1, 2, 1)
@@ -310,6 +366,7 @@ def rational_export() -> Figure:
 
 
 FIGURES: dict[str, Callable[[], Figure]] = {
+    "constructions.png": constructions,
     "ur5e_motion.png": ur5e_motion,
     "c1_vs_gc1.png": c1_vs_gc1,
     "frame_invariance.png": frame_invariance,
