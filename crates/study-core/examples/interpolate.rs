@@ -1,12 +1,15 @@
-//! The main job: interpolate the shipped UR5e poses (a six-joint sweep) with a C¹ rational
-//! motion and report what was checked.
+//! The main job: interpolate the shipped UR5e poses (a six-joint sweep) with the default
+//! cubic motion (C²), rest to rest, and the paper's Algorithm 1 (C¹ and GC¹), and report what
+//! was checked; then the pick-and-place cycle on which Algorithm 1 loops.
 //!
 //! Run with `cargo run --release -p study-core --example interpolate [-- poses.json]`.
 
 mod common;
 
 use std::time::Instant;
-use study_core::{Construction, Continuity, MotionCurve, MotionOptions, MotionSpline, QbOptions};
+use study_core::{
+    Construction, Continuity, End, Method, MotionCurve, MotionOptions, MotionSpline, QbOptions,
+};
 
 fn main() {
     if let Err(e) = run() {
@@ -24,27 +27,49 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     println!("{}", file.description);
     println!("{} poses, parameters {:?}", poses.len(), params);
 
-    for continuity in [Continuity::C1, Continuity::Gc1] {
-        let options = MotionOptions {
-            construction: Construction::Qb(QbOptions {
-                continuity,
-                ..QbOptions::default()
-            }),
-            ..MotionOptions::algorithm1()
-        };
+    let qb = |continuity| {
+        MotionOptions::qb(QbOptions {
+            continuity,
+            ..QbOptions::default()
+        })
+    };
+    let choices = [
+        ("cubic (the default), C²", MotionOptions::default()),
+        (
+            "cubic, rest to rest, C²",
+            MotionOptions::cubic_with_ends(End::Rest),
+        ),
+        ("Algorithm 1 (qb), C¹", qb(Continuity::C1)),
+        ("Algorithm 1 (qb), GC¹", qb(Continuity::Gc1)),
+    ];
+    for (name, options) in choices {
         let start = Instant::now();
         let motion = MotionSpline::new(&poses, Some(&params), &options)?;
         let built = start.elapsed();
+        let kind = match motion.method() {
+            Method::Cubic => "cubic",
+            Method::Qb => "quartic",
+        };
         println!(
-            "\n{continuity:?} motion on {} ({} quartic segments) built in {:.1} µs",
+            "\n{name} motion on {} ({} {kind} segments) built in {:.1} µs",
             motion.image(),
             motion.segments().len(),
             built.as_secs_f64() * 1e6
         );
+        if let Construction::Cubic(c) = options.construction
+            && c.start == End::Rest
+        {
+            let (t0, tn) = motion.parameter_range();
+            println!(
+                "  twist at the ends: |ξ(t_0)| = {:.1e}, |ξ(t_n)| = {:.1e}",
+                motion.twist(t0)?.norm(),
+                motion.twist(tn)?.norm()
+            );
+        }
         let q = motion.quality(64)?;
         println!(
-            "  quality: speed at most {:.2} x the chord (1.5 for a constant screw), closest approach to G^u {:.2} (1 = none)",
-            q.speed_ratio, q.exceptional_margin
+            "  quality: speed at most {:.2} x the chord (certified; 1.5 for a constant screw), closest approach to G^u {:.2} (1 = none)",
+            q.speed_ratio_upper, q.exceptional_margin
         );
         // Interpolation: the pose at t_i is pose i.
         let mut worst = 0.0f64;
@@ -57,7 +82,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
         println!("  interpolation error at the knots (max |ΔT|): {worst:.2e}");
-        // Continuity at the joints t_{2i+2}: left and right limits of pose and twist.
+        // Continuity at the joints: left and right limits of pose and twist.
         let segs = motion.segments();
         for i in 0..segs.len() - 1 {
             let t = segs[i].knots()[2];
@@ -82,6 +107,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             .map(|k| t0 + (tn - t0) * k as f64 / 99_999.0)
             .collect();
         let mut out = vec![[[0.0; 4]; 4]; ts.len()];
+        motion.matrices_into(&ts, &mut out)?; // first touch of the buffer's pages
         let start = Instant::now();
         motion.matrices_into(&ts, &mut out)?;
         let dt = start.elapsed().as_secs_f64();
@@ -109,9 +135,17 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         let file = common::parse::<f64>(&std::fs::read_to_string(other)?, 1e-6)?;
         let (poses, params) = (file.poses, file.params);
         println!("\nThe pick-and-place cycle (tests/data/pick_and_place.json):");
-        match MotionSpline::new(&poses, Some(&params), &MotionOptions::algorithm1()) {
-            Ok(m) => println!("  built, quality {:?}", m.quality(64)?),
-            Err(e) => println!("  rejected: {e}"),
+        for (name, options) in [
+            ("Algorithm 1 (qb)", MotionOptions::algorithm1()),
+            ("cubic (the default)", MotionOptions::default()),
+        ] {
+            match MotionSpline::new(&poses, Some(&params), &options) {
+                Ok(m) => println!(
+                    "  {name}: built, speed at most {:.2} x the chord (certified)",
+                    m.quality(64)?.speed_ratio_upper
+                ),
+                Err(e) => println!("  {name}: rejected: {e}"),
+            }
         }
     }
     Ok(())
