@@ -37,7 +37,7 @@
 //! which is what ends the refinement in `f32` first.
 
 use crate::algebra::kernel::{clear_of_gu, matrix_of, translation_part};
-use crate::geometry::quartic::BINOM4;
+use crate::geometry::quartic::{BINOM4, Quartic};
 use crate::{Biquaternion, Real, Segment};
 use core::cell::Cell;
 
@@ -258,8 +258,10 @@ pub(crate) fn bound<T: Real>(
     }
 }
 
-/// A cheaper, coarser bound of the speed over the whole piece with Bézier points `b` (in
-/// `s`), for the gate's first look; `None` if it cannot be formed.
+/// A cheaper, coarser bound of the **squared** speed over the whole piece with Bézier points
+/// `b` (in `s`), for the gate's first look; `None` if it cannot be formed, or where `|p|`
+/// varies much along the piece (the weights of a QB-curve make the norms below count the
+/// radial part of `ṗ` too: [`bound`] is the one for those).
 ///
 /// First the fixed frame is moved so that the moving origin at `s = 0` lies at its origin,
 /// `c ↦ c (1 + f e)` with `f = -vec(p̄_0 d_0) / |p_0|²` (a translation: the body twist and `μ`
@@ -268,9 +270,16 @@ pub(crate) fn bound<T: Real>(
 /// quaternion products: `|vec(ṗ p̄)| ≤ H_p P`, `|vec(ṗ d̄ + ḋ p̄)| ≤ H_p D + H_d P`, and
 /// `|μ| ≤ P D / m²`, where `H_p, H_d` bound the hodograph's parts, `P, D` the points' parts
 /// (convex hulls) and `m ≤ |p|` is the supporting plane of [`bound`]:
-/// `speed ≤ 2 sqrt((H_p P)² + ((H_p D (1 + 2 P² / m²) + H_d P) / L)²) / m²`.
-pub(crate) fn quick_bound<T: Real>(b: &[[T; 8]; 5], inv_len: T) -> Option<T> {
+/// `speed² ≤ 4 ((H_p P)² + 2 ((H_p D (1 + 2 P² / m²))² + (H_d P)²) / L²) / m⁴`. Written
+/// with squares only (the rounding allowances through `(x + y)² ≤ (1 + ε) x² + (1 + 1/ε) y²`),
+/// so that it costs no square root.
+///
+/// It also gives a lower bound of the squared chord between the piece's end poses (that of
+/// [`chord_squared_at_least`], from the translated points, where the first position is 0),
+/// so that the gate's common case reads the points once.
+pub(crate) fn quick_bound_squared<T: Real>(b: &[[T; 8]; 5], inv_len2: T) -> Option<(T, T)> {
     let eps = T::EPSILON * T::from_f64(ROUNDING);
+    let (e1, e2) = (T::ONE + eps, eps + eps * eps);
     // The primal parts (a translation leaves them alone): sizes and the supporting plane.
     let (mut pmax2, mut dorig2) = (T::ZERO, T::ZERO);
     let mut n = [T::ZERO; 4];
@@ -281,24 +290,24 @@ pub(crate) fn quick_bound<T: Real>(b: &[[T; 8]; 5], inv_len: T) -> Option<T> {
             n[k] += bi[k];
         }
     }
-    let nn = dot4(&n, &n).sqrt();
-    let pm = pmax2.sqrt();
-    let m = b.iter().fold(T::from_f64(f64::INFINITY), |m, bi| {
+    let mdot = b.iter().fold(T::from_f64(f64::INFINITY), |m, bi| {
         m.min(dot4(&bi[..4], &n))
-    }) / nn
-        - eps * pm;
-    let m2 = m * m;
-    // Where |p| varies much along the piece (the weights of a QB-curve) the norms below
-    // count the radial part of ṗ too, and the bound would be loose: leave it to `bound`.
-    if !(m > T::ZERO && nn.is_finite() && pmax2 <= T::TWO * m2) {
-        return None;
-    }
+    });
+    let nn2 = dot4(&n, &n);
+    // m = mdot / |n|, less its rounding eps |p|: m² ≥ mdot² / |n|² - 2 eps P².
+    let m2 = mdot * mdot / nn2 - T::TWO * eps * pmax2;
     let tiny = T::EPSILON * T::from_f64(64.0);
-    if !(m2 > tiny * tiny * (pmax2 + dorig2) && m2 > T::MIN_POSITIVE / T::EPSILON) {
+    if !(mdot > T::ZERO
+        && m2 > T::ZERO
+        && pmax2 <= T::TWO * m2
+        && m2 > tiny * tiny * (pmax2 + dorig2)
+        && m2 > T::MIN_POSITIVE / T::EPSILON)
+    {
         return None;
     }
     let p0 = &b[0];
-    let ip0 = T::ONE / dot4(&p0[..4], &p0[..4]);
+    let pa = dot4(&p0[..4], &p0[..4]);
+    let ip0 = T::ONE / pa;
     // f = -vec(p̄_0 d_0) / |p_0|² (Hamilton product with the conjugate of p_0 first).
     let (a, d) = (&p0[..4], &p0[4..]);
     let f = [
@@ -306,7 +315,6 @@ pub(crate) fn quick_bound<T: Real>(b: &[[T; 8]; 5], inv_len: T) -> Option<T> {
         -((a[0] * d[2] - a[2] * d[0]) + (a[1] * d[3] - a[3] * d[1])) * ip0,
         -((a[0] * d[3] - a[3] * d[0]) + (a[2] * d[1] - a[1] * d[2])) * ip0,
     ];
-    let nf = sq3(f).sqrt();
     // The translated points d_i + p_i f (f a pure quaternion), then the hodograph's sizes.
     let mut q = *b;
     let mut dmax2 = T::ZERO;
@@ -318,23 +326,87 @@ pub(crate) fn quick_bound<T: Real>(b: &[[T; 8]; 5], inv_len: T) -> Option<T> {
         qi[7] += a[0] * f[2] + a[1] * f[1] - a[2] * f[0];
         dmax2 = dmax2.max(dot4(&qi[4..], &qi[4..]));
     }
-    // Rounding of the translation and of the differences below.
-    let slack_d = eps * (dorig2.sqrt() + pm * nf);
-    let dm = dmax2.sqrt() + slack_d;
     let (mut hp2, mut hd2) = (T::ZERO, T::ZERO);
     for j in 0..4 {
         let h: [T; 8] = core::array::from_fn(|k| q[j + 1][k] - q[j][k]);
         hp2 = hp2.max(dot4(&h[..4], &h[..4]));
         hd2 = hd2.max(dot4(&h[4..], &h[4..]));
     }
-    let four = T::from_f64(4.0);
-    let hp = four * (hp2.sqrt() + eps * pm);
-    let hd = four * (hd2.sqrt() + slack_d);
-    let wn = hp * pm;
-    let vn = (hp * dm * (T::ONE + T::TWO * pmax2 / m2) + hd * pm) * inv_len;
-    let speed =
-        T::TWO * (wn * wn + vn * vn).sqrt() / m2 * (T::ONE + T::from_f64(64.0) * T::EPSILON);
-    speed.is_finite().then_some(speed)
+    // Rounding of the translation and of the differences: eps (|d| + |p| |f|) on dual
+    // parts, eps |p| on primal ones, squared.
+    let slack_d2 = T::TWO * (dorig2 + pmax2 * sq3(f));
+    let sixteen = T::from_f64(16.0);
+    let hp_sq = sixteen * (e1 * hp2 + e2 * pmax2);
+    let hd_sq = sixteen * (e1 * hd2 + e2 * slack_d2);
+    let dm_sq = e1 * dmax2 + e2 * slack_d2;
+    let k = T::ONE + T::TWO * pmax2 / m2;
+    let wn2 = hp_sq * pmax2;
+    let vn2 = T::TWO * (hp_sq * dm_sq * k * k + hd_sq * pmax2) * inv_len2;
+    let grow = T::ONE + T::from_f64(128.0) * T::EPSILON;
+    let speed2 = T::from_f64(4.0) * (wn2 + vn2) / (m2 * m2) * grow;
+    // The chord: the rotation as in `chord_squared_at_least`, the translation of the last
+    // point (the first is at the origin now, up to rounding: both are taken).
+    let p4 = &q[4];
+    let pb = dot4(&p4[..4], &p4[..4]);
+    let (ia, ib) = (T::ONE / pa.sqrt(), T::ONE / pb.sqrt());
+    let ib = if dot4(&p0[..4], &p4[..4]) < T::ZERO {
+        -ib
+    } else {
+        ib
+    };
+    let mut dq = T::ZERO;
+    for k in 0..4 {
+        let d = p0[k] * ia - p4[k] * ib;
+        dq += d * d;
+    }
+    let (ta, tb) = (
+        translation_part(&q[0], T::TWO * ip0),
+        translation_part(p4, T::TWO / pb),
+    );
+    let d = [ta[0] - tb[0], ta[1] - tb[1], ta[2] - tb[2]];
+    let c2 = T::from_f64(4.0) * dq + sq3(d) * inv_len2;
+    // Rounding: of the positions (as in `chord_squared_at_least`) and of the translated
+    // points (eps (|d| + |p| |f|) on their dual parts, over |p|).
+    let abs = |v: &[T]| v.iter().fold(T::ZERO, |x, v| x + v.abs());
+    let shift = abs(&b[4][4..]) * ib.abs() + abs(&f);
+    let size = (abs(&ta) + abs(&tb) + T::from_f64(4.0) * shift) * inv_len2.sqrt();
+    let allowance = T::from_f64(16.0) * T::EPSILON * (T::ONE + size);
+    let chord2 = c2 - allowance * (T::ONE + c2);
+    (speed2.is_finite() && chord2.is_finite()).then_some((speed2, chord2))
+}
+
+/// The gate's common case on piece `q` (length scale `len`): `true` if the quick bound proves
+/// the speed ratio at most `limit`, with the piece's own chord or, asked for only if that
+/// does not suffice, a lower bound `lower_rate` of its data's rate floor (see
+/// [`Piece::with_rate_floor`]). `false` settles nothing: then [`Piece::certify`] decides.
+#[inline]
+pub(crate) fn quick_accept<T: Real>(
+    q: &Quartic<T, 8>,
+    limit: T,
+    len: T,
+    lower_rate: impl FnOnce() -> T,
+) -> bool {
+    let b = q.bezier_points();
+    // Both ends must have a pose (the conditions of `matrix_of`).
+    for c in [&b[0], &b[4]] {
+        let pp = dot4(&c[..4], &c[..4]);
+        if !(clear_of_gu(pp, dot4(&c[4..], &c[4..])) && pp > T::MIN_POSITIVE / T::EPSILON) {
+            return false;
+        }
+    }
+    let Some((speed2, chord2)) = quick_bound_squared(&b, T::ONE / (len * len)) else {
+        return false;
+    };
+    let floor = chord_floor::<T>();
+    let allowed = limit * limit;
+    if !(limit > T::ZERO) {
+        return false;
+    }
+    if speed2 <= allowed * chord2.max(floor * floor) {
+        return true;
+    }
+    let f = lower_rate() * (q.end - q.start);
+    speed2 <= allowed * chord2.max(floor * floor).max(f * f)
 }
 
 /// The squared speed `|ω|² + |v|² / L²` (`inv_len2 = 1 / L²`) of the motion through the curve
@@ -364,10 +436,11 @@ pub(crate) fn squared_speed<T: Real>(c: &[T; 8], dc: &[T; 8], inv_len2: T) -> Op
     }
 }
 
-/// A lower bound of [`chord`] between the poses of two Study points (with `|p| > 0`): the
-/// rotation angle `θ ≥ 4 sin(θ/4) = 2 |q̂_a - q̂_b|` for the unit primal parts, signs aligned,
-/// and the distance of the positions of eq. (7), less an allowance for rounding.
-pub(crate) fn chord_at_least<T: Real>(a: &[T; 8], b: &[T; 8], len: T) -> T {
+/// A lower bound of the **square** of [`chord`] between the poses of two Study points (with
+/// `|p| > 0`): the rotation angle `θ ≥ 4 sin(θ/4) = 2 |q̂_a - q̂_b|` for the unit primal parts,
+/// signs aligned, and the distance of the positions of eq. (7), less an allowance `a` for
+/// rounding (`(c - a)² ≥ c² - a (1 + c²)`).
+pub(crate) fn chord_squared_at_least<T: Real>(a: &[T; 8], b: &[T; 8], len: T) -> T {
     let pa = dot4(&a[..4], &a[..4]);
     let pb = dot4(&b[..4], &b[..4]);
     let (ia, ib) = (T::ONE / pa.sqrt(), T::ONE / pb.sqrt());
@@ -378,15 +451,15 @@ pub(crate) fn chord_at_least<T: Real>(a: &[T; 8], b: &[T; 8], len: T) -> T {
         let d = a[k] * ia - b[k] * ib;
         dq += d * d;
     }
-    let theta = T::TWO * dq.sqrt();
     let (ta, tb) = (
         translation_part(a, T::TWO / pa),
         translation_part(b, T::TWO / pb),
     );
     let d = [ta[0] - tb[0], ta[1] - tb[1], ta[2] - tb[2]];
-    let dist2 = sq3(d) / (len * len);
-    let size = (sq3(ta).sqrt() + sq3(tb).sqrt()) / len;
-    (theta * theta + dist2).sqrt() - T::from_f64(16.0) * T::EPSILON * (T::ONE + size)
+    let c2 = T::from_f64(4.0) * dq + sq3(d) / (len * len);
+    let size = ta.iter().chain(tb.iter()).fold(T::ZERO, |x, v| x + v.abs()) / len;
+    let allowance = T::from_f64(16.0) * T::EPSILON * (T::ONE + size);
+    c2 - allowance * (T::ONE + c2)
 }
 
 /// `sqrt(θ² + (|Δp| / L)²)` between two pose matrices.
@@ -425,8 +498,10 @@ pub(crate) struct Piece<T> {
     /// The chord between the end poses, floored at [`chord_floor`]; computed when a point
     /// value needs it (the gate's cheap case does not).
     chord: Cell<Option<T>>,
-    /// A lower bound of it (floored the same way).
-    chord_lo: T,
+    /// The square of a lower bound of it (floored the same way).
+    chord_lo2: T,
+    /// The chord's floor from the data around the piece (see [`Piece::with_rate_floor`]).
+    floor: T,
 }
 
 /// What the gate found on one piece.
@@ -482,7 +557,9 @@ impl<T: Real> Piece<T> {
             inv_len: T::ONE / len,
             inv_len2: T::ONE / (len * len),
             chord: Cell::new(None),
-            chord_lo: chord_at_least(&w[0], &w[4], len).max(chord_floor::<T>()),
+            floor: T::ZERO,
+            chord_lo2: chord_squared_at_least(&w[0], &w[4], len)
+                .max(chord_floor::<T>() * chord_floor::<T>()),
         })
     }
 
@@ -491,13 +568,23 @@ impl<T: Real> Piece<T> {
     /// `rate × span` (see [`crate::Quality`]). The chord is computed here only when the floor
     /// can matter.
     pub(crate) fn with_rate_floor(mut self, rate: T) -> Self {
-        let floor = rate * self.span;
-        if floor > self.chord_lo {
-            let c = self.chord().max(floor);
-            self.chord.set(Some(c));
-            self.chord_lo = floor;
-        }
+        self.raise_floor(rate);
         self
+    }
+
+    /// The floor of [`Piece::with_rate_floor`] with `rate` exact.
+    fn raise_floor(&mut self, rate: T) {
+        let floor = rate * self.span;
+        if floor > self.floor {
+            // The exact chord is left for when a point value needs it.
+            self.floor = floor;
+            self.chord_lo2 = self.chord_lo2.max(floor * floor);
+        }
+    }
+
+    /// The lower bound of the chord.
+    fn chord_lo(&self) -> T {
+        self.chord_lo2.sqrt()
     }
 
     /// The chord between the end poses (floored).
@@ -507,7 +594,7 @@ impl<T: Real> Piece<T> {
         }
         let len = T::ONE / self.inv_len;
         let c = match (matrix_of(&self.b[0]), matrix_of(&self.b[4])) {
-            (Ok(a), Ok(b)) => chord(&a, &b, len).max(chord_floor::<T>()),
+            (Ok(a), Ok(b)) => chord(&a, &b, len).max(chord_floor::<T>()).max(self.floor),
             // Excluded by `new`; no point value is then taken as a witness.
             _ => T::from_f64(f64::INFINITY),
         };
@@ -540,12 +627,43 @@ impl<T: Real> Piece<T> {
     #[cfg(test)]
     pub(crate) fn settles_at_depth_zero(&self, limit: T) -> bool {
         self.bounds(T::ZERO, T::ONE, false)
-            .is_some_and(|b| b.speed <= limit * self.chord_lo)
+            .is_some_and(|b| b.speed <= limit * self.chord_lo())
     }
 
     /// The gate on this piece: accept only what the bound proves (see [`Verdict`]).
-    pub(crate) fn certify(&self, limit: T) -> Verdict<T> {
-        let threshold = limit * self.chord_lo;
+    ///
+    /// The piece's chord counts as at least its data's rate floor times its span (see
+    /// [`Piece::with_rate_floor`]): `lower_rate` gives a lower bound of the rate floor, asked
+    /// for only if the piece's own chord does not settle it, and `exact_rate` the floor itself,
+    /// asked for only if the depth-0 bounds do not settle it either (each at most once).
+    pub(crate) fn certify(
+        &mut self,
+        limit: T,
+        lower_rate: impl FnOnce() -> T,
+        exact_rate: impl FnOnce() -> T,
+    ) -> Verdict<T> {
+        // The common case first, without setting up the refinement.
+        let quick = quick_bound_squared(&self.b, self.inv_len2).map(|q| q.0);
+        let settles = |chord_lo2: T| {
+            quick.is_some_and(|s2| limit > T::ZERO && s2 <= limit * limit * chord_lo2)
+        };
+        if settles(self.chord_lo2) {
+            return Verdict::Accept;
+        }
+        let floor = lower_rate() * self.span;
+        self.chord_lo2 = self.chord_lo2.max(floor * floor);
+        if settles(self.chord_lo2) {
+            return Verdict::Accept;
+        }
+        self.refine(limit, quick.map(T::sqrt), exact_rate)
+    }
+
+    /// [`Piece::certify`] past the cheap bound: the full bound, subdivision and the witness
+    /// search.
+    #[inline(never)]
+    fn refine(&mut self, limit: T, quick: Option<T>, exact_rate: impl FnOnce() -> T) -> Verdict<T> {
+        let mut exact_rate = Some(exact_rate);
+        let mut threshold = limit * self.chord_lo();
         let mut stack = [(T::ZERO, T::ONE, 0u32); STACK];
         let mut top = 1;
         let mut budget = GATE_BUDGET;
@@ -554,22 +672,26 @@ impl<T: Real> Piece<T> {
         while top > 0 {
             top -= 1;
             let (s0, s1, depth) = stack[top];
-            // Depth 0: the cheap bound first (it settles most well-behaved pieces).
-            if depth == 0
-                && let Some(speed) = quick_bound(&self.b, self.inv_len)
-                && speed <= threshold
-            {
-                continue;
-            }
+            // At depth 0 the cheap bound was tried by `certify`.
+            let quick = if depth == 0 { quick } else { None };
             let b = self.bounds(s0, s1, false);
             if let Some(b) = b
                 && b.speed <= threshold
             {
                 continue;
             }
+            // Not settled with the cheap floor: the exact one, once.
+            if let Some(f) = exact_rate.take() {
+                self.raise_floor(f());
+                threshold = limit * self.chord_lo();
+                let settled = |x: Option<T>| x.is_some_and(|v| v <= threshold);
+                if settled(quick) || settled(b.map(|b| b.speed)) {
+                    continue;
+                }
+            }
             let mid = (s0 + s1) * T::HALF;
             let undecided = Verdict::Undecided {
-                bound: b.map_or(T::from_f64(f64::INFINITY), |b| b.speed / self.chord_lo),
+                bound: b.map_or(T::from_f64(f64::INFINITY), |b| b.speed / self.chord_lo()),
                 at: self.parameter(mid),
             };
             // Look for a witness: first a few samples of the whole piece, then the midpoint
@@ -642,7 +764,7 @@ impl<T: Real> Piece<T> {
             top -= 1;
             let (s0, s1, depth) = stack[top];
             let (ru, su) = match self.bounds(s0, s1, true) {
-                Some(b) => (b.speed / self.chord_lo, b.skew),
+                Some(b) => (b.speed / self.chord_lo(), b.skew),
                 None => (inf, inf),
             };
             let ratio_settled = ru <= rep.ratio * (T::ONE + tol) + T::EPSILON;

@@ -14,8 +14,9 @@
 //! eq. (7), so curves off `M6` (a construction in the image space) are judged by the motion
 //! they give, the projection onto `M6` from `G^u`.
 
-use crate::motion::certificate::{Piece, Verdict, chord, margin_of_skew};
+use crate::motion::certificate::{Piece, Verdict, chord, margin_of_skew, quick_accept};
 use crate::{Displacement, Error, Real, Result, Segment};
+use core::cell::OnceCell;
 
 /// The quality of one segment (or, aggregated, of a motion).
 ///
@@ -71,7 +72,7 @@ pub(crate) fn gate<T: Real>(
     index: usize,
     limit: T,
     length: T,
-    rate_floors: [T; 2],
+    rate_floors: RateFloors<'_, T>,
 ) -> Result<()> {
     let len = if length > T::ZERO && length.is_finite() {
         length
@@ -79,11 +80,20 @@ pub(crate) fn gate<T: Real>(
         T::ONE
     };
     let on_gu = Error::CurveMeetsExceptionalSpace { segment: index };
+    // The data's rate floors only where a piece's own chord does not settle it.
+    let lower = OnceCell::new();
     for k in 0..2 {
-        let piece = Piece::new(segment, k, len)
-            .ok_or(on_gu)?
-            .with_rate_floor(rate_floors[k]);
-        match piece.certify(limit) {
+        let floors = || lower.get_or_init(|| rate_floors.lower())[k];
+        if quick_accept(&segment.pieces[k], limit, len, floors) {
+            continue;
+        }
+        let mut piece = Piece::new(segment, k, len).ok_or(on_gu)?;
+        let verdict = piece.certify(
+            limit,
+            || lower.get_or_init(|| rate_floors.lower())[k],
+            || rate_floors.exact()[k],
+        );
+        match verdict {
             Verdict::Accept => {}
             Verdict::Swings { ratio, at } => {
                 return Err(Error::MotionSwings {
@@ -167,53 +177,169 @@ impl<T: Real> Segment<T> {
     }
 }
 
-/// The largest chord rate (chord over parameter span, see [`Quality`]) of the data's knot
-/// intervals `[t_j, t_{j+1}]` that touch `[a, b]`, for the poses at the parameters `params`:
-/// the floor of a piece's chord rate in a motion.
-pub(crate) fn rate_floor<T: Real>(
-    poses: &[Displacement<T>],
-    params: &[T],
-    a: T,
-    b: T,
+/// The data around a segment that floor its pieces' chords (see [`Quality`]): the poses at
+/// their parameters, the length scale and the segment's knots.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RateFloors<'a, T> {
+    poses: &'a [Displacement<T>],
+    params: &'a [T],
+    len: T,
+    knots: [T; 3],
+}
+
+/// The [`RateFloors`] of `segment` in the motion through `poses` at `params`.
+pub(crate) fn rate_floors<'a, T: Real>(
+    segment: &Segment<T>,
+    poses: &'a [Displacement<T>],
+    params: &'a [T],
     length: T,
-) -> T {
+) -> RateFloors<'a, T> {
     let len = if length > T::ZERO && length.is_finite() {
         length
     } else {
         T::ONE
     };
-    let n = params.len().min(poses.len());
-    if n < 2 {
-        return T::ZERO;
+    RateFloors {
+        poses,
+        params,
+        len,
+        knots: segment.knots,
     }
-    // Intervals j with t_{j+1} >= a and t_j <= b.
-    let first = params[..n].partition_point(|t| *t < a).saturating_sub(1);
-    let mut rate = T::ZERO;
-    for j in first..n - 1 {
-        if params[j] > b {
-            break;
-        }
-        let h = params[j + 1] - params[j];
-        let c = chord(&poses[j].to_matrix(), &poses[j + 1].to_matrix(), len);
-        if h > T::ZERO && c.is_finite() {
-            rate = rate.max(c / h);
-        }
-    }
-    rate
 }
 
-/// The [`rate_floor`]s of the two pieces of `segment`.
-pub(crate) fn rate_floors<T: Real>(
-    segment: &Segment<T>,
-    poses: &[Displacement<T>],
-    params: &[T],
-    length: T,
-) -> [T; 2] {
-    let k = segment.knots;
-    [
-        rate_floor(poses, params, k[0], k[1], length),
-        rate_floor(poses, params, k[1], k[2], length),
-    ]
+impl<T: Real> RateFloors<'_, T> {
+    /// Per piece, the largest `chord(j) / (t_{j+1} - t_j)` of the data intervals
+    /// `[t_j, t_{j+1}]` that touch the piece's knot interval, with `chord` the exact chord
+    /// (`exact`) or a lower bound of it without an arctangent. Each interval is measured once.
+    fn rates(&self, exact: bool) -> [T; 2] {
+        let n = self.params.len().min(self.poses.len());
+        let mut rate = [T::ZERO; 2];
+        if n < 2 {
+            return rate;
+        }
+        let k = self.knots;
+        // Intervals j with t_{j+1} >= k0 and t_j <= k2, from the first one on.
+        let first = first_at_least(&self.params[..n], k[0]).saturating_sub(1);
+        for j in first..n - 1 {
+            let (a, b) = (self.params[j], self.params[j + 1]);
+            if a > k[2] {
+                break;
+            }
+            if !(b >= k[0]) {
+                continue;
+            }
+            let h = b - a;
+            let (pa, pb) = (&self.poses[j], &self.poses[j + 1]);
+            // The squared rate.
+            let c2 = if exact {
+                let c = chord(&pa.to_matrix(), &pb.to_matrix(), self.len);
+                c * c
+            } else {
+                chord_squared_lower(pa, pb, self.len)
+            };
+            if !(h > T::ZERO && c2.is_finite()) {
+                continue;
+            }
+            let r2 = c2 / (h * h);
+            if a <= k[1] {
+                rate[0] = rate[0].max(r2);
+            }
+            if b >= k[1] {
+                rate[1] = rate[1].max(r2);
+            }
+        }
+        rate.map(T::sqrt)
+    }
+
+    /// The exact rate floors of the two pieces.
+    pub(crate) fn exact(&self) -> [T; 2] {
+        self.rates(true)
+    }
+
+    /// Lower bounds of them, cheaper (the gate's first look).
+    pub(crate) fn lower(&self) -> [T; 2] {
+        self.rates(false)
+    }
+}
+
+/// The first index `j` with `params[j] >= x` in increasing `params` (`params.len()` if none):
+/// a guess by linear interpolation, then a galloping search from it, so that evenly spaced
+/// parameters (and nearly so) cost a few comparisons instead of a binary search over the
+/// whole motion for every segment.
+fn first_at_least<T: Real>(params: &[T], x: T) -> usize {
+    let n = params.len();
+    if n == 0 || !(params[0] < x) {
+        return 0;
+    }
+    if !(params[n - 1] >= x) {
+        return n;
+    }
+    // params[0] < x <= params[n - 1]: the answer lies in 1..n.
+    let f = (x - params[0]) / (params[n - 1] - params[0]);
+    let guess = (f.to_f64() * (n - 1) as f64) as usize;
+    let guess = guess.clamp(1, n - 1);
+    // Gallop to a bracket (lo, hi] with params[lo] < x <= params[hi].
+    let (mut lo, mut hi);
+    if params[guess] >= x {
+        hi = guess;
+        let mut step = 1;
+        loop {
+            let l = hi.saturating_sub(step);
+            if params[l] < x {
+                lo = l;
+                break;
+            }
+            hi = l;
+            step *= 2;
+        }
+    } else {
+        lo = guess;
+        let mut step = 1;
+        loop {
+            let h = (lo + step).min(n - 1);
+            if params[h] >= x {
+                hi = h;
+                break;
+            }
+            lo = h;
+            step *= 2;
+        }
+    }
+    // Binary search inside the bracket.
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if params[mid] >= x {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
+
+/// A lower bound of the **square** of [`chord`] between two poses, without an arctangent
+/// and mostly without a square root: the angle `θ` of `Aᵀ B` is at least `sin θ` for
+/// `θ ≤ π/2` and at least `π - (π/2) sin θ` beyond (`asin x ≤ (π/2) x`), less an allowance
+/// `a` for rounding (`(c - a)² ≥ c² - a (1 + c²)`).
+fn chord_squared_lower<T: Real>(a: &Displacement<T>, b: &Displacement<T>, len: T) -> T {
+    let (ra, rb) = (a.rotation(), b.rotation());
+    let m = |i: usize, j: usize| ra[0][i] * rb[0][j] + ra[1][i] * rb[1][j] + ra[2][i] * rb[2][j];
+    let tr = m(0, 0) + m(1, 1) + m(2, 2);
+    let s = [m(2, 1) - m(1, 2), m(0, 2) - m(2, 0), m(1, 0) - m(0, 1)];
+    // |s| = 2 sin θ, tr - 1 = 2 cos θ.
+    let sin2 = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) * T::from_f64(0.25);
+    let theta2 = if tr >= T::ONE {
+        sin2
+    } else {
+        let t = T::PI - T::PI * T::HALF * sin2.sqrt();
+        t * t
+    };
+    let (ta, tb) = (a.translation(), b.translation());
+    let d = [ta[0] - tb[0], ta[1] - tb[1], ta[2] - tb[2]];
+    let c2 = theta2 + (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) / (len * len);
+    let size = ta.iter().chain(tb.iter()).fold(T::ZERO, |x, v| x + v.abs()) / len;
+    let allowance = T::from_f64(16.0) * T::EPSILON * (T::ONE + size);
+    (c2 - allowance * (T::ONE + c2)).max(T::ZERO)
 }
 
 /// The worst [`Quality`] over all segments of the motion through `poses` at `params`
@@ -236,7 +362,7 @@ pub fn motion_quality<T: Real>(
         exceptional_margin_lower: T::ONE,
     };
     for (i, s) in segments.iter().enumerate() {
-        let floors = rate_floors(s, poses, params, length);
+        let floors = rate_floors(s, poses, params, length).exact();
         let q = s
             .quality_with_floors(samples, length, floors)
             .map_err(|_| Error::CurveMeetsExceptionalSpace { segment: i })?;
@@ -322,7 +448,7 @@ mod tests {
                     for s in m.segments() {
                         let Ok(q) = s.quality(16, l) else { continue };
                         for k in 0..2 {
-                            let piece = Piece::new(s, k, l).unwrap();
+                            let mut piece = Piece::new(s, k, l).unwrap();
                             pieces += 1;
                             let mut dense = T::ZERO;
                             for j in 0..=256 {
@@ -336,7 +462,7 @@ mod tests {
                             for limit in [1.5, 2.0, 3.0, 5.0, 25.0, 100.0, 1e4] {
                                 let limit = T::from_f64(limit);
                                 checked += 1;
-                                match piece.certify(limit) {
+                                match piece.certify(limit, || T::ZERO, || T::ZERO) {
                                     Verdict::Accept => {
                                         accepted += 1;
                                         assert!(dense <= limit, "{dense} > {limit}");
@@ -361,6 +487,34 @@ mod tests {
                 pieces > 150 && accepted > checked / 4,
                 "{pieces} pieces, {checked} checked, {accepted} accepted"
             );
+        }
+    }
+
+    #[test]
+    fn the_galloping_search_finds_what_a_binary_search_finds() {
+        let mut state = 7u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in [0usize, 1, 2, 3, 10, 257] {
+            let mut t = 0.0;
+            let params: Vec<f64> = (0..n)
+                .map(|_| {
+                    // Mostly even steps, some very uneven.
+                    t += if next() < 0.2 { 50.0 * next() } else { 1.0 };
+                    t
+                })
+                .collect();
+            let span = params.last().copied().unwrap_or(1.0) + 2.0;
+            let mut probes: Vec<f64> = (0..200).map(|_| span * next() - 1.0).collect();
+            probes.extend(params.iter().copied());
+            for x in probes {
+                let want = params.partition_point(|p| *p < x);
+                assert_eq!(super::first_at_least(&params, x), want, "{x} in {params:?}");
+            }
         }
     }
 
