@@ -251,6 +251,21 @@ pub enum Error {
         /// The upper bound of the speed ratio left there.
         bound: f64,
     },
+    /// Retiming limits that bound nothing or are not positive and finite
+    /// ([`crate::RetimeLimits`]).
+    InvalidLimits {
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// The limits cannot be met along the motion near the path parameter `parameter`
+    /// (for example, the motion's own speed at an end exceeds them), or the retiming found no
+    /// time law that meets them ([`crate::retime`]).
+    RetimeInfeasible {
+        /// What could not be met.
+        reason: &'static str,
+        /// The motion's (path) parameter where it failed.
+        parameter: f64,
+    },
 }
 
 impl fmt::Display for Relation {
@@ -381,6 +396,11 @@ impl fmt::Display for Error {
                 "a periodic motion needs the last pose equal to the first, but their Study points are {distance:.3e} apart: append the first pose, or choose other end conditions"
             ),
             Error::InvalidOptions { reason } => write!(f, "invalid options: {reason}"),
+            Error::InvalidLimits { reason } => write!(f, "invalid retiming limits: {reason}"),
+            Error::RetimeInfeasible { reason, parameter } => write!(
+                f,
+                "retiming failed near the motion's parameter t = {parameter}: {reason}"
+            ),
         }
     }
 }

@@ -123,6 +123,8 @@ pub fn classify(e: &Error) -> (Class, &'static str, Option<usize>) {
         Error::CapacityExceeded { .. } => (Class::Base, "CapacityExceeded", None),
         Error::NotClosed { .. } => (Class::Pose, "NotClosed", None),
         Error::InvalidOptions { .. } => (Class::Base, "InvalidOptions", None),
+        Error::InvalidLimits { .. } => (Class::Parameter, "InvalidLimits", None),
+        Error::RetimeInfeasible { .. } => (Class::Degenerate, "RetimeInfeasible", None),
         // The core's enum is non-exhaustive: a new variant is still a StudyError.
         _ => (Class::Base, "StudyError", None),
     }
