@@ -202,8 +202,9 @@ def report(rows: Sequence[dict[str, Any]], real: Sequence[dict[str, Any]], secon
         "data (rotation angle / Δt, translation / Δt of an interval); linear speed is that of "
         "the moving frame's origin. Target of issue 11: cubic ≤ max(2.5 × scipy, 3). The "
         "acceleration jump is the largest difference of the one-sided derivatives of the "
-        "twist at a knot over the largest derivative along the motion: ~1e-8 is the accuracy "
-        "of the differences (C²), a C¹ motion jumps by a visible fraction."
+        "twist at a knot over the largest derivative along the motion, by one-sided "
+        "differences (the best of three steps, accurate to ~1e-9): a C² motion measures that "
+        "or less, a C¹ motion jumps by a visible fraction."
     )
     failing = [r["name"] for r in rows if r["cubic"] != "built"]
     qb_built = [r["name"] for r in rows if r["qb"] == "built"]

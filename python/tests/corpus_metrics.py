@@ -16,9 +16,13 @@ Conventions of the measures:
 - *speeds*: angular ``|ω|`` and linear ``|ṗ|`` (the speed of the moving frame's origin),
   sampled densely between the poses.
 - *acceleration jump* at a knot: the difference of the one-sided derivatives of the spatial
-  twist (second-order one-sided differences with a step of 1e-4 of the shorter neighbouring
-  interval), relative to the largest derivative of the twist sampled over the motion, the
-  angular and the linear part each on its own scale; the largest over the interior knots.
+  twist (fourth-order one-sided differences, five points), relative to the largest
+  derivative of the twist sampled over the motion, the angular and the linear part each on
+  its own scale; the largest over the interior knots. Per knot the smallest value over steps
+  of 1e-3, 1e-2 and 4e-2 of the shorter neighbouring interval: round-off (that of the twists,
+  times ~10 over the step) grows as the step shrinks, truncation as it grows, a true jump
+  shows at every step. A C² motion measures ~1e-9 or less, a C¹ one jumps by a visible
+  fraction (Algorithm 1: 1e-4 to 1).
 """
 
 from __future__ import annotations
@@ -93,27 +97,65 @@ def speed_ratios(motion: Motion, poses: F64, t: F64, per_interval: int = 64) -> 
     return (float(w.max() / cw) if cw > 0 else float("nan"), float(v.max() / cv) if cv > 0 else float("nan"))
 
 
+#: Fourth-order one-sided first-derivative weights at ``t, t ± h, ..., t ± 4h`` (times 1/h).
+_ONE_SIDED = np.array([25.0, -48.0, 36.0, -16.0, 3.0]) / 12.0
+
+
+def one_sided_derivative(twists: Callable[[F64], F64], t: F64, h: F64, side: int) -> F64:
+    """The derivatives ``(M, 6)`` of ``twists`` at the parameters ``t`` (M,) from one side, by
+    fourth-order one-sided differences with steps ``h`` (M,): from the left (``side = -1``,
+    samples ``t - 4h … t``) or from the right (``side = +1``, samples ``t … t + 4h``)."""
+    k = np.arange(5.0)
+    samples = twists((t[:, None] + side * h[:, None] * k).ravel()).reshape(len(t), 5, 6)
+    out: F64 = side * np.einsum("k,mkj->mj", -_ONE_SIDED, samples) / h[:, None]
+    return out
+
+
+def acceleration_scale(motion: Motion, t: F64, per_interval: int = 64) -> tuple[float, float]:
+    """The largest angular and linear parts of the twist's derivative along the motion, by
+    central differences on the dense samples (a few per cent, all a scale needs)."""
+    ts = dense(t, per_interval)
+    acc = np.gradient(motion.twists(ts), ts, axis=0)
+    return float(np.linalg.norm(acc[:, :3], axis=1).max()), float(np.linalg.norm(acc[:, 3:], axis=1).max())
+
+
+def relative_jumps(jump: F64, scale: tuple[float, float]) -> F64:
+    """Per knot, the larger of the angular and linear parts of jumps ``(M, 6)``, each over its
+    scale."""
+    aw, av = scale
+    rw = np.linalg.norm(jump[:, :3], axis=1) / aw if aw > 0 else np.zeros(len(jump))
+    rv = np.linalg.norm(jump[:, 3:], axis=1) / av if av > 0 else np.zeros(len(jump))
+    out: F64 = np.maximum(rw, rv)
+    return out
+
+
+#: The steps of the one-sided differences, in units of the shorter neighbouring interval.
+JUMP_STEPS = (1e-3, 1e-2, 4e-2)
+
+
+def jumps_at(motion: Motion, before: F64, after: F64, room: F64, scale: tuple[float, float]) -> F64:
+    """Per knot, the relative jump between the derivative of the twist from the left at
+    ``before`` and from the right at ``after`` (the same knot, or the two ends of a closed
+    motion), ``room`` being the shorter neighbouring interval: the smallest over the steps
+    ``JUMP_STEPS`` (a true jump shows at every step; round-off grows as the step shrinks and
+    truncation as it grows, so the smallest is the best estimate)."""
+    best = np.full(len(before), np.inf)
+    for step in JUMP_STEPS:
+        h = step * room
+        left = one_sided_derivative(motion.twists, before, h, -1)
+        right = one_sided_derivative(motion.twists, after, h, +1)
+        best = np.minimum(best, relative_jumps(right - left, scale))
+    return best
+
+
 def acceleration_jump(motion: Motion, t: F64, per_interval: int = 64) -> float:
     """The largest relative jump of the twist's derivative at the interior knots (see the
     module's docstring); 0 for two poses."""
     if len(t) < 3:
         return 0.0
+    room = np.minimum(np.diff(t)[:-1], np.diff(t)[1:])
     knots = t[1:-1]
-    h = 1e-4 * np.minimum(np.diff(t)[:-1], np.diff(t)[1:])
-    offs = np.array([-2.0, -1.0, 0.0, 1.0, 2.0])
-    xi = motion.twists((knots[:, None] + h[:, None] * offs).ravel()).reshape(len(knots), 5, 6)
-    left = (3.0 * xi[:, 2] - 4.0 * xi[:, 1] + xi[:, 0]) / (2.0 * h[:, None])
-    right = (-3.0 * xi[:, 2] + 4.0 * xi[:, 3] - xi[:, 4]) / (2.0 * h[:, None])
-    jump = right - left
-    ts = dense(t, per_interval)
-    # The scale: the largest derivative of the twist along the motion, by central differences
-    # on the dense samples (accurate to a few per cent, which is all a scale needs).
-    acc = np.gradient(motion.twists(ts), ts, axis=0)
-    aw = float(np.linalg.norm(acc[:, :3], axis=1).max())
-    av = float(np.linalg.norm(acc[:, 3:], axis=1).max())
-    rw = float(np.linalg.norm(jump[:, :3], axis=1).max()) / aw if aw > 0 else 0.0
-    rv = float(np.linalg.norm(jump[:, 3:], axis=1).max()) / av if av > 0 else 0.0
-    return max(rw, rv)
+    return float(jumps_at(motion, knots, knots, room, acceleration_scale(motion, t, per_interval)).max())
 
 
 def random_frames(scale: float, seed: int) -> tuple[F64, F64]:

@@ -234,8 +234,8 @@ def test_corpus_frame_invariance(name: str) -> None:
 def test_corpus_acceleration_is_continuous(name: str) -> None:
     t, T, _ = case(name)
     jump = cm.acceleration_jump(default_motion(name), t)
-    # The one-sided differences themselves are good to ~1e-8 of the acceleration's scale; a C¹
-    # motion jumps by a fair fraction of it (Algorithm 1: 1e-2 and more).
+    # The one-sided differences are good to ~1e-9 of the acceleration's scale (corpus_metrics.py);
+    # a C¹ motion jumps by 1e-4 to 1 of it.
     assert jump <= 1e-6, f"{name}: the twist's derivative jumps by {jump:.1e} of its scale at a knot"
 
 
@@ -338,14 +338,9 @@ def test_corpus_periodic_is_c2_across_the_seam(name: str) -> None:
     xi0, xi1 = m.twists(t[[0, -1]])
     cw, cv = cm.chord_rates(T, t)
     assert np.abs(xi0 - xi1).max() <= 1e-10 * (cw + cv + cw * cm.size(T)), f"{name}: twist jumps at the seam"
-    h = 1e-4 * min(t[1] - t[0], t[-1] - t[-2])
-    a = m.twists(np.array([t[0], t[0] + h, t[0] + 2 * h]))
-    b = m.twists(np.array([t[-1] - 2 * h, t[-1] - h, t[-1]]))
-    right = (-3 * a[0] + 4 * a[1] - a[2]) / (2 * h)
-    left = (3 * b[2] - 4 * b[1] + b[0]) / (2 * h)
-    acc = np.gradient(m.twists(ts), ts, axis=0)
-    assert np.abs(right[:3] - left[:3]).max() <= 1e-6 * np.abs(acc[:, :3]).max(), f"{name}: angular acceleration jumps at the seam"
-    assert np.abs(right[3:] - left[3:]).max() <= 1e-6 * np.abs(acc[:, 3:]).max(), f"{name}: linear acceleration jumps at the seam"
+    room = np.array([min(t[1] - t[0], t[-1] - t[-2])])
+    jump = cm.jumps_at(m, t[-1:], t[:1], room, cm.acceleration_scale(m, t))[0]  # t_n- against t_0+
+    assert jump <= 1e-6, f"{name}: the acceleration jumps by {jump:.1e} of its scale at the seam"
 
 
 @needs_cubic
