@@ -55,21 +55,6 @@ LONG = make_corpus.LONG_NAME
 DENSE = [n for n in NAMES if n != LONG]  # the cases sampled densely (all but the 10,000 poses)
 
 
-def _has_cubic() -> bool:
-    """Whether the installed wheel has issue 11's ``method=`` (the construction this file
-    tests); until it does, the tests of the construction are skipped, not failed."""
-    try:
-        sk.MotionSpline(np.stack([np.eye(4), np.eye(4)]), method="cubic")
-    except TypeError:
-        return False
-    except ValueError:  # any error of the construction itself: the keyword exists
-        pass
-    return True
-
-
-needs_cubic = pytest.mark.skipif(not _has_cubic(), reason="the wheel has no MotionSpline(method=...) yet (issue 11)")
-
-
 @lru_cache(maxsize=None)
 def case(name: str) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
     """``(times, poses, record)`` of a corpus case (read once)."""
@@ -191,7 +176,6 @@ def test_corpus_reference_twists_and_end_conditions() -> None:
 # --------------------------------------------------------------------------------------------
 
 
-@needs_cubic
 def test_corpus_default_is_the_cubic_not_a_knot_construction() -> None:
     t, T, _ = case("coarse_8")
     m = sk.MotionSpline(T, t)
@@ -200,7 +184,6 @@ def test_corpus_default_is_the_cubic_not_a_knot_construction() -> None:
     np.testing.assert_array_equal(m.matrices(ts), cubic(T, t, ends="not-a-knot").matrices(ts))
 
 
-@needs_cubic
 @pytest.mark.parametrize("name", NAMES)
 def test_corpus_builds_and_interpolates(name: str) -> None:
     t, T, _ = case(name)
@@ -209,7 +192,6 @@ def test_corpus_builds_and_interpolates(name: str) -> None:
     assert err <= 1e-12, f"{name}: interpolation error {err:.1e} relative to the data's size"
 
 
-@needs_cubic
 @pytest.mark.parametrize("name", DENSE)
 def test_corpus_peak_speeds_against_scipy(name: str) -> None:
     t, T, _ = case(name)
@@ -219,7 +201,6 @@ def test_corpus_peak_speeds_against_scipy(name: str) -> None:
     assert ours_v <= max(2.5 * sci_v, 3.0), f"{name}: linear peak {ours_v:.2f} x chord (scipy {sci_v:.2f})"
 
 
-@needs_cubic
 @pytest.mark.parametrize("name", NAMES)
 def test_corpus_frame_invariance(name: str) -> None:
     t, T, _ = case(name)
@@ -229,7 +210,6 @@ def test_corpus_frame_invariance(name: str) -> None:
         assert err <= 1e-12, f"{name}: motion through F T G differs from F γ G by {err:.1e}"
 
 
-@needs_cubic
 @pytest.mark.parametrize("name", DENSE)
 def test_corpus_acceleration_is_continuous(name: str) -> None:
     t, T, _ = case(name)
@@ -239,7 +219,6 @@ def test_corpus_acceleration_is_continuous(name: str) -> None:
     assert jump <= 1e-6, f"{name}: the twist's derivative jumps by {jump:.1e} of its scale at a knot"
 
 
-@needs_cubic
 @pytest.mark.parametrize("name", NAMES)
 def test_corpus_agrees_with_the_numpy_reference(name: str) -> None:
     t, T, _ = case(name)
@@ -258,7 +237,6 @@ def test_corpus_agrees_with_the_numpy_reference(name: str) -> None:
     assert dxi[:, 3:].max() <= 1e-9 * max(cv + cw * scale, 1e-300), f"{name}: linear velocities differ"
 
 
-@needs_cubic
 @pytest.mark.parametrize("name", [n for n in DENSE if case(n)[2]["kind"] in ("wrist", "vehicle", "scara")])
 def test_corpus_spherical_and_planar_data_keep_their_kind(name: str) -> None:
     """A wrist's motion keeps its centre fixed, a vehicle's stays in its plane, a SCARA's
@@ -283,7 +261,6 @@ def test_corpus_spherical_and_planar_data_keep_their_kind(name: str) -> None:
 END_CASES = ["ur5e_single_move", "coarse_8", "camera_dolly", "wrist_4hz", "vehicle_drive_1hz", "smooth_25_b"]
 
 
-@needs_cubic
 @pytest.mark.parametrize("ends", ["natural", "rest"])
 @pytest.mark.parametrize("name", END_CASES)
 def test_corpus_end_conditions_agree_with_the_reference(name: str, ends: str) -> None:
@@ -296,7 +273,6 @@ def test_corpus_end_conditions_agree_with_the_reference(name: str, ends: str) ->
     assert cm.acceleration_jump(m, t) <= 1e-6
 
 
-@needs_cubic
 @pytest.mark.parametrize("name", [n for n in DENSE if case(n)[2]["kind"] in ("arm", "pick_and_place", "scara", "wrist")])
 def test_corpus_rest_ends_are_at_rest(name: str) -> None:
     t, T, _ = case(name)
@@ -308,7 +284,6 @@ def test_corpus_rest_ends_are_at_rest(name: str) -> None:
         assert np.abs(xi[:, 3:]).max() <= 1e-12 * (cv + cw * cm.size(T)), f"{name}: linear velocity at the ends"
 
 
-@needs_cubic
 def test_corpus_given_end_twists() -> None:
     t, T, _ = case("ur5e_three_moves")
     w0 = np.array([0.2, -0.1, 0.3, 0.05, 0.1, -0.02])  # spatial (ω, v), the user's frame
@@ -325,7 +300,6 @@ def test_corpus_given_end_twists() -> None:
 CLOSED = [n for n in DENSE if case(n)[2]["closed"]]
 
 
-@needs_cubic
 @pytest.mark.parametrize("name", CLOSED)
 def test_corpus_periodic_is_c2_across_the_seam(name: str) -> None:
     t, T, rec = case(name)
@@ -343,7 +317,6 @@ def test_corpus_periodic_is_c2_across_the_seam(name: str) -> None:
     assert jump <= 1e-6, f"{name}: the acceleration jumps by {jump:.1e} of its scale at the seam"
 
 
-@needs_cubic
 def test_corpus_periodic_needs_a_closed_motion() -> None:
     t, T, _ = case("camera_dolly")
     with pytest.raises(sk.StudyError):
@@ -369,7 +342,6 @@ def qb_outcome(name: str) -> str:
     return "built"
 
 
-@needs_cubic
 def test_corpus_qb_builds_or_reports_an_error_kind() -> None:
     outcomes = {name: qb_outcome(name) for name in NAMES}
     print("\nmethod='qb' on the corpus:")
@@ -385,7 +357,6 @@ def test_corpus_qb_builds_or_reports_an_error_kind() -> None:
 REAL_RUNS = [(f, k) for f, ks in cm.REAL_KEYFRAMES.items() for k in ks]
 
 
-@needs_cubic
 @pytest.mark.parametrize(("filename", "every"), REAL_RUNS)
 def test_corpus_real_keyframes(filename: str, every: int) -> None:
     """Motion-capture ground truth thinned to keyframes: the default predicts the samples in
