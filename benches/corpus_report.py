@@ -119,8 +119,10 @@ def real_rows() -> list[dict[str, Any]]:
         for every in spacings:
             ours = cm.keyframe_prediction(lambda P, s: sk.MotionSpline(P, s), t, T, every)
             theirs = cm.keyframe_prediction(cm.ScipyMotion, t, T, every)
+            keys = np.arange(0, len(t), every)
+            _, qb = _build(lambda: sk.MotionSpline(T[keys], t[keys], method="qb"))
             rate = (len(t) - 1) / (t[-1] - t[0]) / every
-            rows.append({"file": filename, "every": every, "rate": rate, "ours": ours, "scipy": theirs})
+            rows.append({"file": filename, "every": every, "rate": rate, "ours": ours, "scipy": theirs, "qb": qb})
     return rows
 
 
@@ -228,17 +230,18 @@ def report(rows: Sequence[dict[str, Any]], real: Sequence[dict[str, Any]], secon
         add(
             "Motion-capture ground truth of the TUM RGB-D benchmark (`tests/data/real`, CC BY "
             "4.0), thinned to every k-th sample; the motion through the keyframes predicts "
-            "the samples in between. Target of issue 11: ours within 20 % (median) and 50 % "
-            "(worst) of scipy's errors."
+            "the samples in between. Target of issue 11: ours (the default) within 20 % (median) "
+            "and 50 % (worst) of scipy's errors. The qb column says what `method=\"qb\"` does "
+            "with the keyframes."
         )
         add("")
-        add("| trajectory | keyframes | position error median, mm: ours / scipy | worst | rotation error median, deg: ours / scipy | worst |")
-        add("| --- | --- | --- | --- | --- | --- |")
+        add("| trajectory | keyframes | qb | position error median, mm: ours / scipy | worst | rotation error median, deg: ours / scipy | worst |")
+        add("| --- | --- | --- | --- | --- | --- | --- |")
         for row in real:
             o, s = row["ours"], row["scipy"]
             add(
                 f"| {row['file'].removesuffix('.txt')} | every {row['every']} ({row['rate']:.1f} Hz, "
-                f"{int(o['keyframes'])}) | {o['position_median'] * 1e3:.3f} / {s['position_median'] * 1e3:.3f} | "
+                f"{int(o['keyframes'])}) | {row['qb']} | {o['position_median'] * 1e3:.3f} / {s['position_median'] * 1e3:.3f} | "
                 f"{o['position_max'] * 1e3:.2f} / {s['position_max'] * 1e3:.2f} | "
                 f"{math.degrees(o['rotation_median']):.3f} / {math.degrees(s['rotation_median']):.3f} | "
                 f"{math.degrees(o['rotation_max']):.2f} / {math.degrees(s['rotation_max']):.2f} |"
