@@ -85,7 +85,7 @@ def test_measuring_functions_and_report(tmp_path: Path) -> None:
     args = argparse.Namespace(poses=11, params=40, rounds=2)
     missing = [p for p in PEERS.values() if not p.available()]
     md = cp.report(use, missing, ev, co, sizes, checks, rust, args, 1.0)
-    assert "### Evaluation" in md and "Rust batch" in md and "Targets of issue 5" in md
+    assert "### Evaluation" in md and "Rust batch" in md and "Targets (issue 11" in md
     doc = tmp_path / "BENCHMARKS.md"
     doc.write_text("# B\n\n## Python comparison\n\nplaceholder\n\n## Later\n\nkept\n")
     cp.write_section(md, doc)
