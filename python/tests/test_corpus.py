@@ -376,3 +376,36 @@ def test_corpus_real_data_are_real_and_documented() -> None:
         t, T = cm.load_tum(REAL / filename)
         assert len(t) > 1000 and np.all(np.diff(t) > 0)
     assert "CC BY 4.0" in readme and "Sturm" in readme
+
+
+# --------------------------------------------------------------------------------------------
+# The report (benches/corpus_report.py)
+# --------------------------------------------------------------------------------------------
+
+
+def _report_module() -> Any:
+    spec = importlib.util.spec_from_file_location("corpus_report", REPO / "benches" / "corpus_report.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_corpus_report_rows_and_its_section_of_benchmarks(tmp_path: Path) -> None:
+    report = _report_module()
+    rec = make_corpus.load_case(CORPUS / "pick_and_place_shipped.json")
+    row = report.measure(rec)
+    assert row["cubic"] == "built" and row["cubic_interp"] <= 1e-12 and row["cubic_fi"] <= 1e-12
+    assert row["qb"] != "built" and row["scipy_fi"] > 1e-3  # Algorithm 1 loops; scipy is not CTI
+    md = report.report([row], [], 1.0)
+    assert "| pick_and_place_shipped | 9 | built |" in md
+    # --write replaces its marked section only, adding it at the end the first time.
+    bench = tmp_path / "BENCHMARKS.md"
+    original = (REPO / "BENCHMARKS.md").read_text()
+    head = original.split("\n" + report.SECTION + "\n")[0].rstrip("\n")  # the file without the section
+    bench.write_text(head + "\n")
+    report.write_section("first", bench)
+    report.write_section("second\ntable", bench)
+    text = bench.read_text()
+    assert text.startswith(head) and text.count(report.BEGIN) == 1 and text.count(report.SECTION) == 1
+    assert text.endswith(f"{report.BEGIN}\nsecond\ntable\n{report.END}\n") and "first" not in text
