@@ -404,8 +404,8 @@ def test_corpus_report_rows_and_its_section_of_benchmarks(tmp_path: Path) -> Non
     original = (REPO / "BENCHMARKS.md").read_text()
     head = original.split("\n" + report.SECTION + "\n")[0].rstrip("\n")  # the file without the section
     bench.write_text(head + "\n")
-    report.write_section("first", bench)
+    report.write_section("a first table", bench)
     report.write_section("second\ntable", bench)
     text = bench.read_text()
     assert text.startswith(head) and text.count(report.BEGIN) == 1 and text.count(report.SECTION) == 1
-    assert text.endswith(f"{report.BEGIN}\nsecond\ntable\n{report.END}\n") and "first" not in text
+    assert text.endswith(f"{report.BEGIN}\nsecond\ntable\n{report.END}\n") and "a first table" not in text
