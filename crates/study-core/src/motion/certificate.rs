@@ -135,11 +135,38 @@ fn vec_mul_conj<T: Real>(a: &[T], b: &[T]) -> [T; 3] {
     ]
 }
 
-/// The Bernstein weights `4 C(4, i) C(3, j) / C(7, i + j)` of the hodograph products.
-fn hodograph_weights<T: Real>() -> [[T; 4]; 5] {
-    core::array::from_fn(|i| {
-        core::array::from_fn(|j| T::from_f64(4.0 * BINOM4[i] * BINOM3[j] / BINOM7[i + j]))
-    })
+/// The weights of the products `P_ik = vec(q_k q̄_i)`, `i < k`, in the coefficients
+/// `i + k - 1` and `i + k` of `N` (degree 7): with the hodograph weights `w_ij`
+/// (`4 C(4, i) C(3, j) / C(7, i + j)`), `N_m = Σ_{i+j=m} w_ij (P_{i,j+1} - P_ij)`, and by antisymmetry
+/// `P_ik` enters `N_{i+k-1}` with `w_{i,k-1} - w_{k,i-1}` and `N_{i+k}` with
+/// `w_{k,i} - w_{i,k}` (terms with `j` outside `0..4` absent).
+fn pair_weights<T: Real>() -> ([[T; 5]; 5], [[T; 5]; 5]) {
+    let w = |i: usize, j: usize| {
+        if j < 4 {
+            4.0 * BINOM4[i] * BINOM3[j] / BINOM7[i + j]
+        } else {
+            0.0
+        }
+    };
+    let lo = core::array::from_fn(|i| {
+        core::array::from_fn(|k| {
+            if i < k {
+                T::from_f64(w(i, k - 1) - if i >= 1 { w(k, i - 1) } else { 0.0 })
+            } else {
+                T::ZERO
+            }
+        })
+    });
+    let hi = core::array::from_fn(|i| {
+        core::array::from_fn(|k| {
+            if i < k {
+                T::from_f64(w(k, i) - w(i, k))
+            } else {
+                T::ZERO
+            }
+        })
+    });
+    (lo, hi)
 }
 
 /// The Bernstein weights `C(4, i) C(4, j) / C(8, i + j)` of products of two quartics.
@@ -197,8 +224,11 @@ pub(crate) fn bound<T: Real>(
     }
     let dev = hh.iter().fold(T::ZERO, |m, v| m.max(v.abs()));
     let delta = (dev + eps * (pp * dd + mu0.abs() * pp2)) / g_lo;
-    // The vector parts of q_k q̄_i: antisymmetric in (i, k), 0 for i = k.
-    let mut pair = [[[T::ZERO; 6]; 5]; 5];
+    // N = vec(ċ c̄) in u (degree 7): 4 Σ B_j^3 B_i^4 (q_{j+1} - q_j) q̄_i. With the vector
+    // parts P_ik of q_k q̄_i (antisymmetric in (i, k), 0 for i = k) each of the ten products
+    // enters two coefficients (`pair_weights`).
+    let (lo, hi) = pair_weights::<T>();
+    let mut nv = [[T::ZERO; 6]; 8];
     for i in 0..5 {
         for k in i + 1..5 {
             let (a, b) = (&q[k], &q[i]);
@@ -206,18 +236,10 @@ pub(crate) fn bound<T: Real>(
             let x = vec_mul_conj(&a[..4], &b[4..]);
             let y = vec_mul_conj(&a[4..], &b[..4]);
             let v = [vp[0], vp[1], vp[2], x[0] + y[0], x[1] + y[1], x[2] + y[2]];
-            pair[i][k] = v;
-            pair[k][i] = v.map(|x| -x);
-        }
-    }
-    // N = vec(ċ c̄) in u (degree 7): 4 Σ B_j^3 B_i^4 (q_{j+1} - q_j) q̄_i.
-    let hw = hodograph_weights::<T>();
-    let mut nv = [[T::ZERO; 6]; 8];
-    for j in 0..4 {
-        for i in 0..5 {
-            let f = hw[i][j];
-            for k in 0..6 {
-                nv[i + j][k] += f * (pair[i][j + 1][k] - pair[i][j][k]);
+            let (wl, wh) = (lo[i][k], hi[i][k]);
+            for c in 0..6 {
+                nv[i + k - 1][c] += wl * v[c];
+                nv[i + k][c] += wh * v[c];
             }
         }
     }
@@ -387,26 +409,38 @@ pub(crate) fn quick_accept<T: Real>(
     lower_rate: impl FnOnce() -> T,
 ) -> bool {
     let b = q.bezier_points();
-    // Both ends must have a pose (the conditions of `matrix_of`).
-    for c in [&b[0], &b[4]] {
-        let pp = dot4(&c[..4], &c[..4]);
-        if !(clear_of_gu(pp, dot4(&c[4..], &c[4..])) && pp > T::MIN_POSITIVE / T::EPSILON) {
-            return false;
-        }
-    }
-    let Some((speed2, chord2)) = quick_bound_squared(&b, T::ONE / (len * len)) else {
-        return false;
-    };
-    let floor = chord_floor::<T>();
-    let allowed = limit * limit;
+    // Both bounds accept only with `|p(s)|² ≥ m² > (64 ε)² (P² + D²)` and `m² > MIN / ε`
+    // everywhere on the piece, the ends included: the conditions of `matrix_of`, so both
+    // ends have a pose.
     if !(limit > T::ZERO) {
         return false;
     }
-    if speed2 <= allowed * chord2.max(floor * floor) {
-        return true;
+    let allowed = limit * limit;
+    let floor2 = chord_floor::<T>() * chord_floor::<T>();
+    let span = q.end - q.start;
+    match quick_bound_squared(&b, T::ONE / (len * len)) {
+        Some((speed2, chord2)) => {
+            let chord2 = chord2.max(floor2);
+            if speed2 <= allowed * chord2 {
+                return true;
+            }
+            let f = lower_rate() * span;
+            speed2 <= allowed * chord2.max(f * f)
+        }
+        None => {
+            // |p| varies along the piece (a QB-curve): the full bound at depth 0.
+            let chord2 = chord_squared_at_least(&b[0], &b[4], len).max(floor2);
+            let Some(full) = bound(&b, T::ONE, T::ONE / len, false) else {
+                return false;
+            };
+            let speed2 = full.speed * full.speed;
+            if speed2 <= allowed * chord2 {
+                return true;
+            }
+            let f = lower_rate() * span;
+            speed2 <= allowed * chord2.max(f * f)
+        }
     }
-    let f = lower_rate() * (q.end - q.start);
-    speed2 <= allowed * chord2.max(floor * floor).max(f * f)
 }
 
 /// The squared speed `|ω|² + |v|² / L²` (`inv_len2 = 1 / L²`) of the motion through the curve
