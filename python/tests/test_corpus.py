@@ -273,6 +273,23 @@ def test_corpus_end_conditions_agree_with_the_reference(name: str, ends: str) ->
     assert cm.acceleration_jump(m, t) <= 1e-6
 
 
+@pytest.mark.parametrize("ends", ["not-a-knot", "natural", "rest"])
+@pytest.mark.parametrize("count", [2, 3, 4])
+def test_corpus_few_poses_agree_with_the_reference(count: int, ends: str) -> None:
+    """Two poses (the straight segment for not-a-knot), three (the parabola) and four, as
+    scipy's CubicSpline makes them, on coarse data."""
+    t, T, _ = case("coarse_8")
+    t, T = t[:count], T[:count]
+    m = cubic(T, t, ends=ends)
+    ref = cr.CubicReference(T, t, ends)
+    ts = cm.dense(t, 32)
+    assert cm.pose_error(m.matrices(ts), ref.matrices(ts), cm.size(T)) <= 1e-12
+    if count == 2 and ends == "not-a-knot":  # a straight segment in the image space
+        a = ref.study(ts)
+        u = ((ts - t[0]) / (t[1] - t[0]))[:, None]
+        assert np.abs(a - ((1 - u) * ref.points[0] + u * ref.points[1])).max() < 1e-14
+
+
 @pytest.mark.parametrize("name", [n for n in DENSE if case(n)[2]["kind"] in ("arm", "pick_and_place", "scara", "wrist")])
 def test_corpus_rest_ends_are_at_rest(name: str) -> None:
     t, T, _ = case(name)
