@@ -72,12 +72,21 @@ fn check<T: Real>() {
             T::from_f64(s + 0.4 * (0.5 * s).sin() + 0.02 * s * s)
         })
         .collect();
-    for knots in [&uniform, &skewed] {
-        let m = MotionSpline::new(&data, Some(knots), &MotionOptions::algorithm1()).unwrap();
+    for (knots, options) in [
+        (&uniform, MotionOptions::algorithm1()),
+        (&skewed, MotionOptions::algorithm1()),
+        (&uniform, MotionOptions::default()),
+        (&skewed, MotionOptions::default()),
+    ] {
+        let m = MotionSpline::new(&data, Some(knots), &options).unwrap();
         same_as_single(&m, knots);
-        // A borrowed motion over a part of the segments.
+        // A borrowed motion over a part of the segments (segments 3..11 cover
+        // t_6 .. t_22 of Algorithm 1, t_3 .. t_11 of the cubic).
         let part = Motion::from_segments(&m.segments()[3..11], m.image());
-        let inner = &knots[6..23];
+        let inner = match m.method() {
+            study_core::Method::Qb => &knots[6..23],
+            study_core::Method::Cubic => &knots[3..12],
+        };
         same_as_single(&part, inner);
     }
 }

@@ -9,7 +9,7 @@
 use allocation_counter::measure;
 use std::hint::black_box;
 use study_core::{
-    MotionCurve, MotionOptions, MotionSpline, Real, Segment, Twist, build_motion_into,
+    CubicNode, MotionCurve, MotionOptions, MotionSpline, Real, Segment, Twist, build_motion_into,
 };
 
 mod common;
@@ -57,18 +57,19 @@ fn evaluate_all<T: Real>(
 }
 
 fn check<T: Real>() {
+    for options in [MotionOptions::default(), MotionOptions::algorithm1()] {
+        check_with::<T>(&options);
+    }
+}
+
+/// Both constructions: the default cubic and the paper's Algorithm 1.
+fn check_with<T: Real>(options: &MotionOptions<'_, T>) {
     let data = poses::<T>(41);
-    let owned = MotionSpline::new(&data, None, &MotionOptions::algorithm1()).unwrap();
+    let owned = MotionSpline::new(&data, None, options).unwrap();
     let params: Vec<T> = (0..data.len()).map(T::from_usize).collect();
     let mut storage = vec![Segment::<T>::placeholder(); owned.segments().len()];
-    let borrowed = build_motion_into(
-        &data,
-        &params,
-        &MotionOptions::algorithm1(),
-        &mut storage,
-        &mut [],
-    )
-    .unwrap();
+    let mut scratch = vec![CubicNode::<T>::placeholder(); options.scratch_count(data.len())];
+    let borrowed = build_motion_into(&data, &params, options, &mut storage, &mut scratch).unwrap();
     let (lo, hi) = owned.parameter_range();
     let n = 1_000;
     // Sorted, with every knot, then the same values in a scrambled order.
