@@ -219,6 +219,16 @@ def test_corpus_acceleration_is_continuous(name: str) -> None:
     assert jump <= 1e-6, f"{name}: the twist's derivative jumps by {jump:.1e} of its scale at a knot"
 
 
+@pytest.mark.parametrize("name", ["camera_dolly", "smooth_31", "wrist_10hz"])
+def test_corpus_jump_measure_tells_c1_from_c2(name: str) -> None:
+    """The measure is not blind: Algorithm 1's joints are C¹ only and show, scipy's spline
+    and the numpy reference are C² and do not."""
+    t, T, _ = case(name)
+    assert cm.acceleration_jump(sk.MotionSpline(T, t, method="qb", max_speed_ratio=None), t) >= 1e-5
+    assert cm.acceleration_jump(cm.ScipyMotion(T, t), t) <= 1e-9
+    assert cm.acceleration_jump(cr.CubicReference(T, t), t) <= 1e-9
+
+
 @pytest.mark.parametrize("name", NAMES)
 def test_corpus_agrees_with_the_numpy_reference(name: str) -> None:
     t, T, _ = case(name)
