@@ -97,6 +97,11 @@ pub use motion::curve::{Motion, MotionCurve};
 #[cfg(feature = "alloc")]
 pub use motion::motion_spline::MotionSpline;
 pub use motion::quality::Quality;
+pub use motion::retime::{
+    Boundary, Kinematics, RetimeLimits, Retimed, TimeKnot, retime_into, time_knot_count,
+};
+#[cfg(feature = "alloc")]
+pub use motion::retime::{RetimedSpline, retime};
 pub use motion::segment::{Method, Segment};
 pub use scalar::Real;
 

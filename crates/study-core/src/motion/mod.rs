@@ -8,4 +8,5 @@ pub(crate) mod curve;
 #[cfg(feature = "alloc")]
 pub(crate) mod motion_spline;
 pub mod quality;
+pub mod retime;
 pub(crate) mod segment;
