@@ -8,12 +8,12 @@
 //! Then proptest laws of `quality()`: its upper bound is at least every sampled value, its
 //! value found at a point is a value of the motion (so at most the true maximum).
 
+mod certificate_common;
+
+use certificate_common::*;
 use proptest::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use study_core::{Displacement, Error, MotionCurve, MotionOptions, MotionSpline, Real, Segment};
-
-/// Points per knot interval of the dense evaluation.
-const DENSE: usize = 4096;
+use study_core::{Displacement, Error, MotionCurve, MotionOptions, MotionSpline, Real};
 
 fn cases(default: u32) -> ProptestConfig {
     let n = std::env::var("PROPTEST_CASES")
@@ -24,266 +24,6 @@ fn cases(default: u32) -> ProptestConfig {
         max_global_rejects: n.max(1024),
         ..ProptestConfig::with_cases(n)
     }
-}
-
-// ---------------------------------------------------------------------------------------
-// The speed ratio from the public pose and twist
-// ---------------------------------------------------------------------------------------
-
-fn norm3(v: [f64; 3]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
-}
-
-/// `sqrt(θ² + (|Δo| / L)²)` between two pose matrices (θ the angle of `Aᵀ B`).
-fn chord(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4], len: f64) -> f64 {
-    let mut m = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            m[i][j] = (0..3).map(|k| a[k][i] * b[k][j]).sum();
-        }
-    }
-    let tr = m[0][0] + m[1][1] + m[2][2];
-    let s = [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1]];
-    let theta = norm3(s).atan2(tr - 1.0);
-    let d = [a[0][3] - b[0][3], a[1][3] - b[1][3], a[2][3] - b[2][3]];
-    (theta * theta + (norm3(d) / len).powi(2)).sqrt()
-}
-
-/// One knot interval of a segment, evaluated through `Segment::matrix` and `Segment::twist`.
-struct Interval<'a, T> {
-    segment: &'a Segment<T>,
-    start: f64,
-    end: f64,
-    len: f64,
-    chord: f64,
-}
-
-/// The data of a motion as the definition of the speed ratio needs it: the length scale and
-/// the chord rate (chord over parameter span) of every data interval `[t_j, t_{j+1}]`.
-struct Data {
-    len: f64,
-    params: Vec<f64>,
-    rates: Vec<f64>,
-}
-
-impl Data {
-    fn of<T: Real>(m: &MotionSpline<T>) -> Self {
-        let len = m.length_scale().to_f64();
-        let params: Vec<f64> = m.params().iter().map(|t| t.to_f64()).collect();
-        let mats: Vec<[[f64; 4]; 4]> = m
-            .poses()
-            .iter()
-            .map(|p| p.to_matrix().map(|r| r.map(|v| v.to_f64())))
-            .collect();
-        let rates = (0..params.len() - 1)
-            .map(|j| chord(&mats[j], &mats[j + 1], len) / (params[j + 1] - params[j]))
-            .collect();
-        Data { len, params, rates }
-    }
-
-    /// No data: the chord of `Segment::quality`, the segment on its own.
-    fn plain(len: f64) -> Self {
-        Data {
-            len,
-            params: Vec::new(),
-            rates: Vec::new(),
-        }
-    }
-
-    /// The largest chord rate of the data intervals that touch `[a, b]`: a knot interval's
-    /// chord counts as at least that rate times its span (a pause in the data is measured
-    /// against the motion around it).
-    fn rate_floor(&self, a: f64, b: f64) -> f64 {
-        (0..self.rates.len())
-            .filter(|&j| self.params[j + 1] >= a && self.params[j] <= b)
-            .map(|j| self.rates[j])
-            .fold(0.0, f64::max)
-    }
-}
-
-impl<'a, T: Real> Interval<'a, T> {
-    fn all(segment: &'a Segment<T>, data: &Data) -> Option<[Self; 2]> {
-        let len = data.len;
-        let floor = T::EPSILON.to_f64() * 1e3;
-        let make = |k: usize| -> Option<Self> {
-            let (a, b) = segment.pieces()[k].interval();
-            let (a, b) = (a.to_f64(), b.to_f64());
-            let m = |t: f64| {
-                segment
-                    .matrix(T::from_f64(t))
-                    .ok()
-                    .map(|m| m.map(|r| r.map(|v| v.to_f64())))
-            };
-            let c = chord(&m(a)?, &m(b)?, len)
-                .max(floor)
-                .max(data.rate_floor(a, b) * (b - a));
-            Some(Interval {
-                segment,
-                start: a,
-                end: b,
-                len,
-                chord: c,
-            })
-        };
-        Some([make(0)?, make(1)?])
-    }
-
-    /// The speed ratio at `t`: `sqrt(|ω|² + |ȯ|²/L²)` (ȯ = v + ω × o, spatial twist) times
-    /// the interval's length over the chord; `∞` where the pose does not exist.
-    fn ratio(&self, t: f64) -> f64 {
-        let tt = T::from_f64(t);
-        let (Ok(m), Ok(x)) = (self.segment.matrix(tt), self.segment.twist(tt)) else {
-            return f64::INFINITY;
-        };
-        let o = [m[0][3].to_f64(), m[1][3].to_f64(), m[2][3].to_f64()];
-        let w = x.angular.map(|v| v.to_f64());
-        let v = x.linear.map(|v| v.to_f64());
-        let od = [
-            v[0] + w[1] * o[2] - w[2] * o[1],
-            v[1] + w[2] * o[0] - w[0] * o[2],
-            v[2] + w[0] * o[1] - w[1] * o[0],
-        ];
-        let speed = (norm3(w).powi(2) + (norm3(od) / self.len).powi(2)).sqrt();
-        speed * (self.end - self.start) / self.chord
-    }
-
-    /// The largest ratio: `DENSE + 1` points, then golden-section refinement around the
-    /// three largest local maxima of the samples. Returns (ratio, parameter).
-    fn dense_max(&self) -> (f64, f64) {
-        let h = (self.end - self.start) / DENSE as f64;
-        let at = |j: usize| self.start + h * j as f64;
-        let r: Vec<f64> = (0..=DENSE).map(|j| self.ratio(at(j))).collect();
-        let mut peaks: Vec<usize> = (0..=DENSE)
-            .filter(|&j| (j == 0 || r[j] >= r[j - 1]) && (j == DENSE || r[j] >= r[j + 1]))
-            .collect();
-        peaks.sort_by(|&a, &b| r[b].total_cmp(&r[a]));
-        let mut best = (r[peaks[0]], at(peaks[0]));
-        for &j in peaks.iter().take(3) {
-            let (mut a, mut b) = (at(j.saturating_sub(1)), at((j + 1).min(DENSE)));
-            let g = 0.5 * (5f64.sqrt() - 1.0);
-            for _ in 0..60 {
-                let (x1, x2) = (b - g * (b - a), a + g * (b - a));
-                if self.ratio(x1) >= self.ratio(x2) {
-                    b = x2;
-                } else {
-                    a = x1;
-                }
-            }
-            let m = 0.5 * (a + b);
-            let v = self.ratio(m);
-            if v > best.0 {
-                best = (v, m);
-            }
-        }
-        best
-    }
-}
-
-/// The densely evaluated largest ratio of a segment, and where.
-fn segment_max<T: Real>(s: &Segment<T>, data: &Data) -> (f64, f64) {
-    match Interval::all(s, data) {
-        Some([a, b]) => {
-            let (x, y) = (a.dense_max(), b.dense_max());
-            if x.0 >= y.0 { x } else { y }
-        }
-        None => (f64::INFINITY, s.knots()[0].to_f64()),
-    }
-}
-
-/// The ratio at `t` of segment `s` (of the knot interval that contains `t`).
-fn ratio_at<T: Real>(s: &Segment<T>, data: &Data, t: f64) -> f64 {
-    let Some(iv) = Interval::all(s, data) else {
-        return f64::INFINITY;
-    };
-    // At the middle knot the two intervals' ratios differ (length over chord): the larger.
-    match t.partial_cmp(&iv[1].start) {
-        Some(std::cmp::Ordering::Less) => iv[0].ratio(t),
-        Some(std::cmp::Ordering::Equal) => iv[0].ratio(t).max(iv[1].ratio(t)),
-        _ => iv[1].ratio(t),
-    }
-}
-
-// ---------------------------------------------------------------------------------------
-// Data
-// ---------------------------------------------------------------------------------------
-
-/// A small reproducible generator (SplitMix64).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
-
-/// A smooth random motion sampled at `n` poses: angular velocity and velocity sums of three
-/// random sinusoids each, integrated in `n - 1` steps of `step` (the turn per step is about
-/// `step` times the speed: 0.05 to 0.6 rad).
-fn smooth_random(n: usize, seed: u64, step: f64) -> Vec<Displacement<f64>> {
-    let mut rng = Rng(seed);
-    let mut wave = || -> [[f64; 3]; 3] {
-        core::array::from_fn(|_| [rng.next(), 2.0 * rng.next(), 3.0 * rng.next()])
-    };
-    let (wa, wv) = (wave(), wave());
-    let eval = |c: &[[f64; 3]; 3], s: f64| -> [f64; 3] {
-        core::array::from_fn(|k| {
-            (0..3)
-                .map(|j| c[k][j].abs() * (c[k][(j + 1) % 3] + s * (1.0 + j as f64)).sin())
-                .sum()
-        })
-    };
-    let mut pose = Displacement::identity();
-    (0..n)
-        .map(|i| {
-            let current = pose;
-            let s = i as f64 * step;
-            let w = eval(&wa, s);
-            let v = eval(&wv, s);
-            let angle = norm3(w) * step;
-            let axis = if angle > 0.0 { w } else { [1.0, 0.0, 0.0] };
-            let dp = v.map(|x| x * step * 0.3);
-            pose = pose * Displacement::from_axis_angle(axis, angle, dp).unwrap();
-            current
-        })
-        .collect()
-}
-
-/// A camera dollying along a straight line while turning to look at a fixed point.
-fn camera_dolly(n: usize) -> Vec<Displacement<f64>> {
-    let target = [0.0, 2.0, 0.5];
-    (0..n)
-        .map(|i| {
-            let x = -3.0 + 6.0 * i as f64 / (n - 1) as f64;
-            let eye = [x, 0.0, 1.0];
-            let f = [target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]];
-            let nf = norm3(f);
-            let z = f.map(|v| v / nf);
-            let up = [0.0, 0.0, 1.0];
-            let xx = [
-                up[1] * z[2] - up[2] * z[1],
-                up[2] * z[0] - up[0] * z[2],
-                up[0] * z[1] - up[1] * z[0],
-            ];
-            let nx = norm3(xx);
-            let xx = xx.map(|v| v / nx);
-            let y = [
-                z[1] * xx[2] - z[2] * xx[1],
-                z[2] * xx[0] - z[0] * xx[2],
-                z[0] * xx[1] - z[1] * xx[0],
-            ];
-            let m = [
-                [xx[0], y[0], z[0], eye[0]],
-                [xx[1], y[1], z[1], eye[1]],
-                [xx[2], y[2], z[2], eye[2]],
-                [0.0, 0.0, 0.0, 1.0],
-            ];
-            Displacement::from_matrix(&m).unwrap()
-        })
-        .collect()
 }
 
 /// The poses and parameters of a data file of `tests/data`.
@@ -302,13 +42,6 @@ fn data_file(name: &str) -> (Vec<Displacement<f64>>, Vec<f64>) {
         .collect();
     let params = serde_json::from_value(v["params"].clone()).unwrap();
     (poses, params)
-}
-
-fn to_t<T: Real>(poses: &[Displacement<f64>]) -> Vec<Displacement<T>> {
-    poses
-        .iter()
-        .map(|p| Displacement::from_matrix(&p.to_matrix().map(|r| r.map(T::from_f64))).unwrap())
-        .collect()
 }
 
 // ---------------------------------------------------------------------------------------
@@ -377,7 +110,7 @@ fn check_verdict<T: Real>(
             parameter,
         }) => {
             tally.undecided.fetch_add(1, Ordering::Relaxed);
-            let (r, at) = segment_max(&segs[*segment], &data);
+            let (r, at) = segment_max(&segs[*segment], &data, DENSE);
             assert!(
                 r > 0.9 * limit && *bound >= limit,
                 "{what}: undecided at t = {parameter} (bound {bound}) far from the limit {limit}: the largest ratio is {r} at {at}"
@@ -391,7 +124,7 @@ fn check_verdict<T: Real>(
         Err(e) => panic!("{what}: the gate alone fails with {e:?}"),
     };
     for (i, s) in segs[..passed].iter().enumerate() {
-        let (r, at) = segment_max(s, &data);
+        let (r, at) = segment_max(s, &data, DENSE);
         assert!(
             r <= limit * (1.0 + rel),
             "{what}: accepted segment {i} reaches {r} at t = {at}, limit {limit}"
@@ -638,4 +371,42 @@ proptest! {
     ) {
         quality_laws(&to_t::<f32>(&smooth_random(n, seed, step)), &probes, samples)?;
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// The fuzz target's findings, replayed
+// ---------------------------------------------------------------------------------------
+
+/// Every file of `fuzz/regressions/certificate/` through the fuzz target's check (and a few
+/// fixed inputs, so that a broken decoder shows here and not only under the fuzzer).
+#[test]
+fn certificate_fuzz_regressions() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fuzz-regressions/certificate");
+    let mut inputs: Vec<(String, Vec<u8>)> = std::fs::read_dir(&dir)
+        .map(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.is_file() && p.file_name().is_some_and(|n| n != ".gitkeep"))
+                .map(|p| (p.display().to_string(), std::fs::read(&p).unwrap()))
+                .collect()
+        })
+        .unwrap_or_default();
+    inputs.sort();
+    for (name, data) in [
+        ("empty", vec![]),
+        ("zeros", vec![0u8; 200]),
+        ("ones", vec![0xffu8; 300]),
+        ("sevens", vec![7u8; 500]),
+    ] {
+        inputs.push((name.to_string(), data));
+    }
+    let failures: Vec<String> = inputs
+        .iter()
+        .flat_map(|(name, data)| {
+            check_certificate(data)
+                .into_iter()
+                .map(move |f| format!("{name}: {f}"))
+        })
+        .collect();
+    assert!(failures.is_empty(), "{failures:#?}");
 }
