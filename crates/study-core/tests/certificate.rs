@@ -52,6 +52,8 @@ fn data_file(name: &str) -> (Vec<Displacement<f64>>, Vec<f64>) {
 struct Tally {
     accepted: AtomicUsize,
     swings: AtomicUsize,
+    /// Swings that 17 evenly spaced samples per knot interval (the old sampled check) miss.
+    missed_by_samples: AtomicUsize,
     undecided: AtomicUsize,
     other: AtomicUsize,
     segments_checked: AtomicUsize,
@@ -98,6 +100,17 @@ fn check_verdict<T: Real>(
         }) => {
             tally.swings.fetch_add(1, Ordering::Relaxed);
             let r = ratio_at(&segs[*segment], &data, *parameter);
+            let sampled = Interval::all(&segs[*segment], &data).map_or(f64::INFINITY, |iv| {
+                iv.iter()
+                    .flat_map(|i| {
+                        (0..=16)
+                            .map(move |j| i.ratio(i.start + (i.end - i.start) * j as f64 / 16.0))
+                    })
+                    .fold(0.0, f64::max)
+            });
+            if sampled <= limit {
+                tally.missed_by_samples.fetch_add(1, Ordering::Relaxed);
+            }
             assert!(
                 *ratio > limit && r > limit * (1.0 - rel),
                 "{what}: witness at t = {parameter} of segment {segment}: {ratio} (dense formula {r}), limit {limit}"
@@ -224,11 +237,14 @@ fn accepted_motions_stay_within_the_limit_and_rejected_ones_have_a_witness_f64()
         t.undecided.load(Ordering::Relaxed),
         t.segments_checked.load(Ordering::Relaxed),
     );
+    let missed = t.missed_by_samples.load(Ordering::Relaxed);
     println!(
-        "accepted {a}, swings {s}, undecided {u}, other {}, segments checked densely {c}",
+        "accepted {a}, swings {s} ({missed} of them missed by 17 samples per interval), undecided {u}, other {}, segments checked densely {c}",
         t.other.load(Ordering::Relaxed)
     );
-    // Both verdicts occur (the pick-and-place cycle loops under Algorithm 1), undecided rarely.
+    // Both verdicts occur (the pick-and-place cycle loops under Algorithm 1), undecided rarely,
+    // and the data include spins between samples that a sampled check would have accepted.
+    assert!(missed >= 1, "no swing between samples in the data");
     assert!(
         a >= 10 && s >= 3 && u <= 2 && c > 1500,
         "accepted {a}, swings {s}, undecided {u}, segments {c}"

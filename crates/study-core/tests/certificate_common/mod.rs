@@ -38,8 +38,9 @@ pub fn chord(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4], len: f64) -> f64 {
 /// One knot interval of a segment, evaluated through `Segment::matrix` and `Segment::twist`.
 pub struct Interval<'a, T> {
     segment: &'a Segment<T>,
-    start: f64,
-    end: f64,
+    /// The knot interval `[start, end]`.
+    pub start: f64,
+    pub end: f64,
     len: f64,
     chord: f64,
 }
