@@ -117,7 +117,13 @@ pub trait MotionCurve<T: Real> {
     /// # Errors
     /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
     fn point(&self, t: T, x: [T; 3]) -> Result<[T; 3]> {
-        Biquaternion::from_array(curve_point(self, t)?).transform_point(x)
+        // Through the pose matrix, as `points_into` does: the same numbers.
+        let m = matrix_of(&curve_point(self, t)?)?;
+        Ok([
+            m[0][0] * x[0] + m[0][1] * x[1] + m[0][2] * x[2] + m[0][3],
+            m[1][0] * x[0] + m[1][1] * x[1] + m[1][2] * x[2] + m[1][3],
+            m[2][0] * x[0] + m[2][1] * x[1] + m[2][2] * x[2] + m[2][3],
+        ])
     }
 
     /// Evaluate the poses at every `ts[k]` into `out[k]` (sorted or not; sorted input skips
