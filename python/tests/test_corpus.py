@@ -324,6 +324,31 @@ def test_corpus_given_end_twists() -> None:
     assert cm.pose_error(m.matrices(ts), ref.matrices(ts), cm.size(T)) <= 1e-12
 
 
+def adjoint(F: np.ndarray, xi: np.ndarray) -> np.ndarray:
+    """The spatial twist ``(ω, v)`` seen from the new fixed frame ``F``: ``Ad_F ξ``."""
+    R, p = F[:3, :3], F[:3, 3]
+    w = R @ xi[:3]
+    return np.concatenate([w, R @ xi[3:] + np.cross(p, w)])
+
+
+@pytest.mark.parametrize("ends", ["natural", "rest", "periodic", "twists"])
+def test_corpus_other_end_conditions_are_frame_invariant(ends: str) -> None:
+    name = "pick_and_place_closed" if ends == "periodic" else "wrist_4hz"
+    t, T, _ = case(name)
+    w0 = np.array([0.3, -0.2, 0.1, 0.02, 0.0, -0.05])
+    w1 = np.array([0.0, 0.4, -0.2, 0.1, 0.05, 0.0])
+    ts = cm.dense(t, 8)
+    for seed in (3, 4):
+        F, G = cm.random_frames(cm.size(T), seed)
+        if ends == "twists":  # given spatial twists move with the fixed frame, not the tool's
+            a = cubic(F @ T @ G, t, ends=(adjoint(F, w0), adjoint(F, w1)))
+            b = cubic(T, t, ends=(w0, w1))
+        else:
+            a, b = cubic(F @ T @ G, t, ends=ends), cubic(T, t, ends=ends)
+        err = cm.pose_error(a.matrices(ts), F @ b.matrices(ts) @ G, cm.size(F @ T @ G))
+        assert err <= 1e-12, f"ends={ends}: motion through F T G differs from F γ G by {err:.1e}"
+
+
 CLOSED = [n for n in DENSE if case(n)[2]["closed"]]
 
 
