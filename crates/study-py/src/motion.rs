@@ -229,6 +229,11 @@ impl PyMotionSpline {
     fn from_inner(inner: MotionSpline<f64>) -> Self {
         Self { inner }
     }
+
+    /// The core motion (for the bindings of other modules, e.g. `retime`).
+    pub(crate) fn core(&self) -> &MotionSpline<f64> {
+        &self.inner
+    }
 }
 
 /// The construction's options as read from Python (owning the design parameters).
