@@ -299,13 +299,21 @@ pub(crate) fn bound<T: Real>(
 /// It also gives a lower bound of the squared chord between the piece's end poses (that of
 /// [`chord_squared_at_least`], from the translated points, where the first position is 0),
 /// so that the gate's common case reads the points once.
-pub(crate) fn quick_bound_squared<T: Real>(b: &[[T; 8]; 5], inv_len2: T) -> Option<(T, T)> {
+///
+/// The Bézier points are `scale[i] w[i]` (the weighted coefficients of a [`Quartic`] with the
+/// inverse binomials, read once).
+pub(crate) fn quick_bound_squared<T: Real>(
+    w: &[[T; 8]; 5],
+    scale: [T; 5],
+    inv_len2: T,
+) -> Option<(T, T)> {
     let eps = T::EPSILON * T::from_f64(ROUNDING);
     let (e1, e2) = (T::ONE + eps, eps + eps * eps);
+    let b: [[T; 8]; 5] = core::array::from_fn(|i| w[i].map(|v| v * scale[i]));
     // The primal parts (a translation leaves them alone): sizes and the supporting plane.
     let (mut pmax2, mut dorig2) = (T::ZERO, T::ZERO);
     let mut n = [T::ZERO; 4];
-    for bi in b {
+    for bi in &b {
         pmax2 = pmax2.max(dot4(&bi[..4], &bi[..4]));
         dorig2 = dorig2.max(dot4(&bi[4..], &bi[4..]));
         for k in 0..4 {
@@ -338,7 +346,7 @@ pub(crate) fn quick_bound_squared<T: Real>(b: &[[T; 8]; 5], inv_len2: T) -> Opti
         -((a[0] * d[3] - a[3] * d[0]) + (a[2] * d[1] - a[1] * d[2])) * ip0,
     ];
     // The translated points d_i + p_i f (f a pure quaternion), then the hodograph's sizes.
-    let mut q = *b;
+    let mut q = b;
     let mut dmax2 = T::ZERO;
     for qi in q.iter_mut() {
         let a = [qi[0], qi[1], qi[2], qi[3]];
@@ -367,7 +375,8 @@ pub(crate) fn quick_bound_squared<T: Real>(b: &[[T; 8]; 5], inv_len2: T) -> Opti
     let grow = T::ONE + T::from_f64(128.0) * T::EPSILON;
     let speed2 = T::from_f64(4.0) * (wn2 + vn2) / (m2 * m2) * grow;
     // The chord: the rotation as in `chord_squared_at_least`, the translation of the last
-    // point (the first is at the origin now, up to rounding: both are taken).
+    // point (the first is at the origin now: vec(μ_0 p_0 p̄_0) = 0, its rounding is in the
+    // allowance).
     let p4 = &q[4];
     let pb = dot4(&p4[..4], &p4[..4]);
     let (ia, ib) = (T::ONE / pa.sqrt(), T::ONE / pb.sqrt());
@@ -381,17 +390,13 @@ pub(crate) fn quick_bound_squared<T: Real>(b: &[[T; 8]; 5], inv_len2: T) -> Opti
         let d = p0[k] * ia - p4[k] * ib;
         dq += d * d;
     }
-    let (ta, tb) = (
-        translation_part(&q[0], T::TWO * ip0),
-        translation_part(p4, T::TWO / pb),
-    );
-    let d = [ta[0] - tb[0], ta[1] - tb[1], ta[2] - tb[2]];
-    let c2 = T::from_f64(4.0) * dq + sq3(d) * inv_len2;
-    // Rounding: of the positions (as in `chord_squared_at_least`) and of the translated
-    // points (eps (|d| + |p| |f|) on their dual parts, over |p|).
+    let tb = translation_part(p4, T::TWO / pb);
+    let c2 = T::from_f64(4.0) * dq + sq3(tb) * inv_len2;
+    // Rounding: of the position (as in `chord_squared_at_least`) and of the translated
+    // points (eps (|d| + |p| |f|) on their dual parts, over |p|), at both ends.
     let abs = |v: &[T]| v.iter().fold(T::ZERO, |x, v| x + v.abs());
-    let shift = abs(&b[4][4..]) * ib.abs() + abs(&f);
-    let size = (abs(&ta) + abs(&tb) + T::from_f64(4.0) * shift) * inv_len2.sqrt();
+    let shift = abs(&b[0][4..]) * ia + abs(&b[4][4..]) * ib.abs() + abs(&f);
+    let size = (abs(&tb) + T::from_f64(4.0) * shift) * inv_len2.sqrt();
     let allowance = T::from_f64(16.0) * T::EPSILON * (T::ONE + size);
     let chord2 = c2 - allowance * (T::ONE + c2);
     (speed2.is_finite() && chord2.is_finite()).then_some((speed2, chord2))
@@ -408,7 +413,7 @@ pub(crate) fn quick_accept<T: Real>(
     len: T,
     lower_rate: impl FnOnce() -> T,
 ) -> bool {
-    let b = q.bezier_points();
+    let inv_binom = BINOM4.map(|c| T::from_f64(1.0 / c));
     // Both bounds accept only with `|p(s)|² ≥ m² > (64 ε)² (P² + D²)` and `m² > MIN / ε`
     // everywhere on the piece, the ends included: the conditions of `matrix_of`, so both
     // ends have a pose.
@@ -418,7 +423,7 @@ pub(crate) fn quick_accept<T: Real>(
     let allowed = limit * limit;
     let floor2 = chord_floor::<T>() * chord_floor::<T>();
     let span = q.end - q.start;
-    match quick_bound_squared(&b, T::ONE / (len * len)) {
+    match quick_bound_squared(&q.weighted, inv_binom, T::ONE / (len * len)) {
         Some((speed2, chord2)) => {
             let chord2 = chord2.max(floor2);
             if speed2 <= allowed * chord2 {
@@ -429,6 +434,7 @@ pub(crate) fn quick_accept<T: Real>(
         }
         None => {
             // |p| varies along the piece (a QB-curve): the full bound at depth 0.
+            let b = q.bezier_points();
             let chord2 = chord_squared_at_least(&b[0], &b[4], len).max(floor2);
             let Some(full) = bound(&b, T::ONE, T::ONE / len, false) else {
                 return false;
@@ -677,7 +683,7 @@ impl<T: Real> Piece<T> {
         exact_rate: impl FnOnce() -> T,
     ) -> Verdict<T> {
         // The common case first, without setting up the refinement.
-        let quick = quick_bound_squared(&self.b, self.inv_len2).map(|q| q.0);
+        let quick = quick_bound_squared(&self.b, [T::ONE; 5], self.inv_len2).map(|q| q.0);
         let settles = |chord_lo2: T| {
             quick.is_some_and(|s2| limit > T::ZERO && s2 <= limit * limit * chord_lo2)
         };
