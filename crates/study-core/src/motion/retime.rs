@@ -100,7 +100,7 @@ pub struct RetimeLimits<'a, T> {
     pub start: Boundary,
     /// The end: at rest (default) or at the motion's own speed.
     pub end: Boundary,
-    /// Grid cells (and time-law pieces) in every Bézier piece of the motion (default 16,
+    /// Grid cells (and time-law pieces) in every Bézier piece of the motion (default 32,
     /// at most [`MAX_CELLS_PER_PIECE`]): more is closer to time-optimal and slower.
     pub cells_per_piece: usize,
     /// Points examined per cell by the verification (default 8, at least 2).
@@ -117,7 +117,7 @@ impl<T: Real> Default for RetimeLimits<'_, T> {
             points: &[],
             start: Boundary::Rest,
             end: Boundary::Rest,
-            cells_per_piece: 16,
+            cells_per_piece: 32,
             samples_per_cell: 8,
         }
     }
@@ -167,13 +167,14 @@ impl<T: Real> RetimeLimits<'_, T> {
         self.speed.is_some() || self.acceleration.is_some()
     }
 
-    fn scaled(&self, k: T) -> Scaled<T> {
+    /// The limits with the fractions `k = [velocity, acceleration]` of them.
+    fn scaled(&self, k: [T; 2]) -> Scaled<T> {
         let inf = T::from_f64(f64::INFINITY);
         Scaled {
-            w: self.angular_speed.map_or(inf, |v| v * k),
-            aw: self.angular_acceleration.map_or(inf, |v| v * k),
-            v: self.speed.map_or(inf, |v| v * k),
-            a: self.acceleration.map_or(inf, |v| v * k),
+            w: self.angular_speed.map_or(inf, |v| v * k[0]),
+            aw: self.angular_acceleration.map_or(inf, |v| v * k[1]),
+            v: self.speed.map_or(inf, |v| v * k[0]),
+            a: self.acceleration.map_or(inf, |v| v * k[1]),
         }
     }
 }
@@ -199,7 +200,14 @@ pub struct TimeKnot<T> {
     /// Working values of the retiming: `u = ṡ²` and the fraction of the limits used at the
     /// node.
     u: T,
-    kappa: T,
+    /// The fractions of the velocity and acceleration limits used at the node.
+    kappa: [T; 2],
+    /// The factors proposed for `kappa` by the verification of a round.
+    proposal: [T; 2],
+    /// `ṡ`, `s̈` and the cell's `Δτ` of the previous round, and whether the cell starting
+    /// here passed its verification then.
+    old: [T; 3],
+    passed: bool,
 }
 
 impl<T: Real> TimeKnot<T> {
@@ -535,12 +543,17 @@ impl<T: Real> Node<'_, T> {
         true
     }
 
-    /// The interval of admissible `σ` at `u` under the limits `l`, `None` if empty.
+    /// The interval of admissible `σ` at `u` under the limits `l`, `None` if empty (or if `u`
+    /// exceeds a velocity limit).
     fn interval(&self, l: &Scaled<T>, u: T) -> Option<(T, T)> {
         let inf = T::from_f64(f64::INFINITY);
         let (mut lo, mut hi) = (-inf, inf);
+        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
         let ok = self.for_each_pair(|a, b, point| {
-            let lim = if point { l.a } else { l.aw };
+            let (vl, lim) = if point { (l.v, l.a) } else { (l.w, l.aw) };
+            if dot(b, b) * u > vl * vl * slack {
+                return false;
+            }
             match accel_interval(a, b, lim, u) {
                 Some((x, y)) => {
                     lo = lo.max(x);
@@ -572,7 +585,7 @@ impl<T: Real> Node<'_, T> {
                 1e60
             });
             while self.interval(l, u).is_some() {
-                u = u * T::from_f64(16.0);
+                u *= T::from_f64(16.0);
                 if u > big {
                     return inf;
                 }
@@ -597,16 +610,18 @@ impl<T: Real> Node<'_, T> {
         lo
     }
 
-    /// The largest ratio of a quantity of the retimed motion to its limit at `(u, σ)`.
-    fn ratio(&self, l: &Scaled<T>, rate: T, sigma: T) -> T {
+    /// The largest ratios of a velocity and of an acceleration of the retimed motion to
+    /// their limits at `(ṡ, σ)`.
+    fn ratio(&self, l: &Scaled<T>, rate: T, sigma: T) -> [T; 2] {
         let u = rate * rate;
-        let mut r = T::ZERO;
+        let mut r = [T::ZERO; 2];
         let norm = |v: [T; 3]| dot(&v, &v).sqrt();
         self.for_each_pair(|a, b, point| {
             let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
             let v = norm(*b) * rate;
             let acc = norm([0, 1, 2].map(|k| a[k] * u + b[k] * sigma));
-            r = r.max(v / vl).max(acc / al);
+            r[0] = r[0].max(v / vl);
+            r[1] = r[1].max(acc / al);
             true
         });
         r
@@ -703,19 +718,29 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         })
     }
 
-    /// The data of a point inside cell `k` (one side: the cell's piece), at the cell's local
-    /// parameter.
-    fn inside<'p>(&self, k: usize, t: T, lim: &RetimeLimits<'p, T>) -> Result<Node<'p, T>> {
+    /// The Bézier piece of cell `k`: its points and interval.
+    fn cell_piece(&self, k: usize) -> (usize, [[T; 8]; 5], T, T) {
         let q = (k / self.g).min(self.pieces - 1);
         let (b, a, e) = piece_of(self.motion, q);
-        let s = (t - a) / (e - a);
-        let j = jet_at(&b, e - a, s).ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
-        Ok(Node {
-            sides: [Some(j), None],
-            points: lim.points,
-            use_points: lim.has_points(),
-        })
+        (q, b, a, e)
     }
+}
+
+/// The data of the point `t` of a cell of piece `q` (Bézier points `b` over `[a, e]`): one
+/// side, the cell's piece.
+fn inside<'p, T: Real>(
+    piece: &(usize, [[T; 8]; 5], T, T),
+    t: T,
+    lim: &RetimeLimits<'p, T>,
+) -> Result<Node<'p, T>> {
+    let (q, b, a, e) = piece;
+    let j = jet_at(b, *e - *a, (t - *a) / (*e - *a))
+        .ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
+    Ok(Node {
+        sides: [Some(j), None],
+        points: lim.points,
+        use_points: lim.has_points(),
+    })
 }
 
 /// Retime `motion` under `limits` into the caller's storage (no allocation): `knots` must
@@ -756,36 +781,75 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     for (k, kn) in knots.iter_mut().enumerate() {
         *kn = TimeKnot {
             t: grid.t(k),
-            kappa: T::from_f64(PROFILE_FRACTION),
+            kappa: [T::from_f64(PROFILE_FRACTION); 2],
             ..TimeKnot::default()
         };
     }
-    let full = limits.scaled(T::ONE);
+    let full = limits.scaled([T::ONE; 2]);
+    let accept = T::from_f64(ACCEPT_FRACTION);
     let mut worst = (T::ZERO, 0usize);
-    for _round in 0..MAX_ROUNDS {
+    for _ in 0..MAX_ROUNDS {
+        for k in 0..n {
+            let dtau = if k + 1 < n {
+                knots[k + 1].tau - knots[k].tau
+            } else {
+                T::ZERO
+            };
+            knots[k].old = [knots[k].rate, knots[k].accel, dtau];
+        }
         profile(&grid, limits, knots)?;
-        // Verify every cell; lower the limits at the nodes of the cells that fail.
+        // Verify every cell; where a cell fails, lower the velocity or the acceleration limits
+        // (whichever it exceeds) used for the profile at its nodes.
         let mut failed = false;
         worst = (T::ZERO, 0);
+        for kn in knots.iter_mut() {
+            kn.proposal = [T::ONE; 2];
+        }
         for k in 0..n - 1 {
+            // A cell that passed and whose law did not change passes again.
+            let same =
+                |i: usize| knots[i].old[0] == knots[i].rate && knots[i].old[1] == knots[i].accel;
+            if knots[k].passed
+                && same(k)
+                && same(k + 1)
+                && knots[k].old[2] == knots[k + 1].tau - knots[k].tau
+            {
+                continue;
+            }
             let r = verify_cell(&grid, limits, &full, knots, k)?;
-            if r > worst.0 {
-                worst = (r, k);
-            }
-            if r > T::from_f64(ACCEPT_FRACTION) {
+            knots[k].passed = r[0] <= accept && r[1] <= accept;
+            for (which, r) in r.into_iter().enumerate() {
+                if r > worst.0 {
+                    worst = (r, k);
+                }
+                if !(r > accept) {
+                    continue;
+                }
                 failed = true;
-                let f = (T::from_f64(PROFILE_FRACTION) / r).min(T::ONE);
-                let f = (f * f).min(T::from_f64(0.97)).max(T::from_f64(0.25));
-                knots[k].kappa *= f;
-                knots[k + 1].kappa *= f;
-                let g = f.sqrt();
-                if k > 0 {
-                    knots[k - 1].kappa *= g;
-                }
-                if k + 2 < n {
-                    knots[k + 2].kappa *= g;
+                // Velocities scale with the velocity fraction, accelerations (to first order)
+                // with the acceleration fraction: lower it by a little more than the excess,
+                // and the neighbours' too where the excess is large (a switch of the profile
+                // the C² law cannot follow).
+                let f = if r.is_finite() { accept / r } else { T::HALF };
+                let f = (f * f.sqrt()).min(T::from_f64(0.999)).max(T::HALF);
+                let mut propose = |i: usize, v: T| {
+                    if let Some(kn) = knots.get_mut(i) {
+                        kn.proposal[which] = kn.proposal[which].min(v);
+                    }
+                };
+                propose(k, f);
+                propose(k + 1, f);
+                if r > T::from_f64(1.02) {
+                    let g = f.sqrt();
+                    if k > 0 {
+                        propose(k - 1, g);
+                    }
+                    propose(k + 2, g);
                 }
             }
+        }
+        for kn in knots.iter_mut() {
+            kn.kappa = [kn.kappa[0] * kn.proposal[0], kn.kappa[1] * kn.proposal[1]];
         }
         if !failed {
             return Ok(knots);
@@ -797,6 +861,41 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     })
 }
 
+/// The largest (`largest`) or smallest `σ` in `[lo, hi]` where `ok` holds, for an `ok` that
+/// holds on an interval (a line through a convex admissible set): the end itself, or probes
+/// from that end, then bisection; `None` if no probe is admissible.
+fn extreme<T: Real>(lo: T, hi: T, largest: bool, ok: impl Fn(T) -> bool) -> Option<T> {
+    if !(lo <= hi) {
+        return None;
+    }
+    let (start, other) = if largest { (hi, lo) } else { (lo, hi) };
+    if ok(start) {
+        return Some(start);
+    }
+    const PROBES: usize = 16;
+    let mut bad = start;
+    for i in 1..=PROBES {
+        let x = start + (other - start) * (T::from_usize(i) / T::from_usize(PROBES));
+        if ok(x) {
+            let mut good = x;
+            for _ in 0..64 {
+                let mid = (good + bad) * T::HALF;
+                if mid == good || mid == bad {
+                    break;
+                }
+                if ok(mid) {
+                    good = mid;
+                } else {
+                    bad = mid;
+                }
+            }
+            return Some(good);
+        }
+        bad = x;
+    }
+    None
+}
+
 /// The time-optimal profile under the nodes' fractions of the limits, then the Hermite data.
 fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     grid: &Grid<'_, T, M>,
@@ -804,39 +903,57 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     knots: &mut [TimeKnot<T>],
 ) -> Result<()> {
     let n = knots.len();
-    let inf = T::from_f64(f64::INFINITY);
     let own = |b: Boundary| match b {
         Boundary::Rest => T::ZERO,
         Boundary::OwnSpeed => T::ONE,
     };
-    // Forward.
-    let mut prev_hi = T::ZERO;
+    // Forward: from node k - 1 at u_{k-1}, the largest u_k whose cell acceleration
+    // σ = (u_k - u_{k-1}) / 2h is admissible at both nodes.
+    let mut prev: Option<Node<'_, T>> = None;
     for k in 0..n {
         let l = limits.scaled(knots[k].kappa);
         let node = grid.node(k, limits)?;
         let cap = node.cap(&l);
-        let u = if k == 0 {
-            let u0 = own(limits.start);
-            if u0 > cap {
-                return Err(Error::RetimeInfeasible {
-                    reason: "the motion's own speed at the start exceeds the limits",
-                    parameter: knots[0].t.to_f64(),
-                });
+        let u = match &prev {
+            None => {
+                let u0 = own(limits.start);
+                if u0 > cap {
+                    return Err(Error::RetimeInfeasible {
+                        reason: "the motion's own speed at the start exceeds the limits",
+                        parameter: knots[0].t.to_f64(),
+                    });
+                }
+                u0
             }
-            u0
-        } else {
-            let h = knots[k].t - knots[k - 1].t;
-            let fwd = knots[k - 1].u + T::TWO * h * prev_hi;
-            cap.min(if fwd > T::ZERO { fwd } else { T::ZERO })
+            Some(p) => {
+                let u0 = knots[k - 1].u;
+                let two_h = T::TWO * (knots[k].t - knots[k - 1].t);
+                let lp = limits.scaled(knots[k - 1].kappa);
+                let (lo0, hi0) = p.interval(&lp, u0).unwrap_or((T::ZERO, T::ZERO));
+                let s_lo = lo0.max(-u0 / two_h);
+                let s_hi = hi0.min((cap - u0) / two_h);
+                if !(s_hi.is_finite() && s_lo.is_finite()) {
+                    cap
+                } else {
+                    let admissible = |sg: T| {
+                        let u = u0 + two_h * sg;
+                        u >= T::ZERO
+                            && node
+                                .interval(&l, u)
+                                .is_some_and(|(a, b)| a <= sg && sg <= b)
+                    };
+                    match extreme(s_lo, s_hi, true, admissible) {
+                        Some(sg) => (u0 + two_h * sg).max(T::ZERO).min(cap),
+                        None => (u0 + two_h * hi0).max(T::ZERO).min(cap),
+                    }
+                }
+            }
         };
         knots[k].u = u;
-        prev_hi = if u.is_finite() {
-            node.interval(&l, u).map_or(T::ZERO, |(_, hi)| hi)
-        } else {
-            inf
-        };
+        prev = Some(node);
     }
-    // Backward.
+    // Backward: from node k + 1 at u_{k+1}, the largest u_k (at most the forward value) whose
+    // cell acceleration is admissible at both nodes.
     let end = own(limits.end);
     if knots[n - 1].u < end {
         return Err(Error::RetimeInfeasible {
@@ -845,17 +962,36 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         });
     }
     knots[n - 1].u = end;
+    let mut next = grid.node(n - 1, limits)?;
     for k in (0..n - 1).rev() {
-        let l = limits.scaled(knots[k + 1].kappa);
-        let node = grid.node(k + 1, limits)?;
+        let node = grid.node(k, limits)?;
+        let (l, l1) = (
+            limits.scaled(knots[k].kappa),
+            limits.scaled(knots[k + 1].kappa),
+        );
         let u1 = knots[k + 1].u;
-        let lo = node.interval(&l, u1).map_or(T::ZERO, |(lo, _)| lo);
-        let h = knots[k + 1].t - knots[k].t;
-        let bwd = u1 - T::TWO * h * lo;
-        let bwd = if bwd > T::ZERO { bwd } else { T::ZERO };
-        if bwd < knots[k].u {
-            knots[k].u = bwd;
-        }
+        let uf = knots[k].u;
+        let two_h = T::TWO * (knots[k + 1].t - knots[k].t);
+        let (lo1, hi1) = next.interval(&l1, u1).unwrap_or((T::ZERO, T::ZERO));
+        let s_lo = lo1.max((u1 - uf) / two_h);
+        let s_hi = hi1.min(u1 / two_h);
+        let explicit = uf.min((u1 - two_h * lo1).max(T::ZERO));
+        knots[k].u = if s_lo.is_finite() && s_hi.is_finite() {
+            let admissible = |sg: T| {
+                let u = u1 - two_h * sg;
+                u >= T::ZERO
+                    && node
+                        .interval(&l, u)
+                        .is_some_and(|(a, b)| a <= sg && sg <= b)
+            };
+            match extreme(s_lo, s_hi, false, admissible) {
+                Some(sg) => (u1 - two_h * sg).max(T::ZERO).min(uf),
+                None => explicit,
+            }
+        } else {
+            explicit
+        };
+        next = node;
     }
     if limits.start == Boundary::OwnSpeed && knots[0].u < T::ONE {
         return Err(Error::RetimeInfeasible {
@@ -901,24 +1037,29 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     Ok(())
 }
 
-/// The largest ratio of a quantity to its limit on cell `k` among the points examined (`∞`
-/// where the law is not increasing).
+/// The largest ratios of a velocity and of an acceleration to their limits on cell `k` among
+/// the points examined (`∞` where the law is not increasing).
 fn verify_cell<T: Real, M: MotionCurve<T> + ?Sized>(
     grid: &Grid<'_, T, M>,
     limits: &RetimeLimits<'_, T>,
     full: &Scaled<T>,
     knots: &[TimeKnot<T>],
     k: usize,
-) -> Result<T> {
+) -> Result<[T; 2]> {
     let (k0, k1) = (&knots[k], &knots[k + 1]);
     let m = limits.samples_per_cell;
     let inf = T::from_f64(f64::INFINITY);
-    let at = |theta: T| -> Result<T> {
+    let mut top = [T::ZERO; 2];
+    let piece = grid.cell_piece(k);
+    let mut at = |theta: T| -> Result<T> {
         let [t, sd, sdd] = hermite(k0, k1, theta);
-        if !(sd >= T::ZERO) || !(t >= k0.t && t <= k1.t) {
-            return Ok(inf);
-        }
-        Ok(grid.inside(k, t, limits)?.ratio(full, sd, sdd))
+        let r = if !(sd >= T::ZERO && t >= k0.t && t <= k1.t) {
+            [inf, inf]
+        } else {
+            inside(&piece, t, limits)?.ratio(full, sd, sdd)
+        };
+        top = [top[0].max(r[0]), top[1].max(r[1])];
+        Ok(r[0].max(r[1]))
     };
     let mut best = (T::ZERO, 0usize);
     for i in 0..=m {
@@ -927,10 +1068,7 @@ fn verify_cell<T: Real, M: MotionCurve<T> + ?Sized>(
             best = (r, i);
         }
     }
-    if !(best.0 <= T::from_f64(SEARCH_FROM)) || !best.0.is_finite() {
-        if !best.0.is_finite() {
-            return Ok(best.0);
-        }
+    if best.0.is_finite() && best.0 > T::from_f64(SEARCH_FROM) {
         // Golden-section search for the largest ratio around the best sample.
         let step = T::ONE / T::from_usize(m);
         let mut a = (T::from_usize(best.1) * step - step).max(T::ZERO);
@@ -939,7 +1077,6 @@ fn verify_cell<T: Real, M: MotionCurve<T> + ?Sized>(
         let mut x1 = b - g * (b - a);
         let mut x2 = a + g * (b - a);
         let (mut f1, mut f2) = (at(x1)?, at(x2)?);
-        let mut top = best.0.max(f1).max(f2);
         for _ in 0..SEARCH_STEPS {
             if f1 > f2 {
                 b = x2;
@@ -947,19 +1084,16 @@ fn verify_cell<T: Real, M: MotionCurve<T> + ?Sized>(
                 f2 = f1;
                 x1 = b - g * (b - a);
                 f1 = at(x1)?;
-                top = top.max(f1);
             } else {
                 a = x1;
                 x1 = x2;
                 f1 = f2;
                 x2 = a + g * (b - a);
                 f2 = at(x2)?;
-                top = top.max(f2);
             }
         }
-        return Ok(top);
     }
-    Ok(best.0)
+    Ok(top)
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1045,10 +1179,11 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
         if !(t >= ks[0].t && t <= ks[ks.len() - 1].t) {
             return Err(Error::ParameterOutOfRange { value: t.to_f64() });
         }
-        let j = ks.partition_point(|k| k.t <= t).clamp(1, ks.len() - 1) - 1;
+        let j = ks.partition_point(|k| k.t < t);
         if ks[j].t == t {
             return Ok(ks[j].tau);
         }
+        let j = j - 1;
         let (k0, k1) = (&ks[j], &ks[j + 1]);
         let (mut lo, mut hi) = (T::ZERO, T::ONE);
         for _ in 0..100 {

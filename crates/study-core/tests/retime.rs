@@ -1,0 +1,623 @@
+//! Retiming (issue 14): the retimed motion passes through the same poses in the same order,
+//! never exceeds a limit on dense samples, is at rest at rest ends, scales with the limits as
+//! it must, does not depend on the frames, and is within 5 % of an independently computed
+//! time-optimal duration.
+
+mod common;
+
+use study_core::{
+    Boundary, Displacement, Error, Motion, MotionCurve, MotionOptions, MotionSpline, Real,
+    RetimeLimits, TimeKnot, retime, retime_into, time_knot_count,
+};
+
+fn f<T: Real>(x: f64) -> T {
+    T::from_f64(x)
+}
+
+/// A pick-and-place cycle: above the pick, down, up, across (turning the tool), down, up.
+fn pick_and_place<T: Real>() -> Vec<Displacement<T>> {
+    let pose = |angle: f64, p: [f64; 3]| {
+        Displacement::from_axis_angle([f(0.05), f(0.03), f(1.0)], f(angle), p.map(f)).unwrap()
+    };
+    vec![
+        pose(0.0, [0.4, -0.3, 0.30]),
+        pose(0.05, [0.41, -0.3, 0.05]),
+        pose(0.15, [0.4, -0.28, 0.30]),
+        pose(0.8, [0.5, 0.0, 0.40]),
+        pose(1.45, [0.4, 0.3, 0.32]),
+        pose(1.55, [0.41, 0.31, 0.05]),
+        pose(1.6, [0.4, 0.3, 0.30]),
+    ]
+}
+
+/// A spatial motion with turning about changing axes.
+fn tumbling<T: Real>() -> Vec<Displacement<T>> {
+    (0..7)
+        .map(|i| {
+            let s = i as f64;
+            Displacement::from_axis_angle(
+                [f(0.2), f(0.3 + 0.1 * s), f(1.0)],
+                f(0.4 * s),
+                [f(0.3 * s), f(0.1 * s * s), f(0.05 * s)],
+            )
+            .unwrap()
+        })
+        .collect()
+}
+
+fn corpus() -> Vec<(&'static str, MotionSpline<f64>)> {
+    let mut out = Vec::new();
+    for (name, poses) in [
+        ("pick-and-place", pick_and_place::<f64>()),
+        ("tumbling", tumbling::<f64>()),
+        ("rifled", common::rifled_poses::<f64>(9)),
+    ] {
+        out.push((
+            name,
+            MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap(),
+        ));
+        // Algorithm 1 loops on the pick-and-place data (the handedness of the relative
+        // screws changes): that motion is no candidate for retiming.
+        if name != "pick-and-place" {
+            out.push((
+                name,
+                MotionSpline::new(&poses, None, &MotionOptions::algorithm1()).unwrap(),
+            ));
+        }
+    }
+    out
+}
+
+const TOOL: [[f64; 3]; 2] = [[0.0, 0.0, 0.0], [0.0, 0.05, 0.15]];
+
+fn robot_limits() -> RetimeLimits<'static, f64> {
+    RetimeLimits {
+        angular_speed: Some(1.5),
+        angular_acceleration: Some(4.0),
+        speed: Some(0.5),
+        acceleration: Some(2.0),
+        points: &TOOL,
+        ..RetimeLimits::default()
+    }
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// The largest ratio of every quantity to its limit over `per_piece` samples of every Bézier
+/// piece of the motion, in the retimed time.
+fn dense_ratios<M: MotionCurve<f64>, K: AsRef<[TimeKnot<f64>]>>(
+    r: &study_core::Retimed<f64, M, K>,
+    lim: &RetimeLimits<'_, f64>,
+    per_piece: usize,
+) -> [f64; 4] {
+    let points: &[[f64; 3]] = if lim.points.is_empty() {
+        &[[0.0; 3]]
+    } else {
+        lim.points
+    };
+    let inf = f64::INFINITY;
+    let (w, aw, v, a) = (
+        lim.angular_speed.unwrap_or(inf),
+        lim.angular_acceleration.unwrap_or(inf),
+        lim.speed.unwrap_or(inf),
+        lim.acceleration.unwrap_or(inf),
+    );
+    let mut worst = [0.0f64; 4];
+    for seg in r.motion().segments() {
+        for piece in seg.pieces() {
+            let (t0, t1) = piece.interval();
+            let (a0, a1) = (r.time_of(t0).unwrap(), r.time_of(t1).unwrap());
+            for i in 0..=per_piece {
+                let tau = a0 + (a1 - a0) * i as f64 / per_piece as f64;
+                for x in points {
+                    let k = r.kinematics(tau, *x).unwrap();
+                    worst[0] = worst[0].max(norm(k.angular_velocity) / w);
+                    worst[1] = worst[1].max(norm(k.angular_acceleration) / aw);
+                    worst[2] = worst[2].max(norm(k.velocity) / v);
+                    worst[3] = worst[3].max(norm(k.acceleration) / a);
+                }
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn dense_samples_never_exceed_a_limit() {
+    let lim = robot_limits();
+    for (name, m) in corpus() {
+        let r = m.retime(&lim).unwrap();
+        let worst = dense_ratios(&r, &lim, 4096);
+        println!(
+            "{name} {:?}: duration {:.4}, largest ratios {worst:?}",
+            m.method(),
+            r.duration()
+        );
+        for w in worst {
+            assert!(w <= 1.0 + 1e-9, "{name}: {worst:?}");
+        }
+        // Some limit binds somewhere (the law is not needlessly slow).
+        assert!(
+            worst.iter().cloned().fold(0.0, f64::max) > 0.99,
+            "{name}: {worst:?}"
+        );
+    }
+}
+
+#[test]
+fn the_same_poses_in_the_same_order() {
+    let lim = robot_limits();
+    for (name, m) in corpus() {
+        let r = m.retime(&lim).unwrap();
+        let mut last = -1.0;
+        for (t, pose) in m.params().iter().zip(m.poses()) {
+            let tau = r.time_of(*t).unwrap();
+            assert!(tau > last, "{name}: knot times not increasing");
+            last = tau;
+            // The time law reaches t_i exactly at its node, so the pose is the motion's own.
+            assert_eq!(r.time_law(tau).unwrap()[0], *t, "{name}");
+            assert_eq!(r.matrix(tau).unwrap(), m.matrix(*t).unwrap(), "{name}");
+            assert!(
+                r.displacement(tau).unwrap().approx_eq(pose, 1e-12),
+                "{name}"
+            );
+        }
+        assert_eq!(last, r.duration());
+        // The law is increasing between the knots (the motion never runs backwards).
+        let n = 20_000;
+        let mut prev = f64::NEG_INFINITY;
+        for i in 0..=n {
+            let [t, rate, _] = r.time_law(r.duration() * i as f64 / n as f64).unwrap();
+            assert!(t >= prev && rate >= 0.0, "{name}");
+            prev = t;
+        }
+    }
+}
+
+#[test]
+fn rest_to_rest_ends_have_zero_twist() {
+    let lim = robot_limits();
+    for (name, m) in corpus() {
+        let r = m.retime(&lim).unwrap();
+        for tau in [0.0, r.duration()] {
+            assert_eq!(r.twist(tau).unwrap().norm(), 0.0, "{name}");
+            assert_eq!(r.body_twist(tau).unwrap().norm(), 0.0, "{name}");
+            let k = r.kinematics(tau, TOOL[1]).unwrap();
+            assert_eq!(norm(k.velocity), 0.0);
+        }
+    }
+}
+
+#[test]
+fn kinematics_agree_with_twists_and_finite_differences() {
+    let lim = robot_limits();
+    for (name, m) in corpus() {
+        let r = m.retime(&lim).unwrap();
+        let d = r.duration();
+        let x = TOOL[1];
+        // Velocity of x from the kernel's spatial twist: v + ω × X.
+        let vel = |tau: f64| {
+            let xi = r.twist(tau).unwrap();
+            let p = r.point(tau, x).unwrap();
+            let (w, v) = (xi.angular, xi.linear);
+            (
+                w,
+                [
+                    v[0] + w[1] * p[2] - w[2] * p[1],
+                    v[1] + w[2] * p[0] - w[0] * p[2],
+                    v[2] + w[0] * p[1] - w[1] * p[0],
+                ],
+            )
+        };
+        let h = 1e-6 * d;
+        for i in 1..200 {
+            let tau = d * (i as f64 + 0.37) / 200.0;
+            let k = r.kinematics(tau, x).unwrap();
+            let (w, v) = vel(tau);
+            for c in 0..3 {
+                assert!((k.angular_velocity[c] - w[c]).abs() < 1e-9, "{name}");
+                assert!((k.velocity[c] - v[c]).abs() < 1e-9, "{name}");
+            }
+            let ((w0, v0), (w1, v1)) = (vel(tau - h), vel(tau + h));
+            for c in 0..3 {
+                let dw = (w1[c] - w0[c]) / (2.0 * h);
+                let dv = (v1[c] - v0[c]) / (2.0 * h);
+                assert!(
+                    (k.angular_acceleration[c] - dw).abs() < 1e-4 * (1.0 + dw.abs()),
+                    "{name} {tau}: {} vs {dw}",
+                    k.angular_acceleration[c]
+                );
+                assert!(
+                    (k.acceleration[c] - dv).abs() < 1e-4 * (1.0 + dv.abs()),
+                    "{name} {tau}: {} vs {dv}",
+                    k.acceleration[c]
+                );
+            }
+        }
+    }
+}
+
+fn scaled(l: &RetimeLimits<'static, f64>, k: f64) -> RetimeLimits<'static, f64> {
+    RetimeLimits {
+        angular_speed: l.angular_speed.map(|v| v * k),
+        angular_acceleration: l.angular_acceleration.map(|v| v * k),
+        speed: l.speed.map(|v| v * k),
+        acceleration: l.acceleration.map(|v| v * k),
+        ..*l
+    }
+}
+
+#[test]
+fn scaling_the_limits_scales_the_duration() {
+    let speeds = RetimeLimits {
+        angular_speed: Some(1.5),
+        speed: Some(0.5),
+        points: &TOOL,
+        ..RetimeLimits::default()
+    };
+    let accels = RetimeLimits {
+        angular_acceleration: Some(4.0),
+        acceleration: Some(2.0),
+        points: &TOOL,
+        ..RetimeLimits::default()
+    };
+    for (name, m) in corpus() {
+        for (lim, power) in [(speeds, 1.0), (accels, 0.5)] {
+            let base = m.retime(&lim).unwrap().duration();
+            // A power of two scales every number exactly.
+            let four = m.retime(&scaled(&lim, 4.0)).unwrap().duration();
+            let want = base / 4f64.powf(power);
+            assert!(
+                (four - want).abs() <= 1e-12 * want,
+                "{name}: {four} vs {want}"
+            );
+            let three = m.retime(&scaled(&lim, 3.0)).unwrap().duration();
+            let want = base / 3f64.powf(power);
+            assert!(
+                (three - want).abs() <= 1e-6 * want,
+                "{name}: {three} vs {want}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_change_of_frames_gives_the_same_time_law() {
+    let fixed = Displacement::from_axis_angle([0.3, -1.0, 0.4], 0.9, [1.0, -2.0, 0.5]).unwrap();
+    let moving = Displacement::from_axis_angle([1.0, 0.2, 0.1], -0.6, [0.1, 0.05, -0.2]).unwrap();
+    let inv = moving.inverse();
+    let moved: Vec<[f64; 3]> = TOOL.iter().map(|x| inv.transform_point(*x)).collect();
+    let lim = robot_limits();
+    let lim2 = RetimeLimits {
+        points: &moved,
+        ..lim
+    };
+    for (options, name) in [
+        (MotionOptions::default(), "cubic"),
+        (MotionOptions::algorithm1(), "qb"),
+    ] {
+        for poses in [pick_and_place::<f64>(), tumbling::<f64>()] {
+            if name == "qb"
+                && poses.len() == pick_and_place::<f64>().len()
+                && poses[0] == pick_and_place::<f64>()[0]
+            {
+                continue; // Algorithm 1 loops on these data (see `corpus`).
+            }
+            let other: Vec<_> = poses.iter().map(|p| fixed * *p * moving).collect();
+            let a = MotionSpline::new(&poses, None, &options).unwrap();
+            let b = MotionSpline::new(&other, None, &options).unwrap();
+            let (ra, rb) = (a.retime(&lim).unwrap(), b.retime(&lim2).unwrap());
+            // Equal up to the rounding of the two constructions (and of the decisions it can
+            // tip at the verification's threshold).
+            let rel = (ra.duration() - rb.duration()).abs() / ra.duration();
+            assert!(rel < 1e-8, "{name}: {} vs {}", ra.duration(), rb.duration());
+            for (x, y) in ra.knots().iter().zip(rb.knots()) {
+                assert_eq!(x.parameter(), y.parameter());
+                assert!((x.time() - y.time()).abs() < 1e-8 * ra.duration(), "{name}");
+                assert!(
+                    (x.rate() - y.rate()).abs() < 1e-7 * (1.0 + x.rate()),
+                    "{name}"
+                );
+            }
+        }
+    }
+}
+
+/// `(a, b, velocity limit, acceleration limit)`: the constraint `|b| ṡ ≤ V`, `|a u + b σ| ≤ A`.
+type Pair = ([f64; 3], [f64; 3], f64, f64);
+
+/// An independent fine-grid time-optimal duration: poses sampled at `n + 1` parameters of
+/// every knot interval, derivatives by finite differences of the pose matrices, the largest
+/// admissible `u = ṡ²` by bisection on the feasibility of all acceleration limits, forward and
+/// backward passes, and the time `Σ 2 h / (ṡ_k + ṡ_{k+1})`.
+fn reference_duration(m: &MotionSpline<f64>, lim: &RetimeLimits<'_, f64>, n: usize) -> f64 {
+    let params = m.params();
+    let mut ts: Vec<f64> = Vec::new();
+    let eps = 1e-5;
+    let mats = |t: f64| m.matrix(t).unwrap();
+    // (a, b) pairs with their limits (velocity, acceleration) at every node; at a knot, the
+    // pairs of both knot intervals (the derivatives may jump there).
+    let mut data: Vec<Vec<Pair>> = Vec::new();
+    for (i, w) in params.windows(2).enumerate() {
+        for j in 0..=n {
+            let t = if j == n {
+                w[1]
+            } else {
+                w[0] + (w[1] - w[0]) * j as f64 / n as f64
+            };
+            // Differences inside the knot interval: central, shifted inward at its ends.
+            let c = t.clamp(w[0] + eps, w[1] - eps);
+            let (m0, m1, m2) = (mats(c - eps), mats(c), mats(c + eps));
+            let d1 = |r: usize, k: usize| (m2[r][k] - m0[r][k]) / (2.0 * eps);
+            let d2 = |r: usize, k: usize| (m2[r][k] - 2.0 * m1[r][k] + m0[r][k]) / (eps * eps);
+            // At an end, the values at t from the Taylor expansion about c.
+            let dt = t - c;
+            let dr1 = |r: usize, k: usize| d1(r, k) + d2(r, k) * dt;
+            let m = mats(t);
+            // ω from R' Rᵀ, ω' from R'' Rᵀ (skew parts).
+            let skew = |g: &dyn Fn(usize, usize) -> f64| {
+                let x = |i: usize, j: usize| (0..3).map(|k| g(i, k) * m[j][k]).sum::<f64>();
+                [
+                    (x(2, 1) - x(1, 2)) / 2.0,
+                    (x(0, 2) - x(2, 0)) / 2.0,
+                    (x(1, 0) - x(0, 1)) / 2.0,
+                ]
+            };
+            let w = skew(&dr1);
+            let dw = skew(&d2);
+            let mut row = vec![(
+                dw,
+                w,
+                lim.angular_speed.unwrap_or(f64::INFINITY),
+                lim.angular_acceleration.unwrap_or(f64::INFINITY),
+            )];
+            if lim.speed.is_some() || lim.acceleration.is_some() {
+                let pts: &[[f64; 3]] = if lim.points.is_empty() {
+                    &[[0.0; 3]]
+                } else {
+                    lim.points
+                };
+                for x in pts {
+                    let v = [0, 1, 2]
+                        .map(|r| (0..3).map(|k| dr1(r, k) * x[k]).sum::<f64>() + dr1(r, 3));
+                    let a =
+                        [0, 1, 2].map(|r| (0..3).map(|k| d2(r, k) * x[k]).sum::<f64>() + d2(r, 3));
+                    row.push((
+                        a,
+                        v,
+                        lim.speed.unwrap_or(f64::INFINITY),
+                        lim.acceleration.unwrap_or(f64::INFINITY),
+                    ));
+                }
+            }
+            if j == 0 && i > 0 {
+                data.last_mut().unwrap().extend(row);
+            } else {
+                ts.push(t);
+                data.push(row);
+            }
+        }
+    }
+    // σ bounds at u: the roots of |b|² σ² + 2 (a·b) u σ + |a|² u² - A² = 0.
+    let bounds = |row: &Vec<Pair>, u: f64| -> Option<(f64, f64)> {
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for (a, b, vl, al) in row {
+            let bb = b.iter().map(|x| x * x).sum::<f64>();
+            if bb.sqrt() * u.sqrt() > *vl {
+                return None;
+            }
+            if al.is_finite() {
+                let ab = (0..3).map(|k| a[k] * b[k]).sum::<f64>();
+                let aa = a.iter().map(|x| x * x).sum::<f64>();
+                let (qa, qb, qc) = (bb, 2.0 * ab * u, aa * u * u - al * al);
+                let disc = qb * qb - 4.0 * qa * qc;
+                if disc < 0.0 {
+                    return None;
+                }
+                lo = lo.max((-qb - disc.sqrt()) / (2.0 * qa));
+                hi = hi.min((-qb + disc.sqrt()) / (2.0 * qa));
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
+    };
+    let umax: Vec<f64> = data
+        .iter()
+        .map(|row| {
+            let (mut lo, mut hi) = (0.0, 1.0);
+            while bounds(row, hi).is_some() {
+                hi *= 2.0;
+            }
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if bounds(row, mid).is_some() {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            lo
+        })
+        .collect();
+    let k = ts.len();
+    let mut u = vec![0.0; k];
+    for i in 1..k {
+        let s = bounds(&data[i - 1], u[i - 1]).map_or(0.0, |b| b.1);
+        u[i] = umax[i].min((u[i - 1] + 2.0 * (ts[i] - ts[i - 1]) * s).max(0.0));
+    }
+    u[k - 1] = 0.0;
+    for i in (0..k - 1).rev() {
+        let s = bounds(&data[i + 1], u[i + 1]).map_or(0.0, |b| b.0);
+        u[i] = u[i].min((u[i + 1] - 2.0 * (ts[i + 1] - ts[i]) * s).max(0.0));
+    }
+    (0..k - 1)
+        .map(|i| 2.0 * (ts[i + 1] - ts[i]) / (u[i].sqrt() + u[i + 1].sqrt()))
+        .sum()
+}
+
+#[test]
+fn within_five_percent_of_an_independent_time_optimal_reference() {
+    let lim = robot_limits();
+    for (name, m) in corpus() {
+        let r = m.retime(&lim).unwrap();
+        let reference = reference_duration(&m, &lim, 2000);
+        let rel = r.duration() / reference - 1.0;
+        println!(
+            "{name} {:?}: duration {:.5}, reference {reference:.5} ({:+.2} %)",
+            m.method(),
+            r.duration(),
+            100.0 * rel
+        );
+        assert!(rel.abs() < 0.05, "{name}: {} vs {reference}", r.duration());
+    }
+}
+
+#[test]
+fn ends_at_the_motions_own_speed() {
+    let poses = pick_and_place::<f64>();
+    let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+    // Limits the motion's own speed (one pose a unit of time) meets at its ends.
+    let lim = RetimeLimits {
+        start: Boundary::OwnSpeed,
+        end: Boundary::OwnSpeed,
+        ..scaled(&robot_limits(), 4.0)
+    };
+    let r = m.retime(&lim).unwrap();
+    let d = r.duration();
+    for (tau, t) in [(0.0, m.params()[0]), (d, *m.params().last().unwrap())] {
+        let [tt, rate, _] = r.time_law(tau).unwrap();
+        assert_eq!(tt, t);
+        assert_eq!(rate, 1.0);
+        let (a, b) = (r.twist(tau).unwrap(), m.twist(t).unwrap());
+        assert_eq!(a, b);
+    }
+    let worst = dense_ratios(&r, &lim, 4096);
+    assert!(worst.iter().all(|w| *w <= 1.0 + 1e-9), "{worst:?}");
+    // Too slow for the motion's own speed at its ends: an error, not a violation.
+    let tight = RetimeLimits {
+        speed: Some(0.01),
+        ..lim
+    };
+    assert!(matches!(
+        m.retime(&tight),
+        Err(Error::RetimeInfeasible { .. })
+    ));
+}
+
+#[test]
+fn bad_limits_are_errors() {
+    let poses = pick_and_place::<f64>();
+    let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+    let none = RetimeLimits::<f64>::default();
+    assert!(matches!(m.retime(&none), Err(Error::InvalidLimits { .. })));
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let l = RetimeLimits {
+            speed: Some(bad),
+            ..robot_limits()
+        };
+        assert!(
+            matches!(m.retime(&l), Err(Error::InvalidLimits { .. })),
+            "{bad}"
+        );
+    }
+    let nan_point = [[f64::NAN, 0.0, 0.0]];
+    let l = RetimeLimits {
+        points: &nan_point,
+        ..robot_limits()
+    };
+    assert!(matches!(m.retime(&l), Err(Error::InvalidLimits { .. })));
+    let l = RetimeLimits {
+        cells_per_piece: 0,
+        ..robot_limits()
+    };
+    assert!(matches!(m.retime(&l), Err(Error::InvalidLimits { .. })));
+    // Angular limits only on a pure translation: nothing bounds the speed.
+    let slide: Vec<Displacement<f64>> = (0..4)
+        .map(|i| Displacement::from_axis_angle([0.0, 0.0, 1.0], 0.0, [i as f64, 0.0, 0.0]).unwrap())
+        .collect();
+    let s = MotionSpline::new(&slide, None, &MotionOptions::default()).unwrap();
+    let l = RetimeLimits {
+        angular_speed: Some(1.0),
+        angular_acceleration: Some(1.0),
+        ..RetimeLimits::default()
+    };
+    assert!(matches!(s.retime(&l), Err(Error::RetimeInfeasible { .. })));
+    // The same with a speed limit is fine.
+    let l = RetimeLimits {
+        speed: Some(1.0),
+        ..l
+    };
+    let r = s.retime(&l).unwrap();
+    // Rest to rest at speed 1 with unlimited acceleration: a little over the distance 3.
+    assert!(
+        r.duration() >= 3.0 && r.duration() < 3.2,
+        "{}",
+        r.duration()
+    );
+}
+
+#[test]
+fn caller_storage_gives_the_same_law() {
+    let poses = tumbling::<f64>();
+    let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+    let lim = robot_limits();
+    let view = Motion::from_segments(m.segments(), m.image());
+    let n = time_knot_count(&view, &lim);
+    let mut storage = [TimeKnot::placeholder(); 512];
+    assert!(n <= storage.len());
+    let small = &mut storage[..n - 1];
+    assert!(matches!(
+        retime_into(&view, &lim, small),
+        Err(Error::CapacityExceeded { .. })
+    ));
+    let knots = retime_into(&view, &lim, &mut storage).unwrap();
+    assert_eq!(knots.len(), n);
+    let owned = retime(m.clone(), &lim).unwrap();
+    assert_eq!(knots, owned.knots());
+    let borrowed = study_core::Retimed::from_parts(view, knots).unwrap();
+    let tau = 0.3 * owned.duration();
+    assert_eq!(borrowed.matrix(tau).unwrap(), owned.matrix(tau).unwrap());
+    let mut out = [[[0.0; 4]; 4]; 3];
+    borrowed
+        .matrices_into(&[0.0, tau, owned.duration()], &mut out)
+        .unwrap();
+    assert_eq!(out[1], owned.matrix(tau).unwrap());
+    // A law that does not fit the motion is refused.
+    assert!(study_core::Retimed::from_parts(view, &knots[..n - 1]).is_err());
+}
+
+#[test]
+fn f32_retiming_respects_the_limits() {
+    let poses = pick_and_place::<f32>();
+    let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+    let tool = [[0.0f32, 0.05, 0.15]];
+    let lim = RetimeLimits {
+        angular_speed: Some(1.5f32),
+        angular_acceleration: Some(4.0),
+        speed: Some(0.5),
+        acceleration: Some(2.0),
+        points: &tool,
+        ..RetimeLimits::default()
+    };
+    let r = m.retime(&lim).unwrap();
+    let r64 = MotionSpline::new(&pick_and_place::<f64>(), None, &MotionOptions::default())
+        .unwrap()
+        .retime(&RetimeLimits {
+            points: &[[0.0, 0.05, 0.15]],
+            ..robot_limits()
+        })
+        .unwrap();
+    // The repairs of the f32 law tip differently at the verification's threshold.
+    let rel = (r.duration() as f64 / r64.duration() - 1.0).abs();
+    assert!(rel < 1e-2, "{} vs {}", r.duration(), r64.duration());
+    let d = r.duration();
+    for i in 0..=4000 {
+        let k = r.kinematics(d * i as f32 / 4000.0, tool[0]).unwrap();
+        let n = |v: [f32; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        assert!(n(k.angular_velocity) <= 1.5 * (1.0 + 1e-4));
+        assert!(n(k.angular_acceleration) <= 4.0 * (1.0 + 1e-4));
+        assert!(n(k.velocity) <= 0.5 * (1.0 + 1e-4));
+        assert!(n(k.acceleration) <= 2.0 * (1.0 + 1e-4));
+    }
+}
