@@ -369,10 +369,10 @@ fn fuzz_poses(b: &mut Bytes<'_>, n: usize) -> Vec<Displacement<f64>> {
 pub fn check_certificate(data: &[u8]) -> Findings {
     let mut b = Bytes::new(data);
     let n = 3 + usize::from(b.u8() % 38);
-    let qb = b.u8() % 2 == 0;
-    let single = b.u8() % 4 == 0;
+    let qb = b.u8().is_multiple_of(2);
+    let single = b.u8().is_multiple_of(4);
     let limit = [1.5, 2.0, 3.0, 5.0, 10.0, 25.0, 100.0, 1000.0][usize::from(b.u8() % 8)];
-    let uneven = b.u8() % 3 == 0;
+    let uneven = b.u8().is_multiple_of(3);
     let poses = fuzz_poses(&mut b, n);
     let params: Option<Vec<f64>> = uneven.then(|| {
         let mut t = 0.0;
