@@ -2,7 +2,7 @@
 
 The same as the installed ``study-kinematics`` command: ``interpolate`` (resample a trajectory
 file through a spline motion), ``info`` (describe a trajectory file) and ``demo`` (interpolate
-the shipped UR5e poses, check the motion and draw it). ``python -m study_kinematics --help``
+the shipped UR5e pick-and-place cycle, check the motion and draw it). ``python -m study_kinematics --help``
 lists the options.
 """
 

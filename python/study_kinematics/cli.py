@@ -624,12 +624,20 @@ def info(args: argparse.Namespace) -> int:
 # --------------------------------------------------------------------------------------------
 # demo
 
+DEFAULT_MAX_SPEED_RATIO = 25.0
+"""The gate's default limit (``MotionSpline(max_speed_ratio=25.0)``)."""
+
+
+DEMO_DATA = "data/pick_and_place.json"
+"""The demo's shipped data: a UR5e pick-and-place cycle on which the paper's Algorithm 1 loops
+(a copy of ``tests/data/pick_and_place.json``)."""
+
 
 def load_poses(path: str | None) -> dict[str, Any]:
     """The demo's data as a dict ``{description, params, poses}``: ``path`` in any format
     :func:`study_kinematics.io.read` knows, or the poses shipped with the package."""
     if path is None:
-        text = resources.files("study_kinematics").joinpath("data/poses.json").read_text(encoding="utf-8")
+        text = resources.files("study_kinematics").joinpath(DEMO_DATA).read_text(encoding="utf-8")
         data: dict[str, Any] = json.loads(text)
         return data
     traj = tio.read(path)  # checks the file, whatever its format, and names what is wrong
@@ -651,10 +659,12 @@ def _first_sentence(text: str) -> str | None:
 
 
 def demo(poses_path: str | None, out: str | None, speed: bool, prog: str = PROG) -> int:
-    """Interpolate the shipped poses (flange poses of a UR5e arm during a spray-painting pass,
-    time stamps as parameters) or ``poses_path``, print what was checked (the interpolation
-    error at the poses, the continuity of pose and twist at the joints between segments, the
-    time taken, the quality), and draw the motion to ``out``. Returns 1 if a check fails."""
+    """Interpolate the shipped poses (flange poses of a UR5e arm along a pick-and-place cycle,
+    time stamps as parameters) or ``poses_path``: say what the paper's Algorithm 1
+    (``method="qb"``) does with them, build the default motion, print what was checked (the
+    interpolation error at the poses, the continuity of pose and twist at the joints between
+    segments, the time taken, the certified quality), and draw the motion to ``out``. Returns 1
+    if a check fails or the motion is not built."""
     with _warnings_as_lines(prog):
         data = load_poses(poses_path)
     poses = np.asarray(data["poses"], dtype=np.float64)
@@ -663,6 +673,11 @@ def demo(poses_path: str | None, out: str | None, speed: bool, prog: str = PROG)
     print(data.get("description", ""))
     print(f"{len(poses)} poses" + (f", parameters {params.tolist()}" if params is not None else ""))
 
+    try:
+        MotionSpline(poses, params, method="qb")
+        print("\nthe paper's Algorithm 1 (method=\"qb\"): builds a motion on these poses")
+    except StudyError as e:
+        print(f"\nthe paper's Algorithm 1 (method=\"qb\"): refused, {type(e).__name__}: {e}")
     start = time.perf_counter()
     try:
         motion = MotionSpline(poses, params)
@@ -724,10 +739,13 @@ def demo(poses_path: str | None, out: str | None, speed: bool, prog: str = PROG)
     size = float(np.linalg.norm(hi - lo))
     tame = outside <= 0.5 * size
     q = motion.quality()
+    certified = q["speed_ratio_upper"] <= DEFAULT_MAX_SPEED_RATIO
+    ok &= certified
     print(
-        f"  quality: speed ratio {q['speed_ratio']:.2f} (largest speed x interval / chord; about 1-2 is "
-        "smooth, "
-        f"the default limit is 25), margin to G^u {q['exceptional_margin']:.2f}"
+        f"  quality: speed ratio {q['speed_ratio']:.2f}, certified at most {q['speed_ratio_upper']:.2f} "
+        f"(largest speed x interval / chord; about 1-2 is smooth, the default limit is "
+        f"{DEFAULT_MAX_SPEED_RATIO:g}), margin to G^u at least {q['exceptional_margin_lower']:.2f}  "
+        f"[{'ok' if certified else 'FAILED'}]"
     )
     print(
         f"  the moving origin leaves the box of the poses by at most {outside:.3g} "
@@ -947,12 +965,11 @@ def _parser(prog: str) -> argparse.ArgumentParser:
         formatter_class=_Formatter,
         help="interpolate the shipped poses, check the motion and draw it",
         description=(
-            "Interpolate the shipped poses (flange poses of a UR5e arm during a spray-painting pass, time "
-            "stamps "
-            "as parameters) by a rational spline motion, print the checks (interpolation error at the poses, "
-            "continuity of pose and twist at the joints, time taken, quality) and draw the motion. Exits "
-            "with "
-            "status 1 if a check fails."
+            "Interpolate the shipped poses (flange poses of a UR5e arm along a pick-and-place cycle, time "
+            "stamps as parameters, on which the paper's Algorithm 1 loops) by the default rational spline "
+            "motion, print the checks (interpolation error at the poses, continuity of pose and twist at the "
+            "joints, time taken, certified quality) and draw the motion. Exits with status 1 if a check fails "
+            "or the motion is not built."
         ),
         epilog=(
             f"examples:\n  {prog} demo\n  {prog} demo --no-plot\n"

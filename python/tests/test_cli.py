@@ -281,7 +281,7 @@ def test_help_of_every_command_has_an_example(capsys: pytest.CaptureFixture[str]
     assert "``" not in out  # no reStructuredText markup in the help
     if command == ["demo"]:
         words = " ".join(out.split())
-        assert "spray-painting pass" in words and "pick-and-place" not in words
+        assert "pick-and-place cycle" in words and "Algorithm 1 loops" in words
 
 
 def test_version(capsys: pytest.CaptureFixture[str]) -> None:

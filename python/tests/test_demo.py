@@ -20,7 +20,8 @@ PNG = b"\x89PNG\r\n\x1a\n"
 def test_shipped_poses_are_the_repository_poses() -> None:
     if not POSES.exists():
         pytest.skip("not a checkout")
-    assert load_poses(None) == load_poses(str(POSES)), "copy tests/data/poses.json to python/study_kinematics/data/"
+    shipped = POSES.parent / "pick_and_place.json"
+    assert load_poses(None) == load_poses(str(shipped)), "copy tests/data/pick_and_place.json to python/study_kinematics/data/"
 
 
 def test_demo_checks_and_draws(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -28,6 +29,8 @@ def test_demo_checks_and_draws(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert main(["demo", "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert "interpolation error at the knots" in text
+    assert "Algorithm 1 (method=\"qb\"): refused, DegenerateError" in text  # it loops on these poses
+    assert "cubic construction" in text and "certified at most" in text
     assert text.count("joint at t =") == len(sk.MotionSpline(np.asarray(load_poses(None)["poses"])).segments) - 1
     assert "[ok]" in text and "FAILED" not in text
     assert out.read_bytes().startswith(PNG)
