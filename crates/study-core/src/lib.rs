@@ -95,7 +95,7 @@ pub use geometry::quadric::{
 pub use geometry::quartic::Quartic;
 pub use motion::curve::{Motion, MotionCurve};
 #[cfg(feature = "alloc")]
-pub use motion::motion_spline::MotionSpline;
+pub use motion::motion_spline::{MotionSpline, OwnedConstruction};
 pub use motion::quality::Quality;
 pub use motion::retime::{
     Boundary, Kinematics, RetimeLimits, Retimed, TimeKnot, retime_into, time_knot_count,

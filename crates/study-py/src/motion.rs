@@ -15,8 +15,8 @@ use study_core::features::serde_forms::MotionForm;
 use study_core::motion::quality::DEFAULT_MAX_SPEED_RATIO;
 use study_core::{
     Construction, Continuity, CubicOptions, Displacement, End, Error, ImageChoice, ImageKind,
-    Method, Motion, MotionCurve, MotionOptions, MotionSpline, ParameterRule, QbOptions, Segment,
-    Twist, batch_on_threads, matrices_into_threads,
+    Method, Motion, MotionCurve, MotionOptions, MotionSpline, OwnedConstruction, ParameterRule,
+    QbOptions, Segment, Twist, batch_on_threads, matrices_into_threads,
 };
 
 fn image_name(kind: ImageKind) -> &'static str {
@@ -233,42 +233,6 @@ impl PyMotionSpline {
     /// The core motion (for the bindings of other modules, e.g. `retime`).
     pub(crate) fn core(&self) -> &MotionSpline<f64> {
         &self.inner
-    }
-}
-
-/// The construction's options as read from Python (owning the design parameters).
-enum Spec {
-    Cubic(CubicOptions<f64>),
-    Qb {
-        continuity: Continuity,
-        design: Option<Vec<[f64; 2]>>,
-        end_poses: Option<[Displacement<f64>; 2]>,
-        image: ImageChoice,
-        tolerance: f64,
-        image_tolerance: f64,
-    },
-}
-
-impl Spec {
-    fn borrow(&self) -> Construction<'_, f64> {
-        match self {
-            Spec::Cubic(c) => Construction::Cubic(*c),
-            Spec::Qb {
-                continuity,
-                design,
-                end_poses,
-                image,
-                tolerance,
-                image_tolerance,
-            } => Construction::Qb(QbOptions {
-                continuity: *continuity,
-                design_parameters: design.as_deref(),
-                end_poses: *end_poses,
-                image: *image,
-                tolerance: *tolerance,
-                image_tolerance: *image_tolerance,
-            }),
-        }
     }
 }
 
@@ -500,7 +464,7 @@ impl PyMotionSpline {
                     closure_tolerance,
                     cubic.closure_tolerance,
                 )?;
-                Spec::Cubic(cubic)
+                OwnedConstruction::Cubic(cubic)
             }
             Method::Qb => {
                 let defaults = QbOptions::<f64>::default();
@@ -525,9 +489,9 @@ impl PyMotionSpline {
                     }
                     None => None,
                 };
-                Spec::Qb {
+                OwnedConstruction::Qb {
                     continuity: parse_continuity(continuity.unwrap_or("C1"))?,
-                    design,
+                    design_parameters: design,
                     end_poses,
                     image: parse_image(image.unwrap_or("auto"))?,
                     tolerance: positive_tolerance("tolerance", tolerance, defaults.tolerance)?,

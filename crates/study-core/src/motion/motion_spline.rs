@@ -59,10 +59,15 @@ pub(crate) struct Spec<T> {
     pub(crate) max_speed_ratio: Option<T>,
 }
 
-/// [`Construction`] with owned design parameters.
+/// A [`Construction`] that owns its options (the design parameters of Algorithm 1 in a `Vec`):
+/// what a [`MotionSpline`] keeps, and what a binding that reads options from elsewhere can
+/// hold before it borrows them ([`OwnedConstruction::borrow`]).
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) enum OwnedConstruction<T> {
+pub enum OwnedConstruction<T> {
+    /// The cubic construction's options.
     Cubic(CubicOptions<T>),
+    /// The fields of [`QbOptions`], the design parameters owned.
+    #[allow(missing_docs)]
     Qb {
         continuity: Continuity,
         design_parameters: Option<Vec<[T; 2]>>,
@@ -74,7 +79,9 @@ pub(crate) enum OwnedConstruction<T> {
 }
 
 impl<T: Real> OwnedConstruction<T> {
-    pub(crate) fn new(c: &Construction<'_, T>) -> Self {
+    /// The options of `c`, owned.
+    #[must_use]
+    pub fn new(c: &Construction<'_, T>) -> Self {
         match *c {
             Construction::Cubic(o) => Self::Cubic(o),
             Construction::Qb(o) => Self::Qb {
@@ -88,7 +95,9 @@ impl<T: Real> OwnedConstruction<T> {
         }
     }
 
-    pub(crate) fn borrow(&self) -> Construction<'_, T> {
+    /// The same options as a [`Construction`] that borrows them.
+    #[must_use]
+    pub fn borrow(&self) -> Construction<'_, T> {
         match self {
             Self::Cubic(o) => Construction::Cubic(*o),
             Self::Qb {
