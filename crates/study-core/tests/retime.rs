@@ -621,3 +621,99 @@ fn f32_retiming_respects_the_limits() {
         assert!(n(k.acceleration) <= 2.0 * (1.0 + 1e-4));
     }
 }
+
+/// The realistic corpus (`tests/data/corpus`, the files with their poses inline and at most
+/// 120 of them), both constructions (Algorithm 1 where it builds): limits at half of the
+/// motion's own largest angular speed and origin speed, accelerations that reach them in a
+/// knot interval; the retimed motion passes the poses in order, stays within every limit on
+/// dense samples (4,096 a piece in release builds, 256 in debug builds) and is within 5 % of
+/// the independent reference.
+#[test]
+fn the_realistic_corpus() {
+    let per_piece = if cfg!(debug_assertions) { 256 } else { 4096 };
+    let mut dir: Vec<_> =
+        std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/corpus"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+    dir.sort();
+    let mut count = 0;
+    for path in dir {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let Some(poses) = v["poses"].as_array() else {
+            continue;
+        };
+        if poses.len() > 120 {
+            continue;
+        }
+        let poses: Vec<Displacement<f64>> = poses
+            .iter()
+            .map(|m| {
+                let m: [[f64; 4]; 4] = serde_json::from_value(m.clone()).unwrap();
+                Displacement::from_matrix(&m).unwrap()
+            })
+            .collect();
+        let times: Vec<f64> = serde_json::from_value(v["times"].clone()).unwrap();
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        for options in [MotionOptions::default(), MotionOptions::algorithm1()] {
+            let Ok(m) = MotionSpline::new(&poses, Some(&times), &options) else {
+                continue;
+            };
+            let (t0, tn) = m.parameter_range();
+            let (mut w, mut v) = (0.0f64, 0.0f64);
+            for i in 0..=2000 {
+                let xi = m.twist(t0 + (tn - t0) * i as f64 / 2000.0).unwrap();
+                let p = m
+                    .point(t0 + (tn - t0) * i as f64 / 2000.0, [0.0; 3])
+                    .unwrap();
+                let (a, l) = (xi.angular, xi.linear);
+                w = w.max(norm(a));
+                v = v.max(norm([
+                    l[0] + a[1] * p[2] - a[2] * p[1],
+                    l[1] + a[2] * p[0] - a[0] * p[2],
+                    l[2] + a[0] * p[1] - a[1] * p[0],
+                ]));
+            }
+            let step = (tn - t0) / (times.len() - 1) as f64;
+            let lim = RetimeLimits {
+                angular_speed: (w > 1e-9).then_some(0.5 * w),
+                angular_acceleration: (w > 1e-9).then_some(2.0 * w / step),
+                speed: (v > 1e-9).then_some(0.5 * v),
+                acceleration: (v > 1e-9).then_some(2.0 * v / step),
+                ..RetimeLimits::default()
+            };
+            let r = m
+                .retime(&lim)
+                .unwrap_or_else(|e| panic!("{name} {:?}: {e}", m.method()));
+            let mut last = -1.0;
+            for (t, pose) in m.params().iter().zip(m.poses()) {
+                let tau = r.time_of(*t).unwrap();
+                assert!(tau > last, "{name}");
+                last = tau;
+                assert!(r.displacement(tau).unwrap().approx_eq(pose, 1e-9), "{name}");
+            }
+            assert_eq!(r.twist(0.0).unwrap().norm(), 0.0);
+            assert_eq!(r.twist(r.duration()).unwrap().norm(), 0.0);
+            let worst = dense_ratios(&r, &lim, per_piece);
+            assert!(worst.iter().all(|x| *x <= 1.0 + 1e-9), "{name}: {worst:?}");
+            let reference = reference_duration(&m, &lim, 400);
+            let rel = r.duration() / reference - 1.0;
+            println!(
+                "{name} {:?}: {} poses, duration {:.4} (reference {reference:.4}, {:+.2} %), largest ratios {worst:.4?}",
+                m.method(),
+                poses.len(),
+                r.duration(),
+                100.0 * rel
+            );
+            assert!(
+                rel.abs() < 0.05,
+                "{name} {:?}: {} vs {reference}",
+                m.method(),
+                r.duration()
+            );
+            count += 1;
+        }
+    }
+    assert!(count >= 20, "{count} motions");
+}

@@ -566,9 +566,15 @@ impl<T: Real> Node<'_, T> {
         (ok && lo <= hi).then_some((lo, hi))
     }
 
-    /// The largest admissible `u` (`∞` if nothing bounds it).
-    fn cap(&self, l: &Scaled<T>) -> T {
+    /// The largest admissible `u` (`∞` if nothing bounds it) at which the motion need not
+    /// brake harder than `σ ≥ -brake u` (with `brake = 1 / 4h` for the cells `h` at the node:
+    /// `u` may fall by at most half across a cell). Without that rule a limit `|a u + b σ| ≤ A`
+    /// with a short `b` (near a point where the body stops turning while `ω'` is large, or a
+    /// tool point reverses) admits a large `u` only with a braking `σ ≈ -(a·b) u / |b|²` that no
+    /// profile on the grid can follow; with it the profile slows down to where it can.
+    fn cap(&self, l: &Scaled<T>, brake: T) -> T {
         let inf = T::from_f64(f64::INFINITY);
+        let ok = |u: T| self.interval(l, u).is_some_and(|(_, hi)| hi >= -u * brake);
         let mut cap = inf;
         self.for_each_pair(|a, b, point| {
             let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
@@ -584,7 +590,7 @@ impl<T: Real> Node<'_, T> {
             } else {
                 1e60
             });
-            while self.interval(l, u).is_some() {
+            while ok(u) {
                 u *= T::from_f64(16.0);
                 if u > big {
                     return inf;
@@ -592,7 +598,7 @@ impl<T: Real> Node<'_, T> {
             }
             hi = u;
         }
-        if self.interval(l, hi).is_some() {
+        if ok(hi) {
             return hi;
         }
         let mut lo = T::ZERO;
@@ -601,7 +607,7 @@ impl<T: Real> Node<'_, T> {
             if !(mid > lo && mid < hi) {
                 break;
             }
-            if self.interval(l, mid).is_some() {
+            if ok(mid) {
                 lo = mid;
             } else {
                 hi = mid;
@@ -861,6 +867,19 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     })
 }
 
+/// `s̈` at a node between cells with the accelerations `a` and `b`: their harmonic mean
+/// where they have the same sign (at most twice the smaller one, as in monotone Hermite
+/// interpolation: a cell's law then stays close to its own `σ`), 0 where they differ. Both
+/// are admissible at the node, and so is any value between them (the admissible `σ` form an
+/// interval), which this is.
+fn node_acceleration<T: Real>(a: T, b: T) -> T {
+    if a > T::ZERO && b > T::ZERO || a < T::ZERO && b < T::ZERO {
+        T::TWO * a * b / (a + b)
+    } else {
+        T::ZERO
+    }
+}
+
 /// The largest (`largest`) or smallest `σ` in `[lo, hi]` where `ok` holds, for an `ok` that
 /// holds on an interval (a line through a convex admissible set): the end itself, or probes
 /// from that end, then bisection; `None` if no probe is admissible.
@@ -913,7 +932,13 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     for k in 0..n {
         let l = limits.scaled(knots[k].kappa);
         let node = grid.node(k, limits)?;
-        let cap = node.cap(&l);
+        // The shorter of the cells at the node.
+        let h = match (k.checked_sub(1), k + 1 < n) {
+            (Some(p), true) => (knots[k].t - knots[p].t).min(knots[k + 1].t - knots[k].t),
+            (Some(p), false) => knots[k].t - knots[p].t,
+            (None, _) => knots[1].t - knots[0].t,
+        };
+        let cap = node.cap(&l, T::ONE / (T::from_f64(4.0) * h));
         let u = match &prev {
             None => {
                 let u0 = own(limits.start);
@@ -1026,7 +1051,7 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         knots[k].accel = if k == 0 {
             sigma
         } else {
-            (sigma_prev + sigma) * T::HALF
+            node_acceleration(sigma_prev, sigma)
         };
         sigma_prev = sigma;
     }
