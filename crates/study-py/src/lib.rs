@@ -9,6 +9,7 @@ mod convert;
 mod errors;
 mod functions;
 mod motion;
+mod retime;
 
 /// The extension module `study_kinematics._core`.
 #[pymodule]
@@ -32,5 +33,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(functions::dual_quaternion_from_study, m)?)?;
     m.add_class::<motion::PyMotionSpline>()?;
     m.add_class::<motion::PySegment>()?;
+    m.add_class::<retime::PyRetimed>()?;
+    m.add_function(wrap_pyfunction!(retime::retime, m)?)?;
     Ok(())
 }
