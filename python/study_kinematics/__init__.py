@@ -34,7 +34,7 @@ True
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -46,6 +46,7 @@ from ._core import (
     MotionSpline,
     ParameterError,
     PoseError,
+    RetimedMotion,
     Segment,
     StudyError,
     StudyPointError,
@@ -61,6 +62,7 @@ from ._core import (
     normalize,
     quadric_residual,
     quaternion_from_study,
+    retime,
     study_from_dual_quaternion,
     study_from_matrix,
     study_from_quaternion,
@@ -77,6 +79,7 @@ __all__ = [
     "MotionSpline",
     "ParameterError",
     "PoseError",
+    "RetimedMotion",
     "Segment",
     "StudyError",
     "StudyPointError",
@@ -92,6 +95,7 @@ __all__ = [
     "normalize",
     "quadric_residual",
     "quaternion_from_study",
+    "retime",
     "rotation_from_study",
     "study_from_dual_quaternion",
     "study_from_matrix",
@@ -99,6 +103,15 @@ __all__ = [
     "study_from_rotation",
     "transform_points",
 ]
+
+
+def _retime(self: MotionSpline, **limits: Any) -> RetimedMotion:
+    """This motion run as fast as the limits allow: see ``retime``."""
+    return retime(self, **limits)
+
+
+# A thin method over the extension's function (the class is defined in Rust).
+MotionSpline.retime = _retime  # type: ignore[method-assign]
 
 
 def study_from_rotation(rotation: Rotation, translation: ArrayLike | None = None) -> NDArray[np.float64]:

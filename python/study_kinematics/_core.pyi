@@ -32,6 +32,8 @@ __all__ = [
     "dual_quaternion_from_study",
     "MotionSpline",
     "Segment",
+    "RetimedMotion",
+    "retime",
 ]
 
 __version__: str
@@ -146,3 +148,47 @@ class MotionSpline:
     def twists(self, t: ArrayLike, frame: Literal["spatial", "body"] = "spatial") -> _F64: ...
     def points(self, t: ArrayLike, X: ArrayLike, *, out: _F64 | None = None) -> _F64: ...
     def __len__(self) -> int: ...
+    def retime(
+        self,
+        *,
+        angular_speed: float | None = None,
+        angular_acceleration: float | None = None,
+        speed: float | None = None,
+        acceleration: float | None = None,
+        points: ArrayLike | None = None,
+        start: Literal["rest", "own-speed"] = "rest",
+        end: Literal["rest", "own-speed"] = "rest",
+        cells_per_piece: int = 32,
+        samples_per_cell: int = 8,
+    ) -> RetimedMotion:
+        """This motion run as fast as the limits allow (``retime``)."""
+
+@final
+class RetimedMotion:
+    """A motion retimed to limits: the pose at time ``tau`` is the motion's pose at
+    ``t = s(tau)``, a C2 piecewise-quintic time law."""
+
+    @property
+    def duration(self) -> float: ...
+    @property
+    def knot_times(self) -> _F64: ...
+    @property
+    def nodes(self) -> _F64: ...
+    def time_law(self, tau: ArrayLike) -> _F64: ...
+    def matrices(self, tau: ArrayLike) -> _F64: ...
+    def twists(self, tau: ArrayLike, frame: Literal["spatial", "body"] = "spatial") -> _F64: ...
+    def kinematics(self, tau: ArrayLike, point: tuple[float, float, float] | ArrayLike | None = None) -> dict[str, _F64]: ...
+
+def retime(
+    motion: MotionSpline,
+    *,
+    angular_speed: float | None = None,
+    angular_acceleration: float | None = None,
+    speed: float | None = None,
+    acceleration: float | None = None,
+    points: ArrayLike | None = None,
+    start: Literal["rest", "own-speed"] = "rest",
+    end: Literal["rest", "own-speed"] = "rest",
+    cells_per_piece: int = 32,
+    samples_per_cell: int = 8,
+) -> RetimedMotion: ...
