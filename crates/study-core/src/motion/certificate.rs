@@ -13,22 +13,27 @@
 //!
 //! (put `π(c)` and its derivative into the on-`M6` formula `2 ċ c̄ / |p|²`; the terms with `μ'`
 //! are real and drop out of the vector part). The numerators `N_p = vec(ṗ p̄)` and
-//! `N_d = vec(ṗ d̄ + ḋ p̄)` are polynomials of degree 7 in `u`, `g = |p|²` and `h = p·d` of
-//! degree 8; their Bernstein coefficients are exact products of the `q_i` (ten biquaternion
-//! products, by antisymmetry of `vec(q_k q̄_i)`). A polynomial lies in the convex hull of its
-//! Bernstein coefficients, so with any constant `μ0`:
+//! `N_d = vec(ṗ d̄ + ḋ p̄)` are polynomials of degree 7 in `u` and `h = p·d` one of degree 8;
+//! their Bernstein coefficients are exact products of the `q_i` (ten biquaternion products, by
+//! antisymmetry of `vec(q_k q̄_i)`). A polynomial lies in the convex hull of its Bernstein
+//! coefficients, so with any constant `μ0`:
 //!
-//! - `|p(u)|² ≥ g_lo = max(min_k g_k, m²)`, where `m = min_i p_i·n` for the unit `n` along
-//!   `Σ p_i` (all primal parts beyond a plane through neither side of 0);
-//! - `|μ(u) - μ0| ≤ Δ = max_k |h_k - μ0 g_k| / g_lo`;
+//! - `|p(u)|² ≥ g_lo = m²`, where `m = min_i p_i·n > 0` for the unit `n` along `Σ p_i` (all
+//!   primal parts, hence the whole curve's, beyond a plane that misses 0);
+//! - `|μ(u) - μ0| ≤ Δ = max_k |(p·(d - μ0 p))_k| / g_lo` (the coefficients of `h - μ0 |p|²`);
 //! - `|(N_p, (N_d - 2 μ N_p) / L)| ≤ max_k |V_k| + 2 Δ max_k |N_p,k| / L`, with the
 //!   degree-7 coefficients `V_k = (N_p,k, (N_d,k - 2 μ0 N_p,k) / L)`;
 //!
 //! and the speed `sqrt(|ω|² + |v|² / L²)` in `s` is at most
-//! `2 (max_k |V_k| + 2 Δ max_k |N_p,k| / L) / (g_lo w)`. `μ0 = Σ h_k / Σ g_k` (the means of
-//! `h` and `g`); on `M6`, `h ≡ 0` and `Δ` vanishes. Under subdivision the coefficients
-//! converge to the values (`O(w²)`) and `Δ → 0` (`O(w)`), so the bound tends to the speed
-//! itself: every question that is not exactly on the limit is settled at some depth.
+//! `2 (max_k |V_k| + 2 Δ max_k |N_p,k| / L) / (g_lo w)`. `μ0` is `μ` of the middle control
+//! point; on `M6`, `h ≡ 0` and `Δ` vanishes. Under subdivision the coefficients converge to the
+//! values (`O(w²)`), `m → |p|` and `Δ → 0` (`O(w)`), so the bound tends to the speed itself:
+//! every question that is not exactly on the limit is settled at some depth.
+//!
+//! The gate tries a cheaper, coarser bound first ([`quick_bound_squared`]: norms of the
+//! hodograph after moving the fixed frame to the piece's start), which settles the pieces of
+//! the cubic construction on smooth data; Algorithm 1's pieces, whose `|p|` varies with the
+//! QB weights, go to the bound above at once.
 //!
 //! Rounding is paid for explicitly: every coefficient carries an absolute allowance of
 //! `ROUNDING ε` times the products of the control points' sizes it is made of (primal and

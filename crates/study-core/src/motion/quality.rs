@@ -6,7 +6,7 @@
 //! relative screws change handedness (ERRATA section 4): the motion swings far away between
 //! the poses. Both figures below detect that.
 //!
-//! The verdict of [`gate`] (the check of [`crate::MotionOptions::max_speed_ratio`]) is a
+//! The verdict of the gate (the check of [`crate::MotionOptions::max_speed_ratio`]) is a
 //! certificate, not a sample: a piece is accepted only where Bernstein bounds of its speed,
 //! refined by subdivision, prove that no point of it exceeds the limit
 //! (`motion/certificate.rs`); it is rejected with a point above the limit, or, if the
@@ -66,7 +66,8 @@ pub const DEFAULT_MAX_SPEED_RATIO: f64 = 25.0;
 /// - [`Error::SpeedRatioUndecided`] if neither could be shown within the subdivision's depth
 ///   and budget (a speed ratio within rounding of the limit, or `limit` NaN).
 ///
-/// `rate_floors` are the [`rate_floor`]s of the segment's two pieces.
+/// `rate_floors`: the data around the segment that floor its pieces' chords
+/// ([`RateFloors`]), read only where a piece's own chord does not settle it.
 pub(crate) fn gate<T: Real>(
     segment: &Segment<T>,
     index: usize,
@@ -132,7 +133,8 @@ impl<T: Real> Segment<T> {
         self.quality_with_floors(samples, length, [T::ZERO; 2])
     }
 
-    /// [`Segment::quality`] with the pieces' chords floored by the [`rate_floor`]s.
+    /// [`Segment::quality`] with the pieces' chords floored by the rate floors
+    /// ([`RateFloors::exact`]).
     pub(crate) fn quality_with_floors(
         &self,
         samples: usize,
