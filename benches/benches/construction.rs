@@ -140,6 +140,46 @@ fn summary(sizes: &[usize], rounds: usize) {
     }
 }
 
+/// Retiming (issue 14): the time to retime a motion of `n` poses (both constructions, f64,
+/// the default time-law resolution) against the time to construct it, best of `rounds`.
+fn retime_cost(n: usize, rounds: usize) {
+    let data = poses::<f64>(n, SEED);
+    let limits = study_core::RetimeLimits {
+        angular_speed: Some(1.0),
+        angular_acceleration: Some(4.0),
+        speed: Some(0.5),
+        acceleration: Some(2.0),
+        ..study_core::RetimeLimits::default()
+    };
+    println!();
+    println!("## Retiming a {n}-pose motion (best of {rounds})");
+    println!();
+    println!("| construction | construct ms | retime ms | ratio | duration |");
+    println!("| --- | ---: | ---: | ---: | ---: |");
+    for (name, options) in [
+        ("cubic", MotionOptions::default()),
+        ("qb", MotionOptions::algorithm1()),
+    ] {
+        let (mut build, mut retime) = (f64::MAX, f64::MAX);
+        let mut duration = 0.0;
+        for _ in 0..rounds {
+            let start = Instant::now();
+            let m = black_box(MotionSpline::new(&data, None, &options).expect("builds"));
+            build = build.min(start.elapsed().as_secs_f64());
+            let start = Instant::now();
+            let r = black_box(m.retime(&limits).expect("retimes"));
+            retime = retime.min(start.elapsed().as_secs_f64());
+            duration = r.duration();
+        }
+        println!(
+            "| {name} | {:.3} | {:.3} | {:.0} | {duration:.3} |",
+            build * 1e3,
+            retime * 1e3,
+            retime / build
+        );
+    }
+}
+
 fn main() {
     // `cargo bench` passes `--bench`; `cargo test --benches` runs each benchmark once.
     let bench_mode = std::env::args().any(|a| a == "--bench");
@@ -151,8 +191,10 @@ fn main() {
     if bench_mode {
         summary(&[1_001, 100_001], 5);
         gate_cost(&[1_001, 100_001], 5);
+        retime_cost(1_001, 3);
     } else {
         summary(&[101, 1_001], 1);
         gate_cost(&[101], 1);
+        retime_cost(101, 1);
     }
 }

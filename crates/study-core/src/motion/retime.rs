@@ -62,7 +62,7 @@ const ACCEPT_FRACTION: f64 = 1.0 - 1.0 / 4096.0;
 /// Cells whose sampled largest ratio exceeds this are searched for their largest ratio.
 const SEARCH_FROM: f64 = 0.97;
 /// Golden-section steps of that search.
-const SEARCH_STEPS: usize = 28;
+const SEARCH_STEPS: usize = 14;
 /// Rounds of verification and repair before the retiming gives up.
 const MAX_ROUNDS: usize = 48;
 /// The largest `cells_per_piece`.
