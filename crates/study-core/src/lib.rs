@@ -98,10 +98,11 @@ pub use motion::curve::{Motion, MotionCurve};
 pub use motion::motion_spline::{MotionSpline, OwnedConstruction};
 pub use motion::quality::Quality;
 pub use motion::retime::{
-    Boundary, Kinematics, RetimeLimits, Retimed, TimeKnot, retime_into, time_knot_count,
+    Boundary, Kinematics, Reparametrization, RetimeLimits, Retimed, TimeKnot,
+    reparametrize_into, retime_into, time_knot_count,
 };
 #[cfg(feature = "alloc")]
-pub use motion::retime::{RetimedSpline, retime};
+pub use motion::retime::{RetimedSpline, reparametrize, retime};
 pub use motion::segment::{Method, Segment};
 pub use scalar::Real;
 
