@@ -102,7 +102,7 @@ pub use motion::retime::{
     reparametrize_into, retime_into, time_knot_count,
 };
 #[cfg(feature = "alloc")]
-pub use motion::retime::{RetimedSpline, reparametrize, retime};
+pub use motion::retime::{OwnedRetimed, RetimedSpline, reparametrize, retime};
 pub use motion::segment::{Method, Segment};
 pub use scalar::Real;
 

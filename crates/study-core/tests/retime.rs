@@ -717,3 +717,72 @@ fn the_realistic_corpus() {
     }
     assert!(count >= 20, "{count} motions");
 }
+
+#[test]
+fn arc_length_and_angle_reparametrizations_have_constant_speed() {
+    use study_core::Reparametrization;
+    for (name, m) in corpus() {
+        for kind in [
+            Reparametrization::ArcLength([0.0, 0.05, 0.15]),
+            Reparametrization::Angle,
+        ] {
+            if name == "pick-and-place" && kind == Reparametrization::Angle {
+                // Its turning almost stops (a few hundredths of a radian between the first
+                // poses): the angle is a poor clock there. Checked: the law is refused or slow.
+                let (t0, tn) = m.parameter_range();
+                let slowest = (0..=1000)
+                    .map(|i| norm(m.twist(t0 + (tn - t0) * i as f64 / 1000.0).unwrap().angular))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(slowest < 0.02, "{slowest}");
+                continue;
+            }
+            let (r, dev) = m
+                .reparametrize(kind, 1e-6)
+                .unwrap_or_else(|e| panic!("{name} {kind:?}: {e}"));
+            assert!(dev <= 1e-6);
+            // Dense check of the speed (independent: the kernel's twists).
+            let d = r.duration();
+            let mut worst = 0.0f64;
+            for i in 0..=20_000 {
+                let tau = d * i as f64 / 20_000.0;
+                let xi = r.twist(tau).unwrap();
+                let s = match kind {
+                    Reparametrization::ArcLength(x) => {
+                        let p = r.point(tau, x).unwrap();
+                        let (w, v) = (xi.angular, xi.linear);
+                        norm([
+                            v[0] + w[1] * p[2] - w[2] * p[1],
+                            v[1] + w[2] * p[0] - w[0] * p[2],
+                            v[2] + w[0] * p[1] - w[1] * p[0],
+                        ])
+                    }
+                    Reparametrization::Angle => norm(xi.angular),
+                };
+                worst = worst.max((s - 1.0).abs());
+            }
+            assert!(worst < 2e-6, "{name} {kind:?}: {worst}");
+            // The same poses in order.
+            let mut last = -1.0;
+            for (t, pose) in m.params().iter().zip(m.poses()) {
+                let tau = r.time_of(*t).unwrap();
+                assert!(tau > last);
+                last = tau;
+                assert!(r.displacement(tau).unwrap().approx_eq(pose, 1e-12));
+            }
+        }
+    }
+    // A pure translation has no constant angular speed.
+    let slide: Vec<Displacement<f64>> = (0..4)
+        .map(|i| Displacement::from_axis_angle([0.0, 0.0, 1.0], 0.0, [i as f64, 0.0, 0.0]).unwrap())
+        .collect();
+    let s = MotionSpline::new(&slide, None, &MotionOptions::default()).unwrap();
+    assert!(matches!(
+        s.reparametrize(Reparametrization::Angle, 1e-6),
+        Err(Error::RetimeInfeasible { .. })
+    ));
+    let (r, _) = s
+        .reparametrize(Reparametrization::ArcLength([0.0; 3]), 1e-9)
+        .unwrap();
+    // Arc length of the straight slide: its length.
+    assert!((r.duration() - 3.0).abs() < 1e-9, "{}", r.duration());
+}

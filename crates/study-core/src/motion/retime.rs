@@ -197,6 +197,9 @@ pub struct TimeKnot<T> {
     t: T,
     rate: T,
     accel: T,
+    /// `s̈` as the cell ending here sees it: equal to `accel` (C²) except where the motion's
+    /// own second derivatives jump (a joint of a C¹ motion, in [`reparametrize_into`]).
+    accel_left: T,
     /// Working values of the retiming: `u = ṡ²` and the fraction of the limits used at the
     /// node.
     u: T,
@@ -670,9 +673,10 @@ fn hermite<T: Real>(k0: &TimeKnot<T>, k1: &TimeKnot<T>, theta: T) -> [T; 3] {
     let s = h0 * k0.t
         + h5 * k1.t
         + h * (h1 * k0.rate + h4 * k1.rate)
-        + h * h * (h2 * k0.accel + h3 * k1.accel);
-    let sd = d5 * dt / h + d1 * k0.rate + d4 * k1.rate + h * (d2 * k0.accel + d3 * k1.accel);
-    let sdd = e5 * dt / (h * h) + (e1 * k0.rate + e4 * k1.rate) / h + e2 * k0.accel + e3 * k1.accel;
+        + h * h * (h2 * k0.accel + h3 * k1.accel_left);
+    let sd = d5 * dt / h + d1 * k0.rate + d4 * k1.rate + h * (d2 * k0.accel + d3 * k1.accel_left);
+    let sdd =
+        e5 * dt / (h * h) + (e1 * k0.rate + e4 * k1.rate) / h + e2 * k0.accel + e3 * k1.accel_left;
     [s, sd, sdd]
 }
 
@@ -1056,6 +1060,9 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         sigma_prev = sigma;
     }
     knots[n - 1].accel = sigma_prev;
+    for kn in knots.iter_mut() {
+        kn.accel_left = kn.accel;
+    }
     if !knots[n - 1].tau.is_finite() {
         return Err(Error::Overflow);
     }
@@ -1136,6 +1143,10 @@ pub struct Retimed<T, M, K> {
     _scalar: PhantomData<T>,
 }
 
+/// A retimed motion owning its time law (feature `alloc`).
+#[cfg(feature = "alloc")]
+pub type OwnedRetimed<T, M> = Retimed<T, M, alloc::vec::Vec<TimeKnot<T>>>;
+
 /// A retimed [`crate::MotionSpline`] owning its time law (feature `alloc`).
 #[cfg(feature = "alloc")]
 pub type RetimedSpline<T> = Retimed<T, crate::MotionSpline<T>, alloc::vec::Vec<TimeKnot<T>>>;
@@ -1161,7 +1172,11 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
             .windows(2)
             .all(|w| w[0].tau < w[1].tau && w[0].t < w[1].t)
             && ks.iter().all(|k| {
-                k.tau.is_finite() && k.rate >= T::ZERO && k.rate.is_finite() && k.accel.is_finite()
+                k.tau.is_finite()
+                    && k.rate >= T::ZERO
+                    && k.rate.is_finite()
+                    && k.accel.is_finite()
+                    && k.accel_left.is_finite()
             })
             && ks[0].t == t0
             && ks[ks.len() - 1].t == tn;
@@ -1390,7 +1405,7 @@ fn scale_twist<T: Real>(x: Twist<T>, k: T) -> Twist<T> {
 pub fn retime<T: Real, M: MotionCurve<T>>(
     motion: M,
     limits: &RetimeLimits<'_, T>,
-) -> Result<Retimed<T, M, alloc::vec::Vec<TimeKnot<T>>>> {
+) -> Result<OwnedRetimed<T, M>> {
     limits.validate()?;
     let mut knots = alloc::vec![TimeKnot::placeholder(); time_knot_count(&motion, limits)];
     retime_into(&motion, limits, &mut knots)?;
@@ -1496,11 +1511,25 @@ pub fn reparametrize_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             });
         }
         let rate = T::ONE / sp;
+        let accel = -ch * rate * rate * rate * rate;
+        // At a joint of pieces, the cell before sees the previous piece's derivatives (the
+        // speed is continuous for C¹ motions; its derivative need not be).
+        let accel_left = if k % cells_per_piece == 0 && k > 0 && k + 1 < n {
+            let (ql, bl, al, el) = grid.cell_piece(k - 1);
+            let jl = jet_at(&bl, el - al, T::ONE)
+                .ok_or(Error::CurveMeetsExceptionalSpace { segment: ql / 2 })?;
+            let (spl, chl) = speed_and_change(&jl, &kind);
+            let rl = T::ONE / spl;
+            -chl * rl * rl * rl * rl
+        } else {
+            accel
+        };
         knots[k] = TimeKnot {
             tau,
             t,
             rate,
-            accel: -ch * rate * rate * rate * rate,
+            accel,
+            accel_left,
             ..TimeKnot::default()
         };
         if k + 1 < n {
@@ -1557,7 +1586,7 @@ pub fn reparametrize<T: Real, M: MotionCurve<T>>(
     motion: M,
     kind: Reparametrization<T>,
     tolerance: T,
-) -> Result<(Retimed<T, M, alloc::vec::Vec<TimeKnot<T>>>, T)> {
+) -> Result<(OwnedRetimed<T, M>, T)> {
     if !(tolerance > T::ZERO && tolerance.is_finite()) {
         return Err(Error::InvalidTolerance {
             value: tolerance.to_f64(),
@@ -1628,6 +1657,7 @@ mod tests {
                 t,
                 rate,
                 accel,
+                accel_left: accel,
                 ..TimeKnot::default()
             }
         };
