@@ -21,34 +21,57 @@
 //!
 //! # The time-optimal profile (phase plane)
 //! On a grid of the path parameter (`cells_per_piece` cells in every Bézier piece, so that
-//! every knot `t_i` is a grid node), a velocity limit bounds `u` directly (`u ≤ (V / |X'|)²`),
-//! and an acceleration limit `|a u + b σ| ≤ A` admits at a given `u` the interval of `σ` where
-//! the quadratic `|b|² σ² + 2 (a·b) u σ + |a|² u² - A²` is not positive; it is not empty while
+//! every knot `t_i` is a grid node; at a joint of pieces both one-sided derivatives must
+//! hold), a velocity limit bounds `u` directly (`u ≤ (V / |X'|)²`), and an acceleration limit
+//! `|a u + b σ| ≤ A` admits at a given `u` the interval of `σ` where the quadratic
+//! `|b|² σ² + 2 (a·b) u σ + |a|² u² - A²` is not positive; it is not empty while
 //! `u |a × b| ≤ A |b|`. The set of admissible `(u, σ)` at a node is convex and contains
-//! `(0, 0)`, so the admissible `u` form an interval `[0, u_max]` (found by bisection where the
-//! limits' intervals do not meet at the single-limit bound). Then the classic passes: forward
-//! `u_{k+1} ≤ u_k + 2 h σ_max(u_k)`, backward `u_k ≤ u_{k+1} - 2 h σ_min(u_{k+1})` (`du/dt = 2σ`),
-//! from the end conditions (`u = 0` at rest, `u = 1` at the motion's own speed).
+//! `(0, 0)`, so the admissible `u` form an interval `[0, u_max]`. `u_max` is also held to
+//! where the motion need not brake harder than `σ ≥ -u / 4h` (`u` at most halves across a
+//! cell): near a point where `b` is short (the body stops turning while `ω'` is large, a tool
+//! point reverses) the limit alone admits a large `u` only with a braking no grid profile can
+//! follow. Then the classic passes, from the end conditions (`u = 0` at rest, `u = 1` at the
+//! motion's own speed), with the cell's constant `σ = (u_{k+1} - u_k) / 2h` (`du/dt = 2σ`)
+//! admissible at **both** of its nodes: forward the largest `u_{k+1}`, backward the largest
+//! `u_k` up to the forward value (a line through the convex admissible set of the other node:
+//! probes and bisection).
 //!
 //! # The polynomial time law
 //! Between grid nodes the profile has constant `σ`, i.e. `s` is quadratic in `τ`, and the time
 //! of a cell is exactly `Δτ = 2 h / (ṡ_k + ṡ_{k+1})`. The time law is the quintic Hermite
-//! interpolant of `(τ_k, t_k, ṡ_k, s̈_k)` on every cell, with `s̈_k` the mean of the two
-//! cells' `σ` at the node: C² in `τ`, exact (quadratic) where `σ` does not change, and
-//! `s(τ_k) = t_k` exactly, so the retimed motion passes through every pose at the time of its
-//! knot. Where `σ` jumps (the switches of the bang-bang profile), a C² law must take the jump
-//! over some time: there it leaves the admissible region slightly. So the law is **verified**
-//! on every cell against the true limits (samples, then a golden-section search for the largest
-//! ratio of a quantity to its limit on cells that come close), and where a cell exceeds
-//! `1 - 2^-12` of a limit the limits used for the profile at its nodes (and, less, their
-//! neighbours) are lowered and the profile is computed again. The profile is computed with
+//! interpolant of `(τ_k, t_k, ṡ_k, s̈_k)` on every cell, with `s̈_k` the harmonic mean of the
+//! two cells' `σ` at the node (0 where their signs differ; admissible at the node, as every
+//! value between two admissible ones): C² in `τ`, exact (quadratic) where `σ` does not change,
+//! and `s(τ_k) = t_k` exactly, so the retimed motion passes through every pose at the time of
+//! its knot. Where `σ` jumps (the switches of the bang-bang profile), a C² law must take the
+//! jump over some time: there it leaves the admissible region (by up to about 38 % of the
+//! jump in `s̈`, the overshoot of the quintic). So the law is **verified** on every cell
+//! against the true limits (`samples_per_cell + 1` points, then a golden-section search for the
+//! largest ratio of a quantity to its limit on cells that come within 3 %), and where a cell
+//! exceeds `1 - 2^-12` of a velocity (or an acceleration) limit, the fraction of the velocity
+//! (or acceleration) limits used for the profile at its nodes (and, past a 2 % excess, at their
+//! neighbours) is lowered by a little more than the excess, and the profile is computed again
+//! (cells whose law did not change are not verified again). The profile is computed with
 //! `1 - 2^-8` of the limits to begin with, so the verified law keeps a margin.
 //!
 //! **What holds**: every cell's quantities are within `1 - 2^-12` of their limits at every
-//! point examined (at least `samples_per_cell + 2` per cell, more where a limit binds), and
-//! the law is increasing there. It is a verification on points, not a certificate by bounds:
-//! a limit could be exceeded between the points examined, by an amount of the order of the
-//! change of the quantities' curvature across `1 / samples_per_cell` of a cell.
+//! point examined (`samples_per_cell + 1` per cell, and 16 more where a limit comes within
+//! 3 %), and the law is increasing there. It is a verification on points, not a certificate
+//! by bounds: a limit could be exceeded between the points examined, by an amount of the order
+//! of the change of the quantities' curvature across `1 / samples_per_cell` of a cell (the
+//! tests find nothing above `1 + 10⁻⁹` of a limit on 4,096 points a piece).
+//!
+//! # Cost
+//! Every round evaluates the path's second-order jets at every node twice and verifies the
+//! changed cells (the first round: all of them); retiming a 1,001-pose motion at the default
+//! resolution takes about half a second, some 900 times its construction (BENCHMARKS.md,
+//! "Retiming"). Fewer `cells_per_piece` are faster and further from time-optimal.
+//!
+//! # Constant speed
+//! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
+//! profile: `ṡ = 1 / |q'|`, `s̈ = -(q'·q'') / |q'|⁴` for the velocity `q'` of a body point
+//! (arc length) or the angular velocity (angle), and the cell times by quadrature; the
+//! deviation from speed 1 is measured on every cell and reported.
 
 use crate::algebra::kernel::clear_of_gu;
 use crate::{Displacement, Error, MotionCurve, Real, Result, Twist};
@@ -762,7 +785,7 @@ fn inside<'p, T: Real>(
 /// # Errors
 /// [`Error::InvalidLimits`], [`Error::CapacityExceeded`], [`Error::RetimeInfeasible`] (an end
 /// at the motion's own speed the limits do not allow, limits that leave the speed unbounded,
-/// or no verified law within [`MAX_ROUNDS`] rounds),
+/// or no verified law within 48 rounds of repairs),
 /// [`Error::CurveMeetsExceptionalSpace`].
 pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     motion: &M,
