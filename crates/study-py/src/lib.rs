@@ -35,5 +35,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<motion::PySegment>()?;
     m.add_class::<retime::PyRetimed>()?;
     m.add_function(wrap_pyfunction!(retime::retime, m)?)?;
+    m.add_function(wrap_pyfunction!(retime::reparametrize, m)?)?;
     Ok(())
 }

@@ -8,7 +8,9 @@ use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use study_core::{Boundary, Error, MotionSpline, RetimeLimits, RetimedSpline, TimeKnot};
+use study_core::{
+    Boundary, Error, MotionSpline, Reparametrization, RetimeLimits, RetimedSpline, TimeKnot,
+};
 
 fn parse_boundary(name: &str, s: &str) -> PyResult<Boundary> {
     match s {
@@ -26,6 +28,11 @@ fn parse_boundary(name: &str, s: &str) -> PyResult<Boundary> {
 #[pyclass(name = "RetimedMotion", module = "study_kinematics", frozen)]
 pub struct PyRetimed {
     inner: RetimedSpline<f64>,
+    /// The limits it was retimed to (none for a reparametrization), and the limited points.
+    limits: [Option<f64>; 4],
+    points: Vec<[f64; 3]>,
+    /// The deviation from constant speed of a reparametrization.
+    deviation: Option<f64>,
 }
 
 impl PyRetimed {
@@ -55,6 +62,38 @@ impl PyRetimed {
 
 #[pymethods]
 impl PyRetimed {
+    /// The limits the motion was retimed to: a dict with ``angular_speed``,
+    /// ``angular_acceleration``, ``speed``, ``acceleration`` (``None`` where not given) and
+    /// ``points`` (``(K, 3)``; empty: the moving frame's origin); ``None`` for a
+    /// reparametrization.
+    #[getter]
+    fn limits<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        if self.deviation.is_some() {
+            return Ok(None);
+        }
+        let d = PyDict::new(py);
+        for (name, v) in [
+            "angular_speed",
+            "angular_acceleration",
+            "speed",
+            "acceleration",
+        ]
+        .iter()
+        .zip(self.limits)
+        {
+            d.set_item(*name, v)?;
+        }
+        let pts = flat(self.points.clone());
+        d.set_item("points", to_numpy(py, vec![self.points.len(), 3], pts)?)?;
+        Ok(Some(d))
+    }
+
+    /// The largest deviation from constant speed found (a reparametrization), else ``None``.
+    #[getter]
+    fn deviation(&self) -> Option<f64> {
+        self.deviation
+    }
+
     /// The duration: the time range is ``[0, duration]``.
     #[getter]
     fn duration(&self) -> f64 {
@@ -256,6 +295,50 @@ pub fn retime(
     };
     let m: &MotionSpline<f64> = motion.core();
     let res = py.detach(|| m.retime(&limits));
-    res.map(|inner| PyRetimed { inner })
-        .map_err(|e| to_py(py, &e, "", None))
+    let given = [
+        limits.angular_speed,
+        limits.angular_acceleration,
+        limits.speed,
+        limits.acceleration,
+    ];
+    res.map(|inner| PyRetimed {
+        inner,
+        limits: given,
+        points: pts.clone(),
+        deviation: None,
+    })
+    .map_err(|e| to_py(py, &e, "", None))
+}
+
+/// ``motion`` at constant speed: ``kind="arc-length"`` (the speed of the body point ``point``,
+/// default the moving frame's origin, is 1: the time is its arc length) or ``kind="angle"``
+/// (the angular speed is 1), to ``tolerance`` (the largest deviation found on every cell, in
+/// ``deviation``). The same C2 piecewise-quintic time law as ``retime``.
+#[pyfunction]
+#[pyo3(signature = (motion, kind = "arc-length", *, point = None, tolerance = 1e-6))]
+pub fn reparametrize(
+    py: Python<'_>,
+    motion: &PyMotionSpline,
+    kind: &str,
+    point: Option<[f64; 3]>,
+    tolerance: f64,
+) -> PyResult<PyRetimed> {
+    let kind = match kind {
+        "arc-length" | "arc_length" => Reparametrization::ArcLength(point.unwrap_or([0.0; 3])),
+        "angle" => Reparametrization::Angle,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "kind must be \"arc-length\" or \"angle\", got {kind:?}"
+            )));
+        }
+    };
+    let m: &MotionSpline<f64> = motion.core();
+    let res = py.detach(|| m.reparametrize(kind, tolerance));
+    res.map(|(inner, dev)| PyRetimed {
+        inner,
+        limits: [None; 4],
+        points: Vec::new(),
+        deviation: Some(dev),
+    })
+    .map_err(|e| to_py(py, &e, "", None))
 }
