@@ -62,6 +62,7 @@ from ._core import (
     normalize,
     quadric_residual,
     quaternion_from_study,
+    reparametrize,
     retime,
     study_from_dual_quaternion,
     study_from_matrix,
@@ -95,6 +96,7 @@ __all__ = [
     "normalize",
     "quadric_residual",
     "quaternion_from_study",
+    "reparametrize",
     "retime",
     "rotation_from_study",
     "study_from_dual_quaternion",
@@ -110,8 +112,14 @@ def _retime(self: MotionSpline, **limits: Any) -> RetimedMotion:
     return retime(self, **limits)
 
 
-# A thin method over the extension's function (the class is defined in Rust).
+def _reparametrize(self: MotionSpline, kind: str = "arc-length", **options: Any) -> RetimedMotion:
+    """This motion at constant speed: see ``reparametrize``."""
+    return reparametrize(self, kind, **options)  # type: ignore[arg-type]
+
+
+# Thin methods over the extension's functions (the class is defined in Rust).
 MotionSpline.retime = _retime  # type: ignore[method-assign]
+MotionSpline.reparametrize = _reparametrize  # type: ignore[method-assign,assignment]
 
 
 def study_from_rotation(rotation: Rotation, translation: ArrayLike | None = None) -> NDArray[np.float64]:

@@ -34,6 +34,7 @@ __all__ = [
     "Segment",
     "RetimedMotion",
     "retime",
+    "reparametrize",
 ]
 
 __version__: str
@@ -162,12 +163,24 @@ class MotionSpline:
         samples_per_cell: int = 8,
     ) -> RetimedMotion:
         """This motion run as fast as the limits allow (``retime``)."""
+    def reparametrize(
+        self,
+        kind: Literal["arc-length", "angle"] = "arc-length",
+        *,
+        point: tuple[float, float, float] | None = None,
+        tolerance: float = 1e-6,
+    ) -> RetimedMotion:
+        """This motion at constant speed (``reparametrize``)."""
 
 @final
 class RetimedMotion:
     """A motion retimed to limits: the pose at time ``tau`` is the motion's pose at
     ``t = s(tau)``, a C2 piecewise-quintic time law."""
 
+    @property
+    def limits(self) -> dict[str, Any] | None: ...
+    @property
+    def deviation(self) -> float | None: ...
     @property
     def duration(self) -> float: ...
     @property
@@ -191,4 +204,11 @@ def retime(
     end: Literal["rest", "own-speed"] = "rest",
     cells_per_piece: int = 32,
     samples_per_cell: int = 8,
+) -> RetimedMotion: ...
+def reparametrize(
+    motion: MotionSpline,
+    kind: Literal["arc-length", "angle"] = "arc-length",
+    *,
+    point: tuple[float, float, float] | None = None,
+    tolerance: float = 1e-6,
 ) -> RetimedMotion: ...
