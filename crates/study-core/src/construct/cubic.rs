@@ -534,7 +534,15 @@ fn segment<T: Real>(
         core::array::from_fn(|c| y1[c] - third * k1[c]),
         *y1,
     ];
-    let big = b.iter().flatten().fold(T::ZERO, |m, v| m.max(v.abs()));
+    // The largest magnitude, per coordinate first (independent chains; one chain of 32 `max`
+    // was a fifth of the construction).
+    let mut lanes = [T::ZERO; 8];
+    for p in &b {
+        for (m, v) in lanes.iter_mut().zip(p) {
+            *m = m.max(v.abs());
+        }
+    }
+    let big = lanes.iter().fold(T::ZERO, |m, v| m.max(*v));
     let scale = if big > T::ZERO && big.is_finite() {
         T::ONE / big
     } else {
