@@ -119,7 +119,7 @@ def _reparametrize(self: MotionSpline, kind: str = "arc-length", **options: Any)
 
 # Thin methods over the extension's functions (the class is defined in Rust).
 MotionSpline.retime = _retime  # type: ignore[method-assign]
-MotionSpline.reparametrize = _reparametrize  # type: ignore[method-assign,assignment]
+MotionSpline.reparametrize = _reparametrize  # type: ignore[method-assign]
 
 
 def study_from_rotation(rotation: Rotation, translation: ArrayLike | None = None) -> NDArray[np.float64]:

@@ -19,13 +19,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._core import MotionSpline
+from ._core import MotionSpline, RetimedMotion
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["draw_frames", "plot_motion", "plot_speed"]
+__all__ = ["draw_frames", "plot_motion", "plot_retimed", "plot_speed"]
 
 _AXIS_COLOURS = ("#d62728", "#2ca02c", "#1f77b4")  # x red, y green, z blue
 
@@ -190,3 +190,67 @@ def plot_motion(
     if speed:
         plot_speed(motion, fig.add_subplot(grid[1]), samples=samples)
     return fig
+
+
+def plot_retimed(
+    retimed: RetimedMotion,
+    *,
+    samples: int = 2000,
+    binding: float = 0.98,
+    title: str | None = None,
+    figsize: tuple[float, float] | None = None,
+) -> Figure:
+    """The speed and acceleration profiles of a retimed motion against its limits.
+
+    Four panels over the time ``tau``: the angular speed and acceleration of the body, and the
+    speed and acceleration of each limited body point (the moving frame's origin if none was
+    given); a limit is drawn dashed, and where a quantity comes within ``binding`` of it the
+    curve is thickened (the limit binds there). Ticks mark the times of the poses. Needs the
+    limits of ``retime`` (``retimed.limits``; a reparametrization has none: its speeds are
+    plotted without limits).
+    """
+    from matplotlib.figure import Figure
+
+    limits = retimed.limits or {}
+    points = np.asarray(limits.get("points", np.zeros((0, 3))), dtype=np.float64).reshape(-1, 3)
+    if len(points) == 0:
+        points = np.zeros((1, 3))
+    tau = np.linspace(0.0, retimed.duration, samples)
+    fig = Figure(figsize=figsize or (9.0, 6.5), layout="constrained")
+    axes = fig.subplots(2, 2, sharex=True)
+    panels = [
+        (axes[0, 0], "angular_velocity", "angular_speed", "angular speed |ω|"),
+        (axes[1, 0], "angular_acceleration", "angular_acceleration", "angular acceleration |ω̇|"),
+        (axes[0, 1], "velocity", "speed", "point speed |v|"),
+        (axes[1, 1], "acceleration", "acceleration", "point acceleration |a|"),
+    ]
+    colours = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd"]
+    body = retimed.kinematics(tau)
+    per_point = [retimed.kinematics(tau, (float(x[0]), float(x[1]), float(x[2]))) for x in points]
+    knots = retimed.knot_times
+    for ax, key, limit_key, label in panels:
+        series = [body[key]] if key.startswith("angular") else [k[key] for k in per_point]
+        lim = limits.get(limit_key)
+        for i, v in enumerate(series):
+            mag = np.linalg.norm(v, axis=-1)
+            c = colours[i % len(colours)]
+            name = label if key.startswith("angular") else f"point {i} {tuple(np.round(points[i], 3))}"
+            ax.plot(tau, mag, color=c, linewidth=1.0, label=name)
+            if lim is not None:
+                bind = np.where(mag >= binding * lim, mag, np.nan)
+                ax.plot(tau, bind, color=c, linewidth=3.0, alpha=0.6)
+        if lim is not None:
+            ax.axhline(lim, color="black", linestyle="--", linewidth=0.8, label=f"limit {lim:g}")
+        for t in knots:
+            ax.axvline(float(t), color="grey", linewidth=0.4, alpha=0.5)
+        ax.set_ylabel(label)
+        ax.set_ylim(bottom=0.0)
+        ax.legend(fontsize=7, loc="upper right")
+    for ax in axes[1]:
+        ax.set_xlabel("time τ")
+    fig.suptitle(
+        title or f"retimed: duration {retimed.duration:.3f} (thick: within {binding:.0%} of a limit; grey: poses)",
+        fontsize=10,
+    )
+    return fig
+

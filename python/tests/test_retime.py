@@ -157,3 +157,24 @@ def test_scaling_and_errors() -> None:
     assert e2.value.kind == "RetimeInfeasible"
     law = m.retime(speed=0.3).time_law([0.0, 0.5])
     assert law.shape == (2, 3) and law[0, 1] == 0.0
+
+
+def test_reparametrize_and_plot() -> None:
+    poses, times = load("coarse_8")
+    m = sk.MotionSpline(poses, times)
+    r = m.reparametrize("arc-length", point=(0.0, 0.0, 0.1), tolerance=1e-7)
+    assert r.deviation is not None and r.deviation <= 1e-7 and r.limits is None
+    tau = np.linspace(0.0, r.duration, 5001)
+    speed = np.linalg.norm(r.kinematics(tau, (0.0, 0.0, 0.1))["velocity"], axis=-1)
+    assert np.abs(speed - 1.0).max() < 1e-6
+    np.testing.assert_allclose(r.matrices(r.knot_times), m.matrices(m.params), atol=1e-12)
+    with pytest.raises(ValueError):
+        m.reparametrize("curvature")
+    pytest.importorskip("matplotlib")
+    from study_kinematics.plot import plot_retimed
+
+    rt = m.retime(points=TOOL, **LIMITS)
+    assert rt.limits is not None and rt.limits["speed"] == LIMITS["speed"]
+    fig = plot_retimed(rt)
+    assert len(fig.axes) == 4
+    plot_retimed(r)  # no limits: the speeds alone
