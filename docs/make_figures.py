@@ -29,7 +29,7 @@ from scipy.spatial.transform import Rotation, RotationSpline
 
 import study_kinematics as sk
 from study_kinematics.plot import _set_equal as equal_3d  # the package's own equal-axes helper
-from study_kinematics.plot import draw_frames, plot_motion, plot_speed
+from study_kinematics.plot import draw_frames, plot_motion, plot_retimed, plot_speed
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "tests" / "data"
@@ -365,6 +365,25 @@ def rational_export() -> Figure:
     return fig
 
 
+def retimed() -> Figure:
+    """The pick-and-place cycle retimed to a robot's limits: profiles against the limits."""
+    P, t = load("pick_and_place.json")
+    m = sk.MotionSpline(P, t)
+    fast = m.retime(
+        angular_speed=3.0,
+        angular_acceleration=12.0,
+        speed=1.0,
+        acceleration=5.0,
+        points=[[0.0, 0.0, 0.0], [0.0, 0.0, 0.15]],
+    )
+    return plot_retimed(
+        fast,
+        title=f"UR5e pick-and-place retimed to its limits: {t[-1] - t[0]:.2f} s recorded, "
+        f"{fast.duration:.2f} s retimed (thick: a limit binds; grey: poses)",
+        figsize=(11.0, 6.5),
+    )
+
+
 FIGURES: dict[str, Callable[[], Figure]] = {
     "constructions.png": constructions,
     "ur5e_motion.png": ur5e_motion,
@@ -373,6 +392,7 @@ FIGURES: dict[str, Callable[[], Figure]] = {
     "sphere_and_plane.png": sphere_and_plane,
     "loop.png": loop,
     "rational_export.png": rational_export,
+    "retimed.png": retimed,
 }
 
 

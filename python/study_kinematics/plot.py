@@ -234,7 +234,8 @@ def plot_retimed(
         for i, v in enumerate(series):
             mag = np.linalg.norm(v, axis=-1)
             c = colours[i % len(colours)]
-            name = label if key.startswith("angular") else f"point {i} {tuple(np.round(points[i], 3))}"
+            xyz = ", ".join(f"{float(v):g}" for v in points[i])
+            name = label if key.startswith("angular") else f"point {i} ({xyz})"
             ax.plot(tau, mag, color=c, linewidth=1.0, label=name)
             if lim is not None:
                 bind = np.where(mag >= binding * lim, mag, np.nan)
