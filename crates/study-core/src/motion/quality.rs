@@ -83,6 +83,19 @@ pub(crate) fn gate<T: Real>(
     let on_gu = Error::CurveMeetsExceptionalSpace { segment: index };
     // The data's rate floors only where a piece's own chord does not settle it.
     let lower = OnceCell::new();
+    // A cubic segment is one polynomial over its knot interval: one quick bound over the whole
+    // of it settles both halves on smooth data. It proves each half's ratio too: both halves
+    // touch the segment's own data interval, so each half's chord counts as at least half the
+    // segment's chord, and the smaller of the two halves' floors is a floor of both.
+    if let Some(whole) = segment.whole_quartic() {
+        let floor = || {
+            let f = lower.get_or_init(|| rate_floors.lower());
+            f[0].min(f[1])
+        };
+        if quick_accept(&whole, limit, len, floor) {
+            return Ok(());
+        }
+    }
     for k in 0..2 {
         let floors = || lower.get_or_init(|| rate_floors.lower())[k];
         if quick_accept(&segment.pieces[k], limit, len, floors) {

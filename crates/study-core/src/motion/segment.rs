@@ -3,7 +3,7 @@
 //! export.
 
 use crate::algebra::kernel::{matrix_of, project_onto_quadric, spatial_twist};
-use crate::geometry::bezier::{BezierCurve, binomial, multiply};
+use crate::geometry::bezier::{BezierCurve, binomial, elevate_cubic, multiply};
 use crate::geometry::quartic::Quartic;
 use crate::{Biquaternion, Real, Result, Twist};
 
@@ -289,6 +289,32 @@ impl<T: Real> Segment<T> {
         let out: [[T; 8]; 10] =
             core::array::from_fn(|k| core::array::from_fn(|c| first[k][c] - second[k][c]));
         BezierCurve::new(&out)
+    }
+
+    /// For [`Method::Cubic`], the whole segment as one quartic (the cubic degree-elevated,
+    /// its largest control coordinate 1), for bounds over the whole knot interval; `None` for
+    /// [`Method::Qb`].
+    pub(crate) fn whole_quartic(&self) -> Option<Quartic<T, 8>> {
+        if self.method != Method::Cubic {
+            return None;
+        }
+        let b: [[T; 8]; 4] = core::array::from_fn(|i| self.control_points[i]);
+        let mut lanes = [T::ZERO; 8];
+        for p in &b {
+            for (m, v) in lanes.iter_mut().zip(p) {
+                *m = m.max(v.abs());
+            }
+        }
+        let big = lanes.iter().fold(T::ZERO, |m, v| m.max(*v));
+        if !(big > T::ZERO && big.is_finite()) {
+            return None;
+        }
+        Some(Quartic::from_scaled_bezier(
+            self.knots[0],
+            self.knots[2],
+            elevate_cubic(&b),
+            T::ONE / big,
+        ))
     }
 
     /// The two pieces' Bézier control points (the accurate exact form: each piece is the
