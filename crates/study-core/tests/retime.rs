@@ -623,7 +623,8 @@ fn f32_retiming_respects_the_limits() {
 }
 
 /// The realistic corpus (`tests/data/corpus`, the files with their poses inline and at most
-/// 120 of them), both constructions (Algorithm 1 where it builds): limits at half of the
+/// 120 of them; 30 in debug builds), both constructions (Algorithm 1 where it builds; on these
+/// data it builds none, its gate rejects them): limits at half of the
 /// motion's own largest angular speed and origin speed, accelerations that reach them in a
 /// knot interval; the retimed motion passes the poses in order, stays within every limit on
 /// dense samples (4,096 a piece in release builds, 256 in debug builds) and is within 5 % of
@@ -644,7 +645,8 @@ fn the_realistic_corpus() {
         let Some(poses) = v["poses"].as_array() else {
             continue;
         };
-        if poses.len() > 120 {
+        // Debug builds take the smaller motions only (the release run takes them all).
+        if poses.len() > if cfg!(debug_assertions) { 30 } else { 120 } {
             continue;
         }
         let poses: Vec<Displacement<f64>> = poses
@@ -715,7 +717,10 @@ fn the_realistic_corpus() {
             count += 1;
         }
     }
-    assert!(count >= 20, "{count} motions");
+    assert!(
+        count >= if cfg!(debug_assertions) { 8 } else { 20 },
+        "{count} motions"
+    );
 }
 
 #[test]

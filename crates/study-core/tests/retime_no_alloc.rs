@@ -1,0 +1,66 @@
+//! Retiming into caller storage and evaluating the retimed motion allocate nothing (a
+//! counting global allocator for this test binary, as in `no_alloc.rs`).
+
+use allocation_counter::measure;
+use std::hint::black_box;
+use study_core::{
+    Motion, MotionCurve, MotionOptions, MotionSpline, Reparametrization, RetimeLimits, Retimed,
+    TimeKnot, reparametrize_into, retime_into, time_knot_count,
+};
+
+mod common;
+
+#[test]
+fn retime_into_and_evaluation_do_not_allocate() {
+    let poses = common::rifled_poses::<f64>(7);
+    let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+    let view = Motion::from_segments(m.segments(), m.image());
+    let tool = [[0.0, 0.05, 0.1]];
+    let limits = RetimeLimits {
+        angular_speed: Some(1.0),
+        angular_acceleration: Some(3.0),
+        speed: Some(0.2),
+        acceleration: Some(1.0),
+        points: &tool,
+        cells_per_piece: 8,
+        ..RetimeLimits::default()
+    };
+    assert!(time_knot_count(&view, &limits) <= 256);
+    let mut storage = [TimeKnot::<f64>::placeholder(); 256];
+    let mut mats = [[[0.0; 4]; 4]; 16];
+    let taus: [f64; 16] = core::array::from_fn(|i| i as f64 * 0.1);
+    let info = measure(|| {
+        let knots = retime_into(&view, &limits, &mut storage).unwrap();
+        let r = Retimed::from_parts(view, knots).unwrap();
+        let d = r.duration();
+        for tau in taus {
+            let tau = tau * d / 1.5;
+            black_box(r.matrix(tau).unwrap());
+            black_box(r.twist(tau).unwrap());
+            black_box(r.body_twist(tau).unwrap());
+            black_box(r.kinematics(tau, tool[0]).unwrap());
+            black_box(r.time_law(tau).unwrap());
+        }
+        let scaled: [f64; 16] = core::array::from_fn(|i| taus[i] * d / 1.5);
+        r.matrices_into(&scaled, &mut mats).unwrap();
+        black_box(r.time_of(m.params()[2]).unwrap());
+        // Errors do not allocate either.
+        assert!(r.matrix(-1.0).is_err());
+        let bad = RetimeLimits::<f64>::default();
+        assert!(retime_into(&view, &bad, &mut []).is_err());
+    });
+    assert_eq!(info.count_total, 0, "{info:?}");
+    let mut storage = [TimeKnot::<f64>::placeholder(); 256];
+    let info = measure(|| {
+        let (knots, dev) = reparametrize_into(
+            &view,
+            Reparametrization::ArcLength([0.0; 3]),
+            8,
+            8,
+            &mut storage,
+        )
+        .unwrap();
+        black_box((knots.len(), dev));
+    });
+    assert_eq!(info.count_total, 0, "{info:?}");
+}
