@@ -134,6 +134,10 @@ def test_retimed_motion_meets_the_limits_and_the_reference(name: str, m: sk.Moti
     assert abs(r.duration / ref - 1) < 0.05, (name, r.duration, ref)
 
 
+needs_corpus = pytest.mark.skipif(not (CORPUS / "coarse_8.json").exists(), reason="needs the checkout's corpus")
+
+
+@needs_corpus
 def test_scaling_and_errors() -> None:
     poses, times = load("coarse_8")
     m = sk.MotionSpline(poses, times)
@@ -159,6 +163,7 @@ def test_scaling_and_errors() -> None:
     assert law.shape == (2, 3) and law[0, 1] == 0.0
 
 
+@needs_corpus
 def test_reparametrize_and_plot() -> None:
     poses, times = load("coarse_8")
     m = sk.MotionSpline(poses, times)

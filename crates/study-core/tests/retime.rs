@@ -632,11 +632,13 @@ fn f32_retiming_respects_the_limits() {
 #[test]
 fn the_realistic_corpus() {
     let per_piece = if cfg!(debug_assertions) { 256 } else { 4096 };
-    let mut dir: Vec<_> =
-        std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/corpus"))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .collect();
+    // The corpus is not packaged with the crate (Cargo.toml's `include`): skip without it.
+    let Ok(entries) = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/corpus"))
+    else {
+        println!("tests/data/corpus not found: skipped");
+        return;
+    };
+    let mut dir: Vec<_> = entries.map(|e| e.unwrap().path()).collect();
     dir.sort();
     let mut count = 0;
     for path in dir {
