@@ -583,6 +583,18 @@ fn caller_storage_gives_the_same_law() {
         .matrices_into(&[0.0, tau, owned.duration()], &mut out)
         .unwrap();
     assert_eq!(out[1], owned.matrix(tau).unwrap());
+    let xs = [[0.0, 0.0, 0.0], [0.1, 0.0, 0.2]];
+    let mut pts = [[0.0; 3]; 6];
+    borrowed
+        .points_into(&[0.0, tau, owned.duration()], &xs, &mut pts)
+        .unwrap();
+    assert_eq!(pts[3], owned.point(tau, xs[1]).unwrap());
+    assert!(borrowed.points_into(&[0.0], &xs, &mut pts).is_err());
+    let c = borrowed.study(tau).unwrap();
+    let q = study_core::Biquaternion::from_array(c)
+        .to_displacement()
+        .unwrap();
+    assert!(q.approx_eq(&owned.displacement(tau).unwrap(), 1e-12));
     // A law that does not fit the motion is refused.
     assert!(study_core::Retimed::from_parts(view, &knots[..n - 1]).is_err());
 }

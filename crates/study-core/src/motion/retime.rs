@@ -1370,6 +1370,38 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
         Ok(())
     }
 
+    /// The homogeneous Study point (on `M6`) at time `τ`.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`].
+    pub fn study(&self, tau: T) -> Result<[T; 8]> {
+        self.motion.study(self.locate(tau)?.1[0])
+    }
+
+    /// The paths of the body points `xs` at the times `taus`: `out[k * xs.len() + j]` is
+    /// point `j` at `taus[k]`.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`] and the first error of [`Retimed::point`].
+    pub fn points_into(&self, taus: &[T], xs: &[[T; 3]], out: &mut [[T; 3]]) -> Result<()> {
+        if taus.len().checked_mul(xs.len()) != Some(out.len()) {
+            return Err(Error::LengthMismatch {
+                expected: taus.len().saturating_mul(xs.len()),
+                got: out.len(),
+            });
+        }
+        if xs.is_empty() {
+            return Ok(());
+        }
+        for (tau, row) in taus.iter().zip(out.chunks_exact_mut(xs.len())) {
+            let t = self.locate(*tau)?.1[0];
+            for (x, o) in xs.iter().zip(row.iter_mut()) {
+                *o = self.motion.point(t, *x)?;
+            }
+        }
+        Ok(())
+    }
+
     /// The twists (`body = false`: spatial) at the times `taus` into `out`.
     ///
     /// # Errors
