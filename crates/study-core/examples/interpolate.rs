@@ -11,14 +11,36 @@ use study_core::{
     Construction, Continuity, End, Method, MotionCurve, MotionOptions, MotionSpline, QbOptions,
 };
 
+/// Largest accepted entry of `|γ(t_i) - T_i|`.
+const INTERPOLATION_LIMIT: f64 = 1e-9;
+/// Largest accepted relative jump of the twist at a joint (C¹ and C²), and of `1 - cos` of the
+/// angle between the twists (GC¹: parallel).
+const CONTINUITY_LIMIT: f64 = 1e-6;
+/// The gate's default limit.
+const SPEED_RATIO_LIMIT: f64 = 25.0;
+
 fn main() {
-    if let Err(e) = run() {
-        eprintln!("error: {e}");
-        std::process::exit(1);
+    match run() {
+        Ok(true) => println!("\nall checks passed"),
+        Ok(false) => {
+            println!("\nSOME CHECKS FAILED");
+            std::process::exit(1);
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
     }
 }
 
-fn run() -> Result<(), Box<dyn std::error::Error>> {
+/// `[ok]` or `[FAILED]`.
+fn verdict(ok: bool) -> &'static str {
+    if ok { "[ok]" } else { "[FAILED]" }
+}
+
+/// Build, check and report; `Ok(false)` if a check failed.
+fn run() -> Result<bool, Box<dyn std::error::Error>> {
+    let mut all_ok = true;
     let path = std::env::args().nth(1).unwrap_or_else(|| {
         concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/poses.json").to_string()
     });
@@ -67,9 +89,13 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             );
         }
         let q = motion.quality(64)?;
+        let ok = q.speed_ratio_upper <= SPEED_RATIO_LIMIT;
+        all_ok &= ok;
         println!(
-            "  quality: speed at most {:.2} x the chord (certified; 1.5 for a constant screw), closest approach to G^u {:.2} (1 = none)",
-            q.speed_ratio_upper, q.exceptional_margin
+            "  quality: speed at most {:.2} x the chord (certified; 1.5 for a constant screw), closest approach to G^u {:.2} (1 = none)  {}",
+            q.speed_ratio_upper,
+            q.exceptional_margin,
+            verdict(ok)
         );
         // Interpolation: the pose at t_i is pose i.
         let mut worst = 0.0f64;
@@ -81,7 +107,19 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
                 }
             }
         }
-        println!("  interpolation error at the knots (max |ΔT|): {worst:.2e}");
+        let ok = worst <= INTERPOLATION_LIMIT;
+        all_ok &= ok;
+        println!(
+            "  interpolation error at the knots (max |ΔT|): {worst:.2e}  {}",
+            verdict(ok)
+        );
+        let parallel_only = matches!(
+            options.construction,
+            Construction::Qb(QbOptions {
+                continuity: Continuity::Gc1,
+                ..
+            })
+        );
         // Continuity at the joints: left and right limits of pose and twist.
         let segs = motion.segments();
         for i in 0..segs.len() - 1 {
@@ -96,9 +134,18 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             let jump = (0..6).map(|k| (lv[k] - rv[k]).powi(2)).sum::<f64>().sqrt()
                 / l.norm().max(r.norm());
             let cos = (0..6).map(|k| lv[k] * rv[k]).sum::<f64>() / (l.norm() * r.norm());
+            // 1 - cos is zero to rounding for parallel twists; rounding may make it negative.
+            let angle = (1.0 - cos).max(0.0);
+            let ok = dpose <= INTERPOLATION_LIMIT
+                && if parallel_only {
+                    angle <= CONTINUITY_LIMIT
+                } else {
+                    jump <= CONTINUITY_LIMIT
+                };
+            all_ok &= ok;
             println!(
-                "  joint at t = {t:.2}: pose jump {dpose:.1e}, twist jump {jump:.1e} (relative), twists parallel: 1 - cos = {:.1e}",
-                1.0 - cos
+                "  joint at t = {t:.2}: pose jump {dpose:.1e}, twist jump {jump:.1e} (relative), 1 - cos of the twists' angle {angle:.1e}  {}",
+                verdict(ok)
             );
         }
         // Evaluate densely, without allocation per pose.
@@ -135,18 +182,28 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         let file = common::parse::<f64>(&std::fs::read_to_string(other)?, 1e-6)?;
         let (poses, params) = (file.poses, file.params);
         println!("\nThe pick-and-place cycle (tests/data/pick_and_place.json):");
-        for (name, options) in [
-            ("Algorithm 1 (qb)", MotionOptions::algorithm1()),
-            ("cubic (the default)", MotionOptions::default()),
-        ] {
-            match MotionSpline::new(&poses, Some(&params), &options) {
-                Ok(m) => println!(
-                    "  {name}: built, speed at most {:.2} x the chord (certified)",
-                    m.quality(64)?.speed_ratio_upper
-                ),
-                Err(e) => println!("  {name}: rejected: {e}"),
+        match MotionSpline::new(&poses, Some(&params), &MotionOptions::algorithm1()) {
+            Ok(m) => println!(
+                "  Algorithm 1 (qb): built, speed at most {:.2} x the chord (certified)",
+                m.quality(64)?.speed_ratio_upper
+            ),
+            Err(e) => println!("  Algorithm 1 (qb): rejected, as expected: {e}"),
+        }
+        match MotionSpline::new(&poses, Some(&params), &MotionOptions::default()) {
+            Ok(m) => {
+                let ratio = m.quality(64)?.speed_ratio_upper;
+                let ok = ratio <= SPEED_RATIO_LIMIT;
+                all_ok &= ok;
+                println!(
+                    "  cubic (the default): built, speed at most {ratio:.2} x the chord (certified)  {}",
+                    verdict(ok)
+                );
+            }
+            Err(e) => {
+                all_ok = false;
+                println!("  cubic (the default): rejected: {e}  [FAILED]");
             }
         }
     }
-    Ok(())
+    Ok(all_ok)
 }
