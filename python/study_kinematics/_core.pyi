@@ -48,6 +48,8 @@ class StudyError(ValueError):
     """The core's name of the error, e.g. ``"NotOrthonormal"``."""
     index: int | None
     """The pose, parameter, joint, segment or batch item the error is about, if any."""
+    other_index: int | None
+    """The second pose an error names (the other of two conjugate poses), if any."""
 
 class PoseError(StudyError): ...
 class StudyPointError(StudyError): ...

@@ -211,6 +211,7 @@ def test_degenerate_configurations() -> None:
     with pytest.raises(sk.DegenerateError) as info:
         sk.MotionSpline(P, method="qb")
     assert info.value.kind == "Conjugate"
+    assert (info.value.index, info.value.other_index) == (0, 2)  # both poses it names
     assert "pose 0 and pose 2 are conjugate on the quadric" in str(info.value)
     assert "pure rotation" in str(info.value)
     # All poses with one orientation.
@@ -218,6 +219,7 @@ def test_degenerate_configurations() -> None:
     with pytest.raises(sk.DegenerateError) as info:
         sk.MotionSpline(shifts, method="qb")
     assert info.value.kind == "PureTranslations"
+    assert info.value.other_index is None
 
 
 def test_image_mismatch() -> None:

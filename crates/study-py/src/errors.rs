@@ -18,7 +18,7 @@
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use study_core::Error;
+use study_core::{Error, Point};
 
 pyo3::create_exception!(
     study_kinematics,
@@ -107,6 +107,10 @@ pub fn classify(e: &Error) -> (Class, &'static str, Option<usize>) {
             (Class::Parameter, "DesignParameterOutOfRange", Some(joint))
         }
         Error::ParameterOutOfRange { .. } => (Class::Parameter, "ParameterOutOfRange", None),
+        Error::Conjugate {
+            first: Point::Pose(i),
+            ..
+        } => (Class::Degenerate, "Conjugate", Some(i)),
         Error::Conjugate { .. } => (Class::Degenerate, "Conjugate", None),
         Error::PureTranslations => (Class::Degenerate, "PureTranslations", None),
         Error::CurveMeetsExceptionalSpace { segment } => (
@@ -150,7 +154,20 @@ pub fn to_py(py: Python<'_>, e: &Error, prefix: &str, item: Option<usize>) -> Py
     // the real error.
     let _ = value.setattr("kind", kind);
     let _ = value.setattr("index", index.or(item));
+    let _ = value.setattr("other_index", other_index(e));
     err
+}
+
+/// The second pose an error names (the other of two conjugate poses), if any.
+#[must_use]
+pub fn other_index(e: &Error) -> Option<usize> {
+    match *e {
+        Error::Conjugate {
+            second: Point::Pose(j),
+            ..
+        } => Some(j),
+        _ => None,
+    }
 }
 
 /// A file that is not a saved motion at all (not JSON, missing or mistyped fields): a
@@ -161,6 +178,7 @@ pub fn format_error(py: Python<'_>, reader_message: &str) -> PyErr {
     let value = err.value(py);
     let _ = value.setattr("kind", "InvalidData");
     let _ = value.setattr("index", py.None());
+    let _ = value.setattr("other_index", py.None());
     err
 }
 
@@ -191,6 +209,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         if name == "StudyError" {
             ty.setattr("kind", py.None())?;
             ty.setattr("index", py.None())?;
+            ty.setattr("other_index", py.None())?;
         }
         m.add(name, ty)?;
     }
