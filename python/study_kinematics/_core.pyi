@@ -162,7 +162,7 @@ class MotionSpline:
         start: Literal["rest", "own-speed"] = "rest",
         end: Literal["rest", "own-speed"] = "rest",
         cells_per_piece: int = 32,
-        samples_per_cell: int = 8,
+        samples_per_cell: int = 16,
     ) -> RetimedMotion:
         """This motion run as fast as the limits allow (``retime``)."""
     def reparametrize(
@@ -205,7 +205,7 @@ def retime(
     start: Literal["rest", "own-speed"] = "rest",
     end: Literal["rest", "own-speed"] = "rest",
     cells_per_piece: int = 32,
-    samples_per_cell: int = 8,
+    samples_per_cell: int = 16,
 ) -> RetimedMotion: ...
 def reparametrize(
     motion: MotionSpline,

@@ -805,3 +805,91 @@ fn arc_length_and_angle_reparametrizations_have_constant_speed() {
     // Arc length of the straight slide: its length.
     assert!((r.duration() - 3.0).abs() < 1e-9, "{}", r.duration());
 }
+
+/// Random motions (both constructions) and random limits: every retiming either keeps every
+/// limit on dense samples or fails with a retiming error; none panics.
+#[test]
+fn random_motions_and_limits() {
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut ok, mut refused) = (0, 0);
+    let cases = if cfg!(debug_assertions) { 12 } else { 400 };
+    for case in 0..cases {
+        let n = 3 + (next() * 6.0) as usize;
+        let mut pose = Displacement::identity();
+        let poses: Vec<Displacement<f64>> = (0..n)
+            .map(|_| {
+                let current = pose;
+                let step = Displacement::from_axis_angle(
+                    [next() - 0.5, next() - 0.5, next() + 0.2],
+                    2.5 * next(),
+                    [next() - 0.5, next() - 0.5, 0.3 * (next() - 0.5)],
+                )
+                .unwrap();
+                pose = pose * step;
+                current
+            })
+            .collect();
+        let options = if case % 3 == 0 {
+            MotionOptions::algorithm1()
+        } else {
+            MotionOptions::default()
+        };
+        let Ok(m) = MotionSpline::new(&poses, None, &options) else {
+            continue;
+        };
+        let pick = |p: f64, v: f64| (p < 0.75).then_some(v);
+        let points = [[next() - 0.5, next() - 0.5, next() - 0.5]];
+        let lim = RetimeLimits {
+            angular_speed: pick(next(), 0.2 + 2.0 * next()),
+            angular_acceleration: pick(next(), 0.2 + 5.0 * next()),
+            speed: pick(next(), 0.1 + next()),
+            acceleration: pick(next(), 0.1 + 3.0 * next()),
+            points: if next() < 0.5 { &points } else { &[] },
+            cells_per_piece: 1 + (next() * 30.0) as usize,
+            ..RetimeLimits::default()
+        };
+        match m.retime(&lim) {
+            Ok(r) => {
+                let worst = dense_ratios(&r, &lim, 512);
+                if !worst.iter().all(|w| *w <= 1.0 + 1e-9) {
+                    let ks = r.knots();
+                    let aw = lim.angular_acceleration.unwrap_or(f64::INFINITY);
+                    let mut best = (0.0, 0.0);
+                    for i in 0..=200_000 {
+                        let tau = r.duration() * i as f64 / 200_000.0;
+                        let k = r.kinematics(tau, [0.0; 3]).unwrap();
+                        let v = norm(k.angular_acceleration) / aw;
+                        if v > best.0 {
+                            best = (v, tau);
+                        }
+                    }
+                    let j = ks.partition_point(|k| k.time() <= best.1) - 1;
+                    println!(
+                        "case {case}: lim {lim:?} n {} cells {} worst {best:?} cell {j} theta {} knots {:?} {:?}",
+                        n,
+                        ks.len(),
+                        (best.1 - ks[j].time()) / (ks[j + 1].time() - ks[j].time()),
+                        ks[j],
+                        ks[j + 1]
+                    );
+                }
+                assert!(
+                    worst.iter().all(|w| *w <= 1.0 + 1e-9),
+                    "case {case}: {worst:?}"
+                );
+                assert_eq!(r.twist(0.0).unwrap().norm(), 0.0);
+                ok += 1;
+            }
+            Err(Error::InvalidLimits { .. } | Error::RetimeInfeasible { .. }) => refused += 1,
+            Err(e) => panic!("case {case}: {e}"),
+        }
+    }
+    println!("{ok} retimed, {refused} refused");
+    assert!(ok >= cases / 3, "{ok} retimed, {refused} refused");
+}

@@ -250,7 +250,7 @@ fn positive(name: &str, v: Option<f64>) -> PyResult<Option<f64>> {
 /// origin); ``start``/``end``: ``"rest"`` (default) or ``"own-speed"``.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (motion, *, angular_speed = None, angular_acceleration = None, speed = None, acceleration = None, points = None, start = "rest", end = "rest", cells_per_piece = 32, samples_per_cell = 8))]
+#[pyo3(signature = (motion, *, angular_speed = None, angular_acceleration = None, speed = None, acceleration = None, points = None, start = "rest", end = "rest", cells_per_piece = 32, samples_per_cell = 16))]
 pub fn retime(
     py: Python<'_>,
     motion: &PyMotionSpline,

@@ -47,7 +47,9 @@
 //! jump over some time: there it leaves the admissible region (by up to about 38 % of the
 //! jump in `s̈`, the overshoot of the quintic). So the law is **verified** on every cell
 //! against the true limits (`samples_per_cell + 1` points, then a golden-section search for the
-//! largest ratio of a quantity to its limit on cells that come within 3 %), and where a cell
+//! largest ratio of a quantity to its limit around every sampled local maximum within 3 % of a
+//! limit, and around every pair of samples whose second differences leave room for a rise
+//! above the accepted fraction between them), and where a cell
 //! exceeds `1 - 2^-12` of a velocity (or an acceleration) limit, the fraction of the velocity
 //! (or acceleration) limits used for the profile at its nodes (and, past a 2 % excess, at their
 //! neighbours) is lowered by a little more than the excess, and the profile is computed again
@@ -55,11 +57,15 @@
 //! `1 - 2^-8` of the limits to begin with, so the verified law keeps a margin.
 //!
 //! **What holds**: every cell's quantities are within `1 - 2^-12` of their limits at every
-//! point examined (`samples_per_cell + 1` per cell, and 16 more where a limit comes within
-//! 3 %), and the law is increasing there. It is a verification on points, not a certificate
-//! by bounds: a limit could be exceeded between the points examined, by an amount of the order
-//! of the change of the quantities' curvature across `1 / samples_per_cell` of a cell (the
-//! tests find nothing above `1 + 10⁻⁹` of a limit on 4,096 points a piece).
+//! point examined (`samples_per_cell + 1` per cell, default 17, and 16 more around each
+//! sampled hump near a limit), and the law is increasing there. It is a verification on
+//! points, not a certificate by bounds: a limit can be exceeded between the points examined
+//! where a quantity has a feature narrower than the samples. The tests find nothing above
+//! `1 + 10⁻⁹` of a limit on 4,096 points a piece (the corpus and the test motions), nor on 512
+//! points a piece for the 291 random motions of `tests/retime.rs` that build (turns of up to
+//! 2.5 rad between poses, random limits and resolutions) and 1,110 of another seed tried once;
+//! with 8 samples a cell, one of the 291 exceeded an angular-acceleration limit by `2.8·10⁻⁴`
+//! (a narrow hump between samples), hence the default of 16.
 //!
 //! # Cost
 //! Every round evaluates the path's second-order jets at every node twice and verifies the
@@ -90,6 +96,8 @@ const SEARCH_STEPS: usize = 14;
 const MAX_ROUNDS: usize = 48;
 /// The largest `cells_per_piece`.
 pub const MAX_CELLS_PER_PIECE: usize = 4096;
+/// The largest `samples_per_cell`.
+pub const MAX_SAMPLES_PER_CELL: usize = 64;
 
 /// What the retimed motion does at an end of its time range.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -126,7 +134,8 @@ pub struct RetimeLimits<'a, T> {
     /// Grid cells (and time-law pieces) in every Bézier piece of the motion (default 32,
     /// at most [`MAX_CELLS_PER_PIECE`]): more is closer to time-optimal and slower.
     pub cells_per_piece: usize,
-    /// Points examined per cell by the verification (default 8, at least 2).
+    /// Points examined per cell by the verification (default 16, from 2 to
+    /// [`MAX_SAMPLES_PER_CELL`]).
     pub samples_per_cell: usize,
 }
 
@@ -141,7 +150,7 @@ impl<T: Real> Default for RetimeLimits<'_, T> {
             start: Boundary::Rest,
             end: Boundary::Rest,
             cells_per_piece: 32,
-            samples_per_cell: 8,
+            samples_per_cell: 16,
         }
     }
 }
@@ -178,9 +187,9 @@ impl<T: Real> RetimeLimits<'_, T> {
                 reason: "cells_per_piece must be between 1 and 4096",
             });
         }
-        if self.samples_per_cell < 2 {
+        if self.samples_per_cell < 2 || self.samples_per_cell > MAX_SAMPLES_PER_CELL {
             return Err(Error::InvalidLimits {
-                reason: "samples_per_cell must be at least 2",
+                reason: "samples_per_cell must be between 2 and 64",
             });
         }
         Ok(())
@@ -1116,18 +1125,12 @@ fn verify_cell<T: Real, M: MotionCurve<T> + ?Sized>(
         top = [top[0].max(r[0]), top[1].max(r[1])];
         Ok(r[0].max(r[1]))
     };
-    let mut best = (T::ZERO, 0usize);
-    for i in 0..=m {
-        let r = at(T::from_usize(i) / T::from_usize(m))?;
-        if !(r <= best.0) {
-            best = (r, i);
-        }
-    }
-    if best.0.is_finite() && best.0 > T::from_f64(SEARCH_FROM) {
-        // Golden-section search for the largest ratio around the best sample.
-        let step = T::ONE / T::from_usize(m);
-        let mut a = (T::from_usize(best.1) * step - step).max(T::ZERO);
-        let mut b = (T::from_usize(best.1) * step + step).min(T::ONE);
+    // Samples; a golden-section search around every local maximum among them that comes
+    // within `SEARCH_FROM` of a limit (the ratio may have several humps in a cell).
+    let step = T::ONE / T::from_usize(m);
+    let search = |i: usize, at: &mut dyn FnMut(T) -> Result<T>| -> Result<()> {
+        let mut a = (T::from_usize(i) * step - step).max(T::ZERO);
+        let mut b = (T::from_usize(i) * step + step).min(T::ONE);
         let g = T::from_f64(0.618_033_988_749_894_9);
         let mut x1 = b - g * (b - a);
         let mut x2 = a + g * (b - a);
@@ -1145,6 +1148,48 @@ fn verify_cell<T: Real, M: MotionCurve<T> + ?Sized>(
                 f1 = f2;
                 x2 = a + g * (b - a);
                 f2 = at(x2)?;
+            }
+        }
+        Ok(())
+    };
+    // The samples, then a search on every interval between samples where a quadratic through
+    // the neighbouring samples could rise above the accepted fraction (its rise above the
+    // chord is at most an eighth of the second difference; counted four times over), and
+    // around every local maximum that comes within `SEARCH_FROM` of a limit.
+    let mut f = [T::ZERO; MAX_SAMPLES_PER_CELL + 1];
+    for i in 0..=m {
+        f[i] = at(T::from_usize(i) * step)?;
+        if !f[i].is_finite() {
+            return Ok(top);
+        }
+    }
+    let from = T::from_f64(SEARCH_FROM);
+    let accept = T::from_f64(ACCEPT_FRACTION);
+    let second = |i: usize| {
+        if i == 0 || i >= m {
+            T::ZERO
+        } else {
+            (f[i - 1] - T::TWO * f[i] + f[i + 1]).abs()
+        }
+    };
+    let mut searched = [false; MAX_SAMPLES_PER_CELL + 1];
+    for i in 0..=m {
+        let local_max = (i == 0 || f[i] >= f[i - 1]) && (i == m || f[i] >= f[i + 1]);
+        let rise = if i < m {
+            f[i].max(f[i + 1]) + T::HALF * second(i).max(second(i + 1))
+        } else {
+            T::ZERO
+        };
+        // Around sample i (a hump), or on the interval after it (a rise between samples).
+        if local_max && f[i] > from && !searched[i] {
+            searched[i] = true;
+            search(i, &mut at)?;
+        }
+        if i < m && rise > accept && !(searched[i] && searched[i + 1]) {
+            let j = if f[i] >= f[i + 1] { i } else { i + 1 };
+            if !searched[j] {
+                searched[j] = true;
+                search(j, &mut at)?;
             }
         }
     }
