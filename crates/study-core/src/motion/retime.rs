@@ -70,8 +70,9 @@
 //! # Cost
 //! Every round evaluates the path's second-order jets at every node twice and verifies the
 //! changed cells (the first round: all of them); retiming a 1,001-pose motion at the default
-//! resolution takes about half a second, some 900 times its construction (BENCHMARKS.md,
-//! "Retiming"). Fewer `cells_per_piece` are faster and further from time-optimal.
+//! resolution takes 0.7–1 s, over a thousand times its construction (BENCHMARKS.md,
+//! "Retiming"). Fewer `cells_per_piece` or `samples_per_cell` are faster; fewer cells are
+//! further from time-optimal, fewer samples less safe.
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
