@@ -90,6 +90,7 @@ __all__ = [
     "conjugate",
     "dual_quaternion_from_study",
     "e_conjugate",
+    "example_poses",
     "is_conjugate",
     "matrix_from_study",
     "multiply",
@@ -115,6 +116,33 @@ def _retime(self: MotionSpline, **limits: Any) -> RetimedMotion:
 def _reparametrize(self: MotionSpline, kind: str = "arc-length", **options: Any) -> RetimedMotion:
     """This motion at constant speed: see ``reparametrize``."""
     return reparametrize(self, kind, **options)  # type: ignore[arg-type]
+
+
+EXAMPLES = {
+    "pick_and_place": "data/pick_and_place.json",
+    "ur5e_sweep": "data/poses.json",
+}
+"""The example data shipped with the package (copies of ``tests/data``)."""
+
+
+def example_poses(name: str = "pick_and_place") -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The poses ``(N, 4, 4)`` and time stamps ``(N,)`` of an example shipped with the package,
+    readable from any folder: ``"pick_and_place"`` (flange poses of a UR5e arm along a
+    pick-and-place cycle, on which the paper's Algorithm 1 loops; the demo's data) or
+    ``"ur5e_sweep"`` (a smooth sweep of all six joints).
+
+    >>> P, t = example_poses("ur5e_sweep")
+    >>> P.shape, t.shape
+    ((9, 4, 4), (9,))
+    """
+    import json
+    from importlib import resources
+
+    if name not in EXAMPLES:
+        raise ValueError(f"example must be one of {', '.join(map(repr, EXAMPLES))}, got {name!r}")
+    text = resources.files("study_kinematics").joinpath(EXAMPLES[name]).read_text(encoding="utf-8")
+    data = json.loads(text)
+    return np.asarray(data["poses"], dtype=np.float64), np.asarray(data["params"], dtype=np.float64)
 
 
 # Thin methods over the extension's functions (the class is defined in Rust).

@@ -59,6 +59,26 @@ def test_python_blocks_of_the_docs_run(page: Path, monkeypatch: pytest.MonkeyPat
     run_blocks(page, monkeypatch)
 
 
+def sections(path: Path) -> list[tuple[str, str]]:
+    """The ``## `` sections of a page: (title, text)."""
+    parts = re.split(r"\n(?=## )", path.read_text(encoding="utf-8"))
+    return [(p.split("\n", 1)[0], p) for p in parts[1:]]
+
+
+@pytest.mark.parametrize("title", [t for t, _ in sections(DOCS / "guide.md")], ids=lambda t: t.split(".")[0][3:])
+def test_each_section_of_the_guide_runs_on_its_own(
+    title: str, monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A reader can paste one section: its blocks run in a fresh namespace, from any folder
+    (only a section that reads the repository's real trajectories needs its root)."""
+    text = dict(sections(DOCS / "guide.md"))[title]
+    code = [body for tag, body in FENCE.findall(text) if tag == "python"]
+    monkeypatch.chdir(REPO if "tests/data/real" in text else tmp_path)
+    namespace: dict[str, object] = {"__name__": "guide-section"}
+    for k, body in enumerate(code):
+        exec(compile(body, f"{title}, python block {k + 1}", "exec"), namespace)
+
+
 def test_the_guide_has_its_examples(monkeypatch: pytest.MonkeyPatch) -> None:
     guide = DOCS / "guide.md"
     assert len(blocks(guide, "python")) >= 12
