@@ -893,3 +893,43 @@ fn random_motions_and_limits() {
     println!("{ok} retimed, {refused} refused");
     assert!(ok >= cases / 3, "{ok} retimed, {refused} refused");
 }
+
+/// The exact rational form of a cell (degree 20 in the cell's time) is the motion's curve at
+/// `s(τ)`: the same point of `P^7` as the motion's Bézier piece at `t = s(τ)`, and so the same
+/// pose.
+#[test]
+fn cells_have_an_exact_rational_form() {
+    for (name, m) in corpus() {
+        let r = m.retime(&robot_limits()).unwrap();
+        let ks = r.knots();
+        for cell in (0..ks.len() - 1).step_by(37) {
+            let b = r.cell_bezier(cell).unwrap();
+            for th in [0.0, 0.13, 0.5, 0.77, 1.0] {
+                // de Casteljau on the 21 points (independent of the library's evaluation).
+                let mut p = b;
+                for level in 0..20 {
+                    for i in 0..20 - level {
+                        for c in 0..8 {
+                            p[i][c] += th * (p[i + 1][c] - p[i][c]);
+                        }
+                    }
+                }
+                let tau = ks[cell].time() + th * (ks[cell + 1].time() - ks[cell].time());
+                let [t, _, _] = r.time_law(tau).unwrap();
+                // The piece the cell belongs to (32 cells a piece by default).
+                let q = cell / 32;
+                let piece = &m.segments()[q / 2].pieces()[q % 2];
+                let want = piece.eval(t);
+                let size = want.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                for c in 0..8 {
+                    assert!(
+                        (p[0][c] - want[c]).abs() < 1e-11 * size,
+                        "{name} cell {cell} θ {th}: {:?} vs {want:?}",
+                        p[0]
+                    );
+                }
+            }
+        }
+        assert!(r.cell_bezier(ks.len() - 1).is_err());
+    }
+}

@@ -81,6 +81,8 @@
 //! deviation from speed 1 is measured on every cell and reported.
 
 use crate::algebra::kernel::clear_of_gu;
+use crate::geometry::bezier::multiply;
+use crate::geometry::quartic::BINOM4;
 use crate::{Displacement, Error, MotionCurve, Real, Result, Twist};
 use core::marker::PhantomData;
 
@@ -1397,6 +1399,68 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
             velocity: d1.map(|v| v * sd),
             acceleration: [0, 1, 2].map(|k| d2[k] * u + d1[k] * sdd),
         })
+    }
+
+    /// The exact rational form of the retimed motion on cell `cell` (between the time law's
+    /// knots `cell` and `cell + 1`): the homogeneous Bézier control points, in the cell's
+    /// local time `θ = (τ - τ_k) / (τ_{k+1} - τ_k) ∈ [0, 1]`, of `c(s(τ))`, the Bézier piece of
+    /// the motion (a quartic in `t`, [`crate::Quartic::eval`]) composed with the quintic time
+    /// law: a polynomial curve of degree 20 in `P^7`, whose pose through eq. (7) is the
+    /// retimed pose (on `M6` for Algorithm 1; for the cubic construction off `M6`, like the
+    /// segments themselves). Computed in Bernstein form: the law's Bézier ordinates
+    /// `t_k, t_k + h ṡ_k / 5, t_k + 2 h ṡ_k / 5 + h² s̈_k / 20, …` mapped to the piece's
+    /// parameter `u`, then `Σ_i C(4, i) (1 - u)^{4-i} u^i b_i` by Bernstein products.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`] for a cell that does not exist.
+    pub fn cell_bezier(&self, cell: usize) -> Result<[[T; 8]; 21]> {
+        let ks = self.knots.as_ref();
+        if cell + 1 >= ks.len() {
+            return Err(Error::ParameterOutOfRange { value: cell as f64 });
+        }
+        let (k0, k1) = (&ks[cell], &ks[cell + 1]);
+        let q = (cell / self.cells_per_piece).min(2 * self.motion.segments().len() - 1);
+        let (b, a, e) = piece_of(&self.motion, q);
+        let h = k1.tau - k0.tau;
+        let (f5, f20) = (T::from_f64(0.2), T::from_f64(0.05));
+        let p0 = k0.t;
+        let p1 = k0.t + h * k0.rate * f5;
+        let p2 = k0.t + T::TWO * h * k0.rate * f5 + h * h * k0.accel * f20;
+        let p5 = k1.t;
+        let p4 = k1.t - h * k1.rate * f5;
+        let p3 = k1.t - T::TWO * h * k1.rate * f5 + h * h * k1.accel_left * f20;
+        let inv = T::ONE / (e - a);
+        let u: [[T; 1]; 6] = [p0, p1, p2, p3, p4, p5].map(|p| [(p - a) * inv]);
+        let w: [[T; 1]; 6] = u.map(|x| [T::ONE - x[0]]);
+        // Powers of u and 1 - u (degree 5 j), as Bernstein coefficients of degree 20 after
+        // the products below.
+        let mut upow = [[[T::ZERO; 1]; 21]; 5];
+        let mut wpow = [[[T::ZERO; 1]; 21]; 5];
+        upow[0][0] = [T::ONE];
+        wpow[0][0] = [T::ONE];
+        for j in 1..5 {
+            let (mut nu, mut nw) = ([[T::ZERO; 1]; 21], [[T::ZERO; 1]; 21]);
+            let prev_u: [T; 21] = core::array::from_fn(|i| upow[j - 1][i][0]);
+            let prev_w: [T; 21] = core::array::from_fn(|i| wpow[j - 1][i][0]);
+            multiply(&prev_u[..=5 * (j - 1)], &u, &mut nu);
+            multiply(&prev_w[..=5 * (j - 1)], &w, &mut nw);
+            upow[j] = nu;
+            wpow[j] = nw;
+        }
+        let mut out = [[T::ZERO; 8]; 21];
+        let mut term = [[T::ZERO; 1]; 21];
+        for i in 0..5 {
+            // C(4, i) (1 - u)^{4-i} u^i: degree 20.
+            let wi: [T; 21] = core::array::from_fn(|r| wpow[4 - i][r][0]);
+            multiply(&wi[..=5 * (4 - i)], &upow[i][..=5 * i], &mut term);
+            let c = T::from_f64(BINOM4[i]);
+            for (o, t) in out.iter_mut().zip(term.iter()) {
+                for (od, bd) in o.iter_mut().zip(b[i].iter()) {
+                    *od += c * t[0] * *bd;
+                }
+            }
+        }
+        Ok(out)
     }
 
     /// The poses at the times `taus` into `out`.
