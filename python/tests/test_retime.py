@@ -183,3 +183,26 @@ def test_reparametrize_and_plot() -> None:
     fig = plot_retimed(rt)
     assert len(fig.axes) == 4
     plot_retimed(r)  # no limits: the speeds alone
+
+
+@needs_corpus
+def test_cell_bezier_is_the_retimed_curve() -> None:
+    from math import comb
+
+    poses, times = load("coarse_8")
+    m = sk.MotionSpline(poses, times)
+    r = m.retime(speed=0.3, angular_speed=1.0, acceleration=1.0)
+    nodes = r.nodes
+    th = np.linspace(0.0, 1.0, 7)
+    basis = np.array([[comb(20, i) * (1 - x) ** (20 - i) * x**i for i in range(21)] for x in th])
+    for cell in [0, 5, len(nodes) // 2, len(nodes) - 2]:
+        b = r.cell_bezier(cell)
+        assert b.shape == (21, 8)
+        c = basis @ b
+        tau = nodes[cell, 0] + th * (nodes[cell + 1, 0] - nodes[cell, 0])
+        # The cubic's curve is off M6: its pose is that of the projection c - (p.d/|p|^2)(0, p).
+        p, d = c[:, :4], c[:, 4:]
+        on = np.concatenate([p, d - (np.sum(p * d, axis=1) / np.sum(p * p, axis=1))[:, None] * p], axis=1)
+        np.testing.assert_allclose(sk.matrix_from_study(on), r.matrices(tau), atol=1e-10)
+    with pytest.raises(sk.ParameterError):
+        r.cell_bezier(len(nodes) - 1)

@@ -222,6 +222,22 @@ impl PyRetimed {
         Ok(d)
     }
 
+    /// The exact rational form of the retimed motion on cell ``cell`` (between the time law's
+    /// nodes ``cell`` and ``cell + 1``, see ``nodes``): the ``(21, 8)`` homogeneous Bézier
+    /// control points, in the cell's local time ``(tau - tau_k) / (tau_k+1 - tau_k)``, of the
+    /// motion's Study curve composed with the quintic time law (degree 20).
+    fn cell_bezier<'py>(
+        &self,
+        py: Python<'py>,
+        cell: usize,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let b = self
+            .inner
+            .cell_bezier(cell)
+            .map_err(|e| to_py(py, &e, "", None))?;
+        to_numpy(py, vec![21, 8], flat(b.to_vec()))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "RetimedMotion(duration={}, poses={}, nodes={})",
