@@ -933,3 +933,22 @@ fn cells_have_an_exact_rational_form() {
         assert!(r.cell_bezier(ks.len() - 1).is_err());
     }
 }
+
+#[cfg(feature = "serde")]
+#[test]
+fn a_retimed_motion_saves_and_loads() {
+    let m = MotionSpline::new(&tumbling::<f64>(), None, &MotionOptions::default()).unwrap();
+    let r = m.retime(&robot_limits()).unwrap();
+    let text = serde_json::to_string(&r).unwrap();
+    let back: study_core::RetimedSpline<f64> = serde_json::from_str(&text).unwrap();
+    assert_eq!(back.duration(), r.duration());
+    for i in 0..=100 {
+        let tau = r.duration() * i as f64 / 100.0;
+        assert_eq!(back.matrix(tau).unwrap(), r.matrix(tau).unwrap());
+        assert_eq!(back.time_law(tau).unwrap(), r.time_law(tau).unwrap());
+    }
+    // A time law that does not fit its motion is refused.
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["knots"].as_array_mut().unwrap().pop();
+    assert!(serde_json::from_value::<study_core::RetimedSpline<f64>>(v).is_err());
+}

@@ -227,6 +227,11 @@ struct Scaled<T> {
 /// `ṡ_k`, `s̈_k`. Between nodes `k` and `k + 1` the law is the quintic Hermite interpolant of
 /// these data.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned")
+)]
 pub struct TimeKnot<T> {
     tau: T,
     t: T,
@@ -235,16 +240,21 @@ pub struct TimeKnot<T> {
     /// `s̈` as the cell ending here sees it: equal to `accel` (C²) except where the motion's
     /// own second derivatives jump (a joint of a C¹ motion, in [`reparametrize_into`]).
     accel_left: T,
-    /// Working values of the retiming: `u = ṡ²` and the fraction of the limits used at the
-    /// node.
+    /// Working values of the retiming (not saved): `u = ṡ²` and the fraction of the limits
+    /// used at the node.
+    #[cfg_attr(feature = "serde", serde(skip))]
     u: T,
     /// The fractions of the velocity and acceleration limits used at the node.
+    #[cfg_attr(feature = "serde", serde(skip))]
     kappa: [T; 2],
     /// The factors proposed for `kappa` by the verification of a round.
+    #[cfg_attr(feature = "serde", serde(skip))]
     proposal: [T; 2],
     /// `ṡ`, `s̈` and the cell's `Δτ` of the previous round, and whether the cell starting
     /// here passed its verification then.
+    #[cfg_attr(feature = "serde", serde(skip))]
     old: [T; 3],
+    #[cfg_attr(feature = "serde", serde(skip))]
     passed: bool,
 }
 
@@ -1531,6 +1541,59 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
             };
         }
         Ok(())
+    }
+}
+
+/// The saved form of a retimed motion (features `serde` and `alloc`): the motion (in its own
+/// saved form, which is rebuilt and checked on loading) and the time law's knots (`τ`, `t`,
+/// `ṡ`, `s̈` and the one-sided `s̈` of each); loading checks their shape with
+/// [`Retimed::from_parts`] (not the limits: those are not saved).
+#[cfg(all(feature = "serde", feature = "alloc"))]
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(bound(
+    serialize = "T: Real + serde::Serialize + serde::de::DeserializeOwned, M: serde::Serialize",
+    deserialize = "T: Real + serde::Serialize + serde::de::DeserializeOwned, M: serde::de::DeserializeOwned"
+))]
+struct RetimedForm<T, M> {
+    motion: M,
+    knots: alloc::vec::Vec<TimeKnot<T>>,
+}
+
+/// [`RetimedForm`] borrowed, for saving.
+#[cfg(all(feature = "serde", feature = "alloc"))]
+#[derive(serde::Serialize)]
+#[serde(bound(
+    serialize = "T: Real + serde::Serialize + serde::de::DeserializeOwned, M: serde::Serialize"
+))]
+struct RetimedFormRef<'a, T, M> {
+    motion: &'a M,
+    knots: &'a [TimeKnot<T>],
+}
+
+#[cfg(all(feature = "serde", feature = "alloc"))]
+impl<T, M> serde::Serialize for Retimed<T, M, alloc::vec::Vec<TimeKnot<T>>>
+where
+    T: Real + serde::Serialize + serde::de::DeserializeOwned,
+    M: MotionCurve<T> + serde::Serialize,
+{
+    fn serialize<S: serde::Serializer>(&self, s: S) -> core::result::Result<S::Ok, S::Error> {
+        RetimedFormRef {
+            motion: &self.motion,
+            knots: &self.knots,
+        }
+        .serialize(s)
+    }
+}
+
+#[cfg(all(feature = "serde", feature = "alloc"))]
+impl<'de, T, M> serde::Deserialize<'de> for Retimed<T, M, alloc::vec::Vec<TimeKnot<T>>>
+where
+    T: Real + serde::Serialize + serde::de::DeserializeOwned,
+    M: MotionCurve<T> + serde::de::DeserializeOwned,
+{
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> core::result::Result<Self, D::Error> {
+        let f = RetimedForm::<T, M>::deserialize(d)?;
+        Retimed::from_parts(f.motion, f.knots).map_err(serde::de::Error::custom)
     }
 }
 
