@@ -206,3 +206,21 @@ def test_cell_bezier_is_the_retimed_curve() -> None:
         np.testing.assert_allclose(sk.matrix_from_study(on), r.matrices(tau), atol=1e-10)
     with pytest.raises(sk.ParameterError):
         r.cell_bezier(len(nodes) - 1)
+
+
+@needs_corpus
+def test_retimed_motion_saves_and_loads() -> None:
+    poses, times = load("coarse_8")
+    r = sk.MotionSpline(poses, times).retime(speed=0.3, angular_speed=1.0, acceleration=1.0)
+    back = sk.RetimedMotion.from_json(r.to_json())
+    assert back.duration == r.duration and back.limits is None
+    tau = np.linspace(0.0, r.duration, 101)
+    np.testing.assert_array_equal(back.matrices(tau), r.matrices(tau))
+    assert json_roundtrip_is_indented(r)
+    with pytest.raises(sk.FormatError):
+        sk.RetimedMotion.from_json(r.to_json()[:100])
+
+
+def json_roundtrip_is_indented(r: sk.RetimedMotion) -> bool:
+    text = r.to_json(indent=2)
+    return "\n  " in text and sk.RetimedMotion.from_json(text).duration == r.duration

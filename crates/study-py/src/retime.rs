@@ -2,7 +2,7 @@
 //! limits allow (`study_core::retime`), with a C² piecewise-quintic time law.
 
 use crate::convert::{flat, flat2, read, to_numpy, with_core};
-use crate::errors::{item_error, to_py};
+use crate::errors::{format_error, item_error, to_py};
 use crate::motion::PyMotionSpline;
 use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
@@ -33,6 +33,8 @@ pub struct PyRetimed {
     points: Vec<[f64; 3]>,
     /// The deviation from constant speed of a reparametrization.
     deviation: Option<f64>,
+    /// Loaded from a saved form (which keeps neither the limits nor the deviation).
+    loaded: bool,
 }
 
 impl PyRetimed {
@@ -68,7 +70,7 @@ impl PyRetimed {
     /// reparametrization.
     #[getter]
     fn limits<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        if self.deviation.is_some() {
+        if self.deviation.is_some() || self.loaded {
             return Ok(None);
         }
         let d = PyDict::new(py);
@@ -238,6 +240,41 @@ impl PyRetimed {
         to_numpy(py, vec![21, 8], flat(b.to_vec()))
     }
 
+    /// The retimed motion as JSON: the motion's saved form (``MotionSpline.to_json``) and the
+    /// time law's nodes. The limits are not saved.
+    #[pyo3(signature = (indent = None))]
+    fn to_json(&self, py: Python<'_>, indent: Option<usize>) -> PyResult<String> {
+        py.detach(|| match indent {
+            None => serde_json::to_string(&self.inner),
+            Some(n) => {
+                let pad = vec![b' '; n];
+                let fmt = serde_json::ser::PrettyFormatter::with_indent(&pad);
+                let mut out = Vec::new();
+                let mut ser = serde_json::Serializer::with_formatter(&mut out, fmt);
+                serde::Serialize::serialize(&self.inner, &mut ser)
+                    .map(|()| String::from_utf8(out).unwrap_or_default())
+            }
+        })
+        .map_err(|e| PyValueError::new_err(format!("cannot write the retimed motion as JSON: {e}")))
+    }
+
+    /// A retimed motion saved by ``to_json``: the motion rebuilt and checked, the time law
+    /// checked against it. Raises ``FormatError`` for anything else.
+    #[staticmethod]
+    fn from_json(py: Python<'_>, s: &str) -> PyResult<Self> {
+        let text = s.to_owned();
+        match py.detach(|| serde_json::from_str::<RetimedSpline<f64>>(&text)) {
+            Ok(inner) => Ok(Self {
+                inner,
+                limits: [None; 4],
+                points: Vec::new(),
+                deviation: None,
+                loaded: true,
+            }),
+            Err(e) => Err(format_error(py, &e.to_string())),
+        }
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "RetimedMotion(duration={}, poses={}, nodes={})",
@@ -322,6 +359,7 @@ pub fn retime(
         limits: given,
         points: pts.clone(),
         deviation: None,
+        loaded: false,
     })
     .map_err(|e| to_py(py, &e, "", None))
 }
@@ -355,6 +393,7 @@ pub fn reparametrize(
         limits: [None; 4],
         points: Vec::new(),
         deviation: Some(dev),
+        loaded: false,
     })
     .map_err(|e| to_py(py, &e, "", None))
 }
