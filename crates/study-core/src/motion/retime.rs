@@ -1604,6 +1604,19 @@ fn scale_twist<T: Real>(x: Twist<T>, k: T) -> Twist<T> {
     }
 }
 
+/// `n` placeholder knots, or [`Error::CapacityExceeded`] (capacity 0) if they cannot be
+/// allocated.
+#[cfg(feature = "alloc")]
+fn knot_storage<T: Real>(n: usize) -> Result<alloc::vec::Vec<TimeKnot<T>>> {
+    let mut v = alloc::vec::Vec::new();
+    v.try_reserve_exact(n).map_err(|_| Error::CapacityExceeded {
+        needed: n,
+        capacity: 0,
+    })?;
+    v.resize(n, TimeKnot::placeholder());
+    Ok(v)
+}
+
 /// Retime `motion` under `limits` (feature `alloc`): the motion, run as fast as the limits
 /// allow, with a C² piecewise-quintic time law (see the [module documentation](self)).
 ///
@@ -1635,7 +1648,7 @@ pub fn retime<T: Real, M: MotionCurve<T>>(
     limits: &RetimeLimits<'_, T>,
 ) -> Result<OwnedRetimed<T, M>> {
     limits.validate()?;
-    let mut knots = alloc::vec![TimeKnot::placeholder(); time_knot_count(&motion, limits)];
+    let mut knots = knot_storage(time_knot_count(&motion, limits))?;
     retime_into(&motion, limits, &mut knots)?;
     Ok(Retimed {
         motion,
@@ -1823,7 +1836,7 @@ pub fn reparametrize<T: Real, M: MotionCurve<T>>(
     let pieces = 2 * motion.segments().len();
     let mut g = 4;
     loop {
-        let mut knots = alloc::vec![TimeKnot::placeholder(); pieces * g + 1];
+        let mut knots = knot_storage(pieces * g + 1)?;
         let (_, dev) = reparametrize_into(&motion, kind, g, 8, &mut knots)?;
         if dev <= tolerance {
             return Ok((
