@@ -1609,10 +1609,11 @@ fn scale_twist<T: Real>(x: Twist<T>, k: T) -> Twist<T> {
 #[cfg(feature = "alloc")]
 fn knot_storage<T: Real>(n: usize) -> Result<alloc::vec::Vec<TimeKnot<T>>> {
     let mut v = alloc::vec::Vec::new();
-    v.try_reserve_exact(n).map_err(|_| Error::CapacityExceeded {
-        needed: n,
-        capacity: 0,
-    })?;
+    v.try_reserve_exact(n)
+        .map_err(|_| Error::CapacityExceeded {
+            needed: n,
+            capacity: 0,
+        })?;
     v.resize(n, TimeKnot::placeholder());
     Ok(v)
 }
