@@ -1,5 +1,6 @@
-//! Construction of the C¹ motion from 1,001 and 100,001 poses (f64 and f32): the time per
-//! pose should not grow with the number of poses (Algorithm 1 is one pass).
+//! Construction of the default (cubic) motion from 1,001 and 100,001 poses (f64 and f32): the
+//! time per pose should not grow with the number of poses (one tridiagonal solve, one pass over
+//! the segments); the gate's cost per construction; retiming.
 
 use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput};
 use std::hint::black_box;
@@ -16,7 +17,7 @@ fn construct<T: Real>(c: &mut Criterion, name: &str) {
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), &data, |b, data| {
             b.iter(|| {
-                MotionSpline::new(black_box(data), None, &MotionOptions::algorithm1())
+                MotionSpline::new(black_box(data), None, &MotionOptions::default())
                     .expect("motion builds")
             });
         });
@@ -37,7 +38,7 @@ fn construct_without_gate<T: Real>(c: &mut Criterion, name: &str) {
     let mut group = c.benchmark_group(format!("construct_gate_off/{name}"));
     group.sampling_mode(SamplingMode::Flat);
     group.sample_size(10);
-    let options = MotionOptions::algorithm1().with_max_speed_ratio(None);
+    let options = MotionOptions::default().with_max_speed_ratio(None);
     for n in [1_001usize, 100_001] {
         let data = poses::<T>(n, SEED);
         group.throughput(Throughput::Elements(n as u64));
@@ -101,7 +102,9 @@ fn summary(sizes: &[usize], rounds: usize) {
     if sizes[0] < 1_001 {
         println!("(smoke test of the summary: small sizes, numbers not meaningful)");
     }
-    println!("## Summary: construction per pose (best of {rounds} interleaved runs)");
+    println!(
+        "## Summary: construction per pose of the default (cubic) motion (best of {rounds} interleaved runs)"
+    );
     println!();
     println!("| poses | f64 µs/pose | f32 µs/pose | f64 poses/s |");
     println!("| ---: | ---: | ---: | ---: |");
@@ -113,10 +116,10 @@ fn summary(sizes: &[usize], rounds: usize) {
     for _ in 0..rounds {
         for ((p64, p32), b) in data.iter().zip(best.iter_mut()) {
             let start = Instant::now();
-            black_box(MotionSpline::new(p64, None, &MotionOptions::algorithm1()).expect("builds"));
+            black_box(MotionSpline::new(p64, None, &MotionOptions::default()).expect("builds"));
             b[0] = b[0].min(start.elapsed().as_secs_f64());
             let start = Instant::now();
-            black_box(MotionSpline::new(p32, None, &MotionOptions::algorithm1()).expect("builds"));
+            black_box(MotionSpline::new(p32, None, &MotionOptions::default()).expect("builds"));
             b[1] = b[1].min(start.elapsed().as_secs_f64());
         }
     }
