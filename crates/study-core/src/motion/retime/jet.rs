@@ -1,0 +1,192 @@
+//! Second-order jets of eq. (7) along a piece: the pose's first and second derivatives in the
+//! path parameter, which the limits are written in.
+
+use super::*;
+
+/// `(f, f', f'')` along the path.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Jet<T> {
+    pub(super) v: T,
+    pub(super) d: T,
+    pub(super) e: T,
+}
+
+impl<T: Real> Jet<T> {
+    #[inline(always)]
+    pub(super) fn mul(self, o: Self) -> Self {
+        Self {
+            v: self.v * o.v,
+            d: self.d * o.v + self.v * o.d,
+            e: self.e * o.v + T::TWO * self.d * o.d + self.v * o.e,
+        }
+    }
+    #[inline(always)]
+    pub(super) fn add(self, o: Self) -> Self {
+        Self {
+            v: self.v + o.v,
+            d: self.d + o.d,
+            e: self.e + o.e,
+        }
+    }
+    #[inline(always)]
+    pub(super) fn sub(self, o: Self) -> Self {
+        Self {
+            v: self.v - o.v,
+            d: self.d - o.d,
+            e: self.e - o.e,
+        }
+    }
+}
+
+/// The path's derivatives at one point: what the limits need.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct PathJet<T> {
+    /// `ω`, `ω'`.
+    pub(super) w: [T; 3],
+    pub(super) dw: [T; 3],
+    /// `R'`, `R''`, `p'`, `p''`.
+    pub(super) dr: [[T; 3]; 3],
+    pub(super) ddr: [[T; 3]; 3],
+    pub(super) dp: [T; 3],
+    pub(super) ddp: [T; 3],
+}
+
+impl<T: Real> PathJet<T> {
+    /// `X'`, `X''` of the body point `x`.
+    #[inline]
+    pub(super) fn point(&self, x: &[T; 3]) -> ([T; 3], [T; 3]) {
+        let f = |m: &[[T; 3]; 3], o: &[T; 3]| {
+            [0, 1, 2].map(|i| m[i][0] * x[0] + m[i][1] * x[1] + m[i][2] * x[2] + o[i])
+        };
+        (f(&self.dr, &self.dp), f(&self.ddr, &self.ddp))
+    }
+}
+
+/// `c`, `dc/ds`, `d²c/ds²` of the quartic with Bézier points `b` over `s ∈ [0, 1]`.
+pub(super) fn bezier_jet<T: Real>(b: &[[T; 8]; 5], s: T) -> [[T; 8]; 3] {
+    let lerp = |p: &mut [[T; 8]; 5], n: usize| {
+        for i in 0..n {
+            for c in 0..8 {
+                p[i][c] = p[i][c] + s * (p[i + 1][c] - p[i][c]);
+            }
+        }
+    };
+    let mut p = *b;
+    lerp(&mut p, 4);
+    lerp(&mut p, 3);
+    // p[0..3] are the degree-2 points: c'' = 12 (p0 - 2 p1 + p2).
+    let twelve = T::from_f64(12.0);
+    let dd: [T; 8] = core::array::from_fn(|c| twelve * ((p[0][c] - p[1][c]) + (p[2][c] - p[1][c])));
+    lerp(&mut p, 2);
+    let four = T::from_f64(4.0);
+    let d: [T; 8] = core::array::from_fn(|c| four * (p[1][c] - p[0][c]));
+    let v: [T; 8] = core::array::from_fn(|c| p[0][c] + s * (p[1][c] - p[0][c]));
+    [v, d, dd]
+}
+
+/// The path jet of eq. (7) along the curve with the given value and derivatives (in `t`);
+/// `None` on (numerically at) `G^u`.
+pub(super) fn path_jet<T: Real>(c: &[[T; 8]; 3]) -> Option<PathJet<T>> {
+    let a: [Jet<T>; 8] = core::array::from_fn(|i| Jet {
+        v: c[0][i],
+        d: c[1][i],
+        e: c[2][i],
+    });
+    let m00 = a[0]
+        .mul(a[0])
+        .add(a[1].mul(a[1]))
+        .add(a[2].mul(a[2]))
+        .add(a[3].mul(a[3]));
+    let dd = (4..8).fold(T::ZERO, |s, i| s + c[0][i] * c[0][i]);
+    if !(clear_of_gu(m00.v, dd) && m00.v > T::MIN_POSITIVE / T::EPSILON) {
+        return None;
+    }
+    let iv = T::ONE / m00.v;
+    let s = Jet {
+        v: iv,
+        d: -m00.d * iv * iv,
+        e: (T::TWO * m00.d * m00.d * iv - m00.e) * iv * iv,
+    };
+    let t = s.add(s);
+    let [a0, a1, a2, a3, a4, a5, a6, a7] = a;
+    let sq = |x: Jet<T>| x.mul(x);
+    let r = [
+        [
+            sq(a0).add(sq(a1)).sub(sq(a2)).sub(sq(a3)).mul(s),
+            a1.mul(a2).add(a0.mul(a3)).mul(t),
+            a3.mul(a1).sub(a0.mul(a2)).mul(t),
+        ],
+        [
+            a1.mul(a2).sub(a0.mul(a3)).mul(t),
+            sq(a0).sub(sq(a1)).add(sq(a2)).sub(sq(a3)).mul(s),
+            a2.mul(a3).add(a0.mul(a1)).mul(t),
+        ],
+        [
+            a3.mul(a1).add(a0.mul(a2)).mul(t),
+            a2.mul(a3).sub(a0.mul(a1)).mul(t),
+            sq(a0).sub(sq(a1)).sub(sq(a2)).add(sq(a3)).mul(s),
+        ],
+    ];
+    let p = [
+        a1.mul(a4)
+            .sub(a0.mul(a5))
+            .add(a2.mul(a7).sub(a3.mul(a6)))
+            .mul(t),
+        a2.mul(a4)
+            .sub(a0.mul(a6))
+            .add(a3.mul(a5).sub(a1.mul(a7)))
+            .mul(t),
+        a3.mul(a4)
+            .sub(a0.mul(a7))
+            .add(a1.mul(a6).sub(a2.mul(a5)))
+            .mul(t),
+    ];
+    let rv = r.map(|row| row.map(|j| j.v));
+    let dr = r.map(|row| row.map(|j| j.d));
+    let ddr = r.map(|row| row.map(|j| j.e));
+    // vee of the skew part of M Rᵀ.
+    let vee = |m: &[[T; 3]; 3]| {
+        let x = |i: usize, j: usize| m[i][0] * rv[j][0] + m[i][1] * rv[j][1] + m[i][2] * rv[j][2];
+        [
+            (x(2, 1) - x(1, 2)) * T::HALF,
+            (x(0, 2) - x(2, 0)) * T::HALF,
+            (x(1, 0) - x(0, 1)) * T::HALF,
+        ]
+    };
+    let jet = PathJet {
+        w: vee(&dr),
+        dw: vee(&ddr),
+        dr,
+        ddr,
+        dp: p.map(|j| j.d),
+        ddp: p.map(|j| j.e),
+    };
+    let finite = jet
+        .dr
+        .iter()
+        .chain(jet.ddr.iter())
+        .flatten()
+        .chain(jet.dp.iter())
+        .chain(jet.ddp.iter())
+        .all(|v| v.is_finite());
+    finite.then_some(jet)
+}
+
+/// The Bézier piece `q` (segment `q / 2`, its piece `q % 2`) of a motion, as Bézier points
+/// over `s ∈ [0, 1]`, with its interval.
+pub(super) fn piece_of<T: Real, M: MotionCurve<T> + ?Sized>(
+    m: &M,
+    q: usize,
+) -> ([[T; 8]; 5], T, T) {
+    let p = &m.segments()[q / 2].pieces[q % 2];
+    (p.bezier_points(), p.start, p.end)
+}
+
+/// The path jet of piece `q` at its local parameter `s` (derivatives in `t`).
+pub(super) fn jet_at<T: Real>(b: &[[T; 8]; 5], span: T, s: T) -> Option<PathJet<T>> {
+    let [v, d, dd] = bezier_jet(b, s);
+    let is = T::ONE / span;
+    let d = d.map(|x| x * is);
+    let dd = dd.map(|x| x * is * is);
+    path_jet(&[v, d, dd])
+}
