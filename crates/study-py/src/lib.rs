@@ -7,9 +7,12 @@ use pyo3::prelude::*;
 
 mod convert;
 mod errors;
+mod eval;
 mod functions;
 mod motion;
+mod options;
 mod retime;
+mod segment;
 
 /// The extension module `study_kinematics._core`.
 #[pymodule]
@@ -32,7 +35,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(functions::study_from_dual_quaternion, m)?)?;
     m.add_function(wrap_pyfunction!(functions::dual_quaternion_from_study, m)?)?;
     m.add_class::<motion::PyMotionSpline>()?;
-    m.add_class::<motion::PySegment>()?;
+    m.add_class::<segment::PySegment>()?;
     m.add_class::<retime::PyRetimed>()?;
     m.add_function(wrap_pyfunction!(retime::retime, m)?)?;
     m.add_function(wrap_pyfunction!(retime::reparametrize, m)?)?;
