@@ -29,7 +29,7 @@
 use crate::construct::algorithm1::check_parameters;
 use crate::construct::image::{Canonicalizer, study_frame_of_positions};
 use crate::geometry::bezier::{elevate_cubic, split_cubic};
-use crate::geometry::quartic::Quartic;
+use crate::geometry::quartic::{Quartic, unit_scale};
 use crate::motion::quality::{gate, rate_floors};
 use crate::motion::segment::Method;
 use crate::{Biquaternion, Displacement, Error, FrameChange, Real, Result, Segment, Twist};
@@ -534,20 +534,7 @@ fn segment<T: Real>(
         core::array::from_fn(|c| y1[c] - third * k1[c]),
         *y1,
     ];
-    // The largest magnitude, per coordinate first (independent chains; one chain of 32 `max`
-    // was a fifth of the construction).
-    let mut lanes = [T::ZERO; 8];
-    for p in &b {
-        for (m, v) in lanes.iter_mut().zip(p) {
-            *m = m.max(v.abs());
-        }
-    }
-    let big = lanes.iter().fold(T::ZERO, |m, v| m.max(*v));
-    let scale = if big > T::ZERO && big.is_finite() {
-        T::ONE / big
-    } else {
-        T::ONE
-    };
+    let scale = unit_scale(&b);
     let mid = t0 + (t1 - t0) * T::HALF;
     let [l, r] = split_cubic(&b);
     let mut control_points = [[T::ZERO; 8]; 5];

@@ -161,12 +161,7 @@ impl<T: Real> PoseStatistics<T> {
     }
     /// The [`length_scale`], or 1 if the positions coincide.
     pub(crate) fn unit_of_length(&self) -> T {
-        let l = self.length_scale;
-        if l > T::ZERO && l.is_finite() {
-            l
-        } else {
-            T::ONE
-        }
+        unit(self.length_scale)
     }
 }
 
@@ -444,13 +439,19 @@ pub fn study_frame<T: Real>(poses: &[Displacement<T>]) -> CanonicalFrame<T> {
 
 /// [`study_frame`] from the statistics of the poses.
 pub(crate) fn study_frame_with<T: Real>(stats: &PoseStatistics<T>) -> CanonicalFrame<T> {
+    study_frame_at(stats.mean_p, stats.unit_of_length())
+}
+
+/// The canonical frame of general data with the mean position `mean` and the unit of length
+/// `scale`: the mean moved to the origin, translations divided by `scale`.
+fn study_frame_at<T: Real>(mean: [T; 3], scale: T) -> CanonicalFrame<T> {
     CanonicalFrame {
         kind: ImageKind::Study,
-        fixed: Displacement::from_translation(stats.mean_p.map(|v| -v)),
+        fixed: Displacement::from_translation(mean.map(|v| -v)),
         moving: Displacement::identity(),
         residual: T::ZERO,
         worst_pose: 0,
-        scale: stats.unit_of_length(),
+        scale,
     }
 }
 
@@ -458,18 +459,16 @@ pub(crate) fn study_frame_with<T: Real>(stats: &PoseStatistics<T>) -> CanonicalF
 /// statistics).
 pub(crate) fn study_frame_of_positions<T: Real>(poses: &[Displacement<T>]) -> CanonicalFrame<T> {
     let mean = mean_translation(poses);
-    let l = largest_distance(poses, &mean);
-    CanonicalFrame {
-        kind: ImageKind::Study,
-        fixed: Displacement::from_translation(mean.map(|v| -v)),
-        moving: Displacement::identity(),
-        residual: T::ZERO,
-        worst_pose: 0,
-        scale: if l > T::ZERO && l.is_finite() {
-            l
-        } else {
-            T::ONE
-        },
+    study_frame_at(mean, unit(largest_distance(poses, &mean)))
+}
+
+/// A length scale as a unit of length: itself, or 1 if it is zero (all positions coincide) or
+/// not finite.
+fn unit<T: Real>(l: T) -> T {
+    if l > T::ZERO && l.is_finite() {
+        l
+    } else {
+        T::ONE
     }
 }
 

@@ -21,6 +21,26 @@ use core::hint::select_unpredictable;
 /// `C(4, k)`.
 pub(crate) const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
 
+/// The factor that brings the largest magnitude among `points` to 1 (1 if they are all zero
+/// or one is not finite): the free scale of a projective curve, chosen so that evaluation
+/// neither overflows nor underflows. Found per coordinate first: independent chains that
+/// vectorise (one chain of NaN-aware `max` over all coordinates was a fifth of the cubic
+/// construction).
+pub(crate) fn unit_scale<T: Real, const D: usize>(points: &[[T; D]]) -> T {
+    let mut lanes = [T::ZERO; D];
+    for p in points {
+        for (m, v) in lanes.iter_mut().zip(p) {
+            *m = m.max(v.abs());
+        }
+    }
+    let big = lanes.iter().fold(T::ZERO, |m, v| m.max(*v));
+    if big > T::ZERO && big.is_finite() {
+        T::ONE / big
+    } else {
+        T::ONE
+    }
+}
+
 /// A polynomial of degree ≤ 2 in Bernstein form over the segment.
 pub(crate) type Bern2<T> = [T; 3];
 /// A polynomial of degree ≤ 4 in Bernstein form over the segment.
@@ -90,19 +110,7 @@ impl<T: Real, const D: usize> Quartic<T, D> {
     /// rescaled so that the largest control coordinate has magnitude 1 (a projective curve:
     /// the scale is free).
     pub(crate) fn from_bezier(t_start: T, t_end: T, b: [[T; D]; 5]) -> Self {
-        // The largest magnitude, per coordinate first (independent chains, vectorised).
-        let mut lanes = [T::ZERO; D];
-        for c in &b {
-            for (m, v) in lanes.iter_mut().zip(c) {
-                *m = m.max(v.abs());
-            }
-        }
-        let big = lanes.iter().fold(T::ZERO, |m, v| m.max(*v));
-        let s = if big > T::ZERO && big.is_finite() {
-            T::ONE / big
-        } else {
-            T::ONE
-        };
+        let s = unit_scale(&b);
         Self::from_scaled_bezier(t_start, t_end, b, s)
     }
 

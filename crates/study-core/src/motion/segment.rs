@@ -4,7 +4,7 @@
 
 use crate::algebra::kernel::{matrix_of, project_onto_quadric, spatial_twist};
 use crate::geometry::bezier::{BezierCurve, binomial, elevate_cubic, multiply};
-use crate::geometry::quartic::Quartic;
+use crate::geometry::quartic::{Quartic, unit_scale};
 use crate::{Biquaternion, Real, Result, Twist};
 
 /// Which construction made a segment (and so what its control points are).
@@ -299,21 +299,11 @@ impl<T: Real> Segment<T> {
             return None;
         }
         let b: [[T; 8]; 4] = core::array::from_fn(|i| self.control_points[i]);
-        let mut lanes = [T::ZERO; 8];
-        for p in &b {
-            for (m, v) in lanes.iter_mut().zip(p) {
-                *m = m.max(v.abs());
-            }
-        }
-        let big = lanes.iter().fold(T::ZERO, |m, v| m.max(*v));
-        if !(big > T::ZERO && big.is_finite()) {
-            return None;
-        }
         Some(Quartic::from_scaled_bezier(
             self.knots[0],
             self.knots[2],
             elevate_cubic(&b),
-            T::ONE / big,
+            unit_scale(&b),
         ))
     }
 
