@@ -19,8 +19,10 @@
 //! C², through every pose, and exactly invariant under changes of both frames (CTI). It needs no
 //! conditions (17): pure rotations, pure translations, spherical and planar data all work, and
 //! spherical and planar data stay spherical and planar (they span linear subspaces of the image
-//! space). Its only degenerate case is a primal part near zero, which needs consecutive poses
-//! nearly a half turn apart; the quality gate reports it.
+//! space). Its only degenerate case would be a primal part near zero: aligned consecutive
+//! primal parts are at most a right angle apart (their chord stays `1/√2` from 0), so only an
+//! overshoot of the spline could get there, and the quality gate would report it, as it reports
+//! a motion much faster than its data (parameters spaced very unevenly for the poses).
 //!
 //! The construction runs in the canonical frame of the data (their mean position at the origin,
 //! their unit of length 1) and carries the control points back, which keeps rounding
