@@ -30,8 +30,9 @@
 
 use crate::construct::algorithm1::check_parameters;
 use crate::construct::image::{Canonicalizer, study_frame_of_positions};
-use crate::geometry::bezier::{elevate_cubic, split_cubic};
-use crate::geometry::quartic::{Quartic, unit_scale};
+use crate::construct::sink::SegmentSink;
+use crate::geometry::bezier::split_cubic;
+use crate::geometry::quartic::unit_scale;
 use crate::motion::quality::{gate, rate_floors};
 use crate::motion::segment::Method;
 use crate::{Biquaternion, Displacement, Error, FrameChange, Real, Result, Segment, Twist};
@@ -172,7 +173,7 @@ pub(crate) fn build<T: Real>(
     options: &CubicOptions<T>,
     limit: Option<T>,
     nodes: &mut [CubicNode<T>],
-    emit: &mut impl FnMut(usize, Segment<T>) -> Result<()>,
+    sink: &mut (impl SegmentSink<T> + ?Sized),
 ) -> Result<usize> {
     let periodic = options.is_periodic();
     if periodic != (options.end == End::Periodic) {
@@ -251,12 +252,14 @@ pub(crate) fn build<T: Real>(
         node.slope = canonical.to_study(&node.slope);
     }
     for i in 0..n {
-        let segment = segment(params, &nodes[i], &nodes[i + 1], i);
-        if let Some(limit) = limit {
-            let floors = rate_floors(&segment, poses, params, length);
-            gate(&segment, i, limit, length, floors)?;
-        }
-        emit(i, segment)?;
+        sink.put(
+            i,
+            |s| fill_segment(s, params, &nodes[i], &nodes[i + 1], i),
+            |s| match limit {
+                Some(limit) => gate(s, i, limit, length, rate_floors(s, poses, params, length)),
+                None => Ok(()),
+            },
+        )?;
     }
     Ok(n)
 }
@@ -521,12 +524,13 @@ fn solve_periodic<T: Real>(params: &[T], nodes: &mut [CubicNode<T>], sign: T) {
 /// that every construction's segments are evaluated alike. Both pieces get one scale (the
 /// largest control coordinate of the cubic becomes 1; the halves' points are convex
 /// combinations of the cubic's, so none exceeds 1).
-fn segment<T: Real>(
+fn fill_segment<T: Real>(
+    out: &mut Segment<T>,
     params: &[T],
     left: &CubicNode<T>,
     right: &CubicNode<T>,
     i: usize,
-) -> Segment<T> {
+) {
     let (t0, t1) = (params[i], params[i + 1]);
     let third = (t1 - t0) / T::from_f64(3.0);
     let (y0, k0, y1, k1) = (&left.point, &left.slope, &right.point, &right.slope);
@@ -539,17 +543,12 @@ fn segment<T: Real>(
     let scale = unit_scale(&b);
     let mid = t0 + (t1 - t0) * T::HALF;
     let [l, r] = split_cubic(&b);
-    let mut control_points = [[T::ZERO; 8]; 5];
-    control_points[..4].copy_from_slice(&b);
-    Segment {
-        knots: [t0, mid, t1],
-        pieces: [
-            Quartic::from_scaled_bezier(t0, mid, elevate_cubic(&l), scale),
-            Quartic::from_scaled_bezier(mid, t1, elevate_cubic(&r), scale),
-        ],
-        control_points,
-        method: Method::Cubic,
-    }
+    out.knots = [t0, mid, t1];
+    out.pieces[0].set_elevated_cubic(t0, mid, &l, scale);
+    out.pieces[1].set_elevated_cubic(mid, t1, &r, scale);
+    out.control_points[..4].copy_from_slice(&b);
+    out.control_points[4] = [T::ZERO; 8];
+    out.method = Method::Cubic;
 }
 
 #[cfg(test)]

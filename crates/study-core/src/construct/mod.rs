@@ -18,6 +18,7 @@ pub mod image;
 pub(crate) mod lift;
 pub mod parameters;
 pub(crate) mod qb;
+pub(crate) mod sink;
 
 use crate::construct::algorithm1::{SplineOptions, check_parameters, default_condition_tolerance};
 use crate::construct::cubic::{CubicNode, CubicOptions};
@@ -25,6 +26,7 @@ use crate::construct::image::{
     PoseStatistics, detect_with, fit_plane_with, fit_sphere_with, study_frame_with,
 };
 use crate::construct::qb::{Setting, classify, run};
+use crate::construct::sink::{Emit, SegmentSink};
 use crate::geometry::quadric::{Cylinder, Sphere, StudyQuadric};
 use crate::motion::segment::Method;
 use crate::{
@@ -221,21 +223,25 @@ pub fn build_motion<T: Real>(
     params: &[T],
     options: &MotionOptions<'_, T>,
     scratch: &mut [CubicNode<T>],
-    mut emit: impl FnMut(usize, Segment<T>) -> Result<()>,
+    emit: impl FnMut(usize, Segment<T>) -> Result<()>,
+) -> Result<(ImageKind, usize)> {
+    build_motion_to(poses, params, options, scratch, &mut Emit(emit))
+}
+
+/// [`build_motion`] into a [`SegmentSink`]: the segments written in place.
+pub(crate) fn build_motion_to<T: Real>(
+    poses: &[Displacement<T>],
+    params: &[T],
+    options: &MotionOptions<'_, T>,
+    scratch: &mut [CubicNode<T>],
+    sink: &mut (impl SegmentSink<T> + ?Sized),
 ) -> Result<(ImageKind, usize)> {
     match &options.construction {
         Construction::Cubic(cubic) => {
-            let count = cubic::build(
-                poses,
-                params,
-                cubic,
-                options.max_speed_ratio,
-                scratch,
-                &mut emit,
-            )?;
+            let count = cubic::build(poses, params, cubic, options.max_speed_ratio, scratch, sink)?;
             Ok((ImageKind::Study, count))
         }
-        Construction::Qb(qb) => build_qb(poses, params, qb, options.max_speed_ratio, &mut emit),
+        Construction::Qb(qb) => build_qb(poses, params, qb, options.max_speed_ratio, sink),
     }
 }
 
@@ -245,7 +251,7 @@ fn build_qb<T: Real>(
     params: &[T],
     options: &QbOptions<'_, T>,
     limit: Option<T>,
-    emit: &mut impl FnMut(usize, Segment<T>) -> Result<()>,
+    sink: &mut (impl SegmentSink<T> + ?Sized),
 ) -> Result<(ImageKind, usize)> {
     if poses.len() < 3 {
         return Err(Error::TooFewPoses {
@@ -275,11 +281,11 @@ fn build_qb<T: Real>(
         limit,
     };
     let result = match frame.kind {
-        ImageKind::Sphere => run::<T, Sphere, 5>(poses, params, &setting, &spline, options, emit),
+        ImageKind::Sphere => run::<T, Sphere, 5>(poses, params, &setting, &spline, options, sink),
         ImageKind::Cylinder => {
-            run::<T, Cylinder, 5>(poses, params, &setting, &spline, options, emit)
+            run::<T, Cylinder, 5>(poses, params, &setting, &spline, options, sink)
         }
-        _ => run::<T, StudyQuadric, 8>(poses, params, &setting, &spline, options, emit),
+        _ => run::<T, StudyQuadric, 8>(poses, params, &setting, &spline, options, sink),
     };
     let segments = result.map_err(|e| classify(e, poses, frame.kind))?;
     Ok((frame.kind, segments))
@@ -320,10 +326,7 @@ pub fn build_motion_into<'s, T: Real>(
     if needed > capacity {
         return Err(Error::CapacityExceeded { needed, capacity });
     }
-    let (image, count) = build_motion(poses, params, options, scratch, |i, s| {
-        out[i] = s;
-        Ok(())
-    })?;
+    let (image, count) = build_motion_to(poses, params, options, scratch, &mut out[..needed])?;
     Ok(Motion {
         segments: &out[..count],
         image,

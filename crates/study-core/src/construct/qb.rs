@@ -8,6 +8,7 @@
 use crate::construct::algorithm1::{SplineOptions, algorithm1};
 use crate::construct::image::{CanonicalFrame, length_scale};
 use crate::construct::lift::{ImagePoints, antipode, reproduces};
+use crate::construct::sink::SegmentSink;
 use crate::geometry::quadric::KinematicImage;
 use crate::geometry::quartic::Quartic;
 use crate::motion::quality::{gate, rate_floors};
@@ -32,7 +33,7 @@ pub(crate) fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
     setting: &Setting<T>,
     spline: &SplineOptions<'_, T>,
     options: &QbOptions<'_, T>,
-    emit: &mut impl FnMut(usize, Segment<T>) -> Result<()>,
+    sink: &mut (impl SegmentSink<T> + ?Sized),
 ) -> Result<usize> {
     let Setting {
         frame,
@@ -116,7 +117,7 @@ pub(crate) fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
                 }
                 return Err(e);
             }
-            emit(i, segment)
+            sink.put(i, |s| *s = segment, |_| Ok(()))
         },
     )
 }

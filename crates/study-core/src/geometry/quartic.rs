@@ -27,13 +27,20 @@ pub(crate) const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
 /// vectorise (one chain of NaN-aware `max` over all coordinates was a fifth of the cubic
 /// construction).
 pub(crate) fn unit_scale<T: Real, const D: usize>(points: &[[T; D]]) -> T {
+    // Plain comparisons (a NaN compares false and is passed over, as by `max`) compile to
+    // packed maxima.
     let mut lanes = [T::ZERO; D];
     for p in points {
         for (m, v) in lanes.iter_mut().zip(p) {
-            *m = m.max(v.abs());
+            let a = v.abs();
+            if a > *m {
+                *m = a;
+            }
         }
     }
-    let big = lanes.iter().fold(T::ZERO, |m, v| m.max(*v));
+    let big = lanes
+        .iter()
+        .fold(T::ZERO, |m, &v| if v > m { v } else { m });
     if big > T::ZERO && big.is_finite() {
         T::ONE / big
     } else {
@@ -125,6 +132,29 @@ impl<T: Real, const D: usize> Quartic<T, D> {
             end: t_end,
             inv_span: T::ONE / (t_end - t_start),
             weighted,
+        }
+    }
+
+    /// Set this quartic to the cubic with Bézier points `b` over `[t_start, t_end]`,
+    /// degree-elevated and scaled by `scale`, in place (the same numbers as
+    /// [`Quartic::from_scaled_bezier`] of [`elevate_cubic`](crate::geometry::bezier::elevate_cubic)`(b)`).
+    #[inline]
+    pub(crate) fn set_elevated_cubic(&mut self, t_start: T, t_end: T, b: &[[T; D]; 4], scale: T) {
+        let (q, r) = (T::from_f64(0.25), T::from_f64(0.75));
+        let (w1, w2) = (
+            scale * T::from_f64(BINOM4[1]),
+            scale * T::from_f64(BINOM4[2]),
+        );
+        self.start = t_start;
+        self.end = t_end;
+        self.inv_span = T::ONE / (t_end - t_start);
+        let w = &mut self.weighted;
+        for c in 0..D {
+            w[0][c] = b[0][c] * scale;
+            w[1][c] = (q * b[0][c] + r * b[1][c]) * w1;
+            w[2][c] = (T::HALF * b[1][c] + T::HALF * b[2][c]) * w2;
+            w[3][c] = (r * b[2][c] + q * b[3][c]) * w1;
+            w[4][c] = b[3][c] * scale;
         }
     }
 
@@ -275,5 +305,32 @@ impl<T: Real, const D: usize> Quartic<T, D> {
             let w = T::ONE / T::from_f64(BINOM4[k]);
             self.weighted[k].map(|v| v * w)
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::bezier::elevate_cubic;
+
+    /// The in-place elevation gives the very numbers of elevating and then weighting.
+    #[test]
+    fn in_place_elevation_is_bit_identical() {
+        let b: [[f64; 3]; 4] = [
+            [0.1, -2.0, 3.5],
+            [1.0 / 3.0, 0.7, -0.2],
+            [2.2, 1e-3, 9.0],
+            [-1.0, 0.25, 4.0 / 7.0],
+        ];
+        let scale = 1.0 / 9.0;
+        let want = Quartic::from_scaled_bezier(0.5, 1.25, elevate_cubic(&b), scale);
+        let mut got = Quartic {
+            start: 0.0,
+            end: 0.0,
+            inv_span: 0.0,
+            weighted: [[0.0; 3]; 5],
+        };
+        got.set_elevated_cubic(0.5, 1.25, &b, scale);
+        assert_eq!(got, want);
     }
 }

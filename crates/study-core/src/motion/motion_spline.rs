@@ -1,6 +1,6 @@
 //! [`MotionSpline`]: the owning, `Vec`-backed spline motion (feature `alloc`).
 
-use crate::construct::build_motion;
+use crate::construct::build_motion_to;
 use crate::construct::parameters::fill_parameters;
 use crate::{
     Construction, Continuity, CubicNode, CubicOptions, Displacement, ImageChoice, ImageKind,
@@ -154,10 +154,7 @@ impl<T: Real> MotionSpline<T> {
         };
         let mut segments = Vec::with_capacity(options.segment_count(poses.len()));
         let mut scratch = alloc::vec![CubicNode::placeholder(); options.scratch_count(poses.len())];
-        let (image, _) = build_motion(poses, &params, options, &mut scratch, |_, s| {
-            segments.push(s);
-            Ok(())
-        })?;
+        let (image, _) = build_motion_to(poses, &params, options, &mut scratch, &mut segments)?;
         Ok(Self {
             segments,
             params,

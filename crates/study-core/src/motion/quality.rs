@@ -14,7 +14,9 @@
 //! eq. (7), so curves off `M6` (a construction in the image space) are judged by the motion
 //! they give, the projection onto `M6` from `G^u`.
 
-use crate::motion::certificate::{Piece, Verdict, chord, margin_of_skew, quick_accept};
+use crate::motion::certificate::{
+    Piece, Verdict, chord, margin_of_skew, quick_accept, quick_accept_cubic,
+};
 use crate::{Displacement, Error, Real, Result, Segment};
 use core::cell::OnceCell;
 
@@ -87,12 +89,13 @@ pub(crate) fn gate<T: Real>(
     // of it settles both halves on smooth data. It proves each half's ratio too: both halves
     // touch the segment's own data interval, so each half's chord counts as at least half the
     // segment's chord, and the smaller of the two halves' floors is a floor of both.
-    if let Some(whole) = segment.whole_quartic() {
+    if let Some(whole) = segment.whole_cubic() {
         let floor = || {
             let f = lower.get_or_init(|| rate_floors.lower());
             f[0].min(f[1])
         };
-        if quick_accept(&whole, limit, len, floor) {
+        let span = segment.knots[2] - segment.knots[0];
+        if quick_accept_cubic(&whole, span, limit, len, floor) {
             return Ok(());
         }
     }

@@ -3,8 +3,8 @@
 //! export.
 
 use crate::algebra::kernel::{matrix_of, project_onto_quadric, spatial_twist};
-use crate::geometry::bezier::{BezierCurve, binomial, elevate_cubic, multiply};
-use crate::geometry::quartic::{Quartic, unit_scale};
+use crate::geometry::bezier::{BezierCurve, binomial, multiply};
+use crate::geometry::quartic::Quartic;
 use crate::{Biquaternion, Real, Result, Twist};
 
 /// Which construction made a segment (and so what its control points are).
@@ -291,20 +291,10 @@ impl<T: Real> Segment<T> {
         BezierCurve::new(&out)
     }
 
-    /// For [`Method::Cubic`], the whole segment as one quartic (the cubic degree-elevated,
-    /// its largest control coordinate 1), for bounds over the whole knot interval; `None` for
-    /// [`Method::Qb`].
-    pub(crate) fn whole_quartic(&self) -> Option<Quartic<T, 8>> {
-        if self.method != Method::Cubic {
-            return None;
-        }
-        let b: [[T; 8]; 4] = core::array::from_fn(|i| self.control_points[i]);
-        Some(Quartic::from_scaled_bezier(
-            self.knots[0],
-            self.knots[2],
-            elevate_cubic(&b),
-            unit_scale(&b),
-        ))
+    /// For [`Method::Cubic`], the whole segment's cubic Bézier points (over the whole knot
+    /// interval), for bounds over all of it; `None` for [`Method::Qb`].
+    pub(crate) fn whole_cubic(&self) -> Option<[[T; 8]; 4]> {
+        (self.method == Method::Cubic).then(|| core::array::from_fn(|i| self.control_points[i]))
     }
 
     /// The two pieces' Bézier control points (the accurate exact form: each piece is the

@@ -244,20 +244,20 @@ pub(crate) fn bound<T: Real>(
 /// [`chord_squared_at_least`], from the translated points, where the first position is 0),
 /// so that the gate's common case reads the points once.
 ///
-/// The Bézier points are `scale[i] w[i]` (the weighted coefficients of a [`Quartic`] with the
-/// inverse binomials, read once).
-pub(crate) fn quick_bound_squared<T: Real>(
-    w: &[[T; 8]; 5],
-    scale: [T; 5],
+/// Any degree `N - 1` (`N` Bézier points): the quartic pieces of every construction (`N = 5`)
+/// and the cubic of a whole cubic segment (`N = 4`, no elevation needed); the hodograph's
+/// factor is the degree.
+pub(crate) fn quick_bound_squared<T: Real, const N: usize>(
+    b: &[[T; 8]; N],
     inv_len2: T,
 ) -> Option<(T, T)> {
     let eps = T::EPSILON * T::from_f64(ROUNDING);
     let (e1, e2) = (T::ONE + eps, eps + eps * eps);
-    let b: [[T; 8]; 5] = core::array::from_fn(|i| w[i].map(|v| v * scale[i]));
+    let last = N - 1;
     // The primal parts (a translation leaves them alone): sizes and the supporting plane.
     let (mut pmax2, mut dorig2) = (T::ZERO, T::ZERO);
     let mut n = [T::ZERO; 4];
-    for bi in &b {
+    for bi in b {
         pmax2 = pmax2.max(dot4(&bi[..4], &bi[..4]));
         dorig2 = dorig2.max(dot4(&bi[4..], &bi[4..]));
         for k in 0..4 {
@@ -290,7 +290,7 @@ pub(crate) fn quick_bound_squared<T: Real>(
         -((a[0] * d[3] - a[3] * d[0]) + (a[2] * d[1] - a[1] * d[2])) * ip0,
     ];
     // The translated points d_i + p_i f (f a pure quaternion), then the hodograph's sizes.
-    let mut q = b;
+    let mut q = *b;
     let mut dmax2 = T::ZERO;
     for qi in q.iter_mut() {
         let a = [qi[0], qi[1], qi[2], qi[3]];
@@ -301,7 +301,7 @@ pub(crate) fn quick_bound_squared<T: Real>(
         dmax2 = dmax2.max(dot4(&qi[4..], &qi[4..]));
     }
     let (mut hp2, mut hd2) = (T::ZERO, T::ZERO);
-    for j in 0..4 {
+    for j in 0..last {
         let h: [T; 8] = core::array::from_fn(|k| q[j + 1][k] - q[j][k]);
         hp2 = hp2.max(dot4(&h[..4], &h[..4]));
         hd2 = hd2.max(dot4(&h[4..], &h[4..]));
@@ -309,9 +309,9 @@ pub(crate) fn quick_bound_squared<T: Real>(
     // Rounding of the translation and of the differences: eps (|d| + |p| |f|) on dual
     // parts, eps |p| on primal ones, squared.
     let slack_d2 = T::TWO * (dorig2 + pmax2 * sq3(f));
-    let sixteen = T::from_f64(16.0);
-    let hp_sq = sixteen * (e1 * hp2 + e2 * pmax2);
-    let hd_sq = sixteen * (e1 * hd2 + e2 * slack_d2);
+    let degree2 = T::from_f64((last * last) as f64);
+    let hp_sq = degree2 * (e1 * hp2 + e2 * pmax2);
+    let hd_sq = degree2 * (e1 * hd2 + e2 * slack_d2);
     let dm_sq = e1 * dmax2 + e2 * slack_d2;
     let k = T::ONE + T::TWO * pmax2 / m2;
     let wn2 = hp_sq * pmax2;
@@ -321,7 +321,7 @@ pub(crate) fn quick_bound_squared<T: Real>(
     // The chord: the rotation as in `chord_squared_at_least`, the translation of the last
     // point (the first is at the origin now: vec(μ_0 p_0 p̄_0) = 0, its rounding is in the
     // allowance).
-    let p4 = &q[4];
+    let p4 = &q[last];
     let pb = dot4(&p4[..4], &p4[..4]);
     let (ia, ib) = (T::ONE / pa.sqrt(), T::ONE / pb.sqrt());
     let ib = if dot4(&p0[..4], &p4[..4]) < T::ZERO {
@@ -339,7 +339,7 @@ pub(crate) fn quick_bound_squared<T: Real>(
     // Rounding: of the position (as in `chord_squared_at_least`) and of the translated
     // points (eps (|d| + |p| |f|) on their dual parts, over |p|), at both ends.
     let abs = |v: &[T]| v.iter().fold(T::ZERO, |x, v| x + v.abs());
-    let shift = abs(&b[0][4..]) * ia + abs(&b[4][4..]) * ib.abs() + abs(&f);
+    let shift = abs(&b[0][4..]) * ia + abs(&b[last][4..]) * ib.abs() + abs(&f);
     let size = (abs(&tb) + T::from_f64(4.0) * shift) * inv_len2.sqrt();
     let allowance = T::from_f64(16.0) * T::EPSILON * (T::ONE + size);
     let chord2 = c2 - allowance * (T::ONE + c2);
@@ -357,40 +357,66 @@ pub(crate) fn quick_accept<T: Real>(
     len: T,
     lower_rate: impl FnOnce() -> T,
 ) -> bool {
-    let inv_binom = BINOM4.map(|c| T::from_f64(1.0 / c));
     // Both bounds accept only with `|p(s)|² ≥ m² > (64 ε)² (P² + D²)` and `m² > MIN / ε`
     // everywhere on the piece, the ends included: the conditions of `matrix_of`, so both
     // ends have a pose.
     if !(limit > T::ZERO) {
         return false;
     }
-    let allowed = limit * limit;
-    let floor2 = chord_floor::<T>() * chord_floor::<T>();
+    let b = q.bezier_points();
     let span = q.end - q.start;
-    match quick_bound_squared(&q.weighted, inv_binom, T::ONE / (len * len)) {
-        Some((speed2, chord2)) => {
-            let chord2 = chord2.max(floor2);
-            if speed2 <= allowed * chord2 {
-                return true;
-            }
-            let f = lower_rate() * span;
-            speed2 <= allowed * chord2.max(f * f)
-        }
+    match quick_bound_squared(&b, T::ONE / (len * len)) {
+        Some((speed2, chord2)) => accepts(speed2, chord2, limit, span, lower_rate),
         None => {
             // |p| varies along the piece (a QB-curve): the full bound at depth 0.
-            let b = q.bezier_points();
-            let chord2 = chord_squared_at_least(&b[0], &b[4], len).max(floor2);
+            let chord2 = chord_squared_at_least(&b[0], &b[4], len);
             let Some(full) = bound(&b, T::ONE, T::ONE / len, false) else {
                 return false;
             };
-            let speed2 = full.speed * full.speed;
-            if speed2 <= allowed * chord2 {
-                return true;
-            }
-            let f = lower_rate() * span;
-            speed2 <= allowed * chord2.max(f * f)
+            accepts(full.speed * full.speed, chord2, limit, span, lower_rate)
         }
     }
+}
+
+/// The gate's common case on a whole cubic segment with Bézier points `b` over a knot
+/// interval of width `span`, as [`quick_accept`] (the quick bound of degree 3, no elevation).
+#[inline]
+pub(crate) fn quick_accept_cubic<T: Real>(
+    b: &[[T; 8]; 4],
+    span: T,
+    limit: T,
+    len: T,
+    lower_rate: impl FnOnce() -> T,
+) -> bool {
+    if !(limit > T::ZERO) {
+        return false;
+    }
+    match quick_bound_squared(b, T::ONE / (len * len)) {
+        Some((speed2, chord2)) => accepts(speed2, chord2, limit, span, lower_rate),
+        None => false,
+    }
+}
+
+/// `true` if a squared speed bound `speed2` (in the piece's parameter `s ∈ [0, 1]`) is at
+/// most `limit²` times the squared chord: the piece's own (`chord2`, a lower bound, at least
+/// the floor of [`chord_floor`]) or, asked for only if that does not suffice, the data's rate
+/// floor `lower_rate()` times the piece's `span`.
+#[inline]
+fn accepts<T: Real>(
+    speed2: T,
+    chord2: T,
+    limit: T,
+    span: T,
+    lower_rate: impl FnOnce() -> T,
+) -> bool {
+    let allowed = limit * limit;
+    let floor2 = chord_floor::<T>() * chord_floor::<T>();
+    let chord2 = chord2.max(floor2);
+    if speed2 <= allowed * chord2 {
+        return true;
+    }
+    let f = lower_rate() * span;
+    speed2 <= allowed * chord2.max(f * f)
 }
 
 /// The squared speed `|ω|² + |v|² / L²` (`inv_len2 = 1 / L²`) of the motion through the curve
