@@ -394,8 +394,8 @@ def peers() -> list[Peer]:
             "ours",
             "study_kinematics `MotionSpline.matrices`",
             "study_kinematics",
-            "C1, rational (quartic in Study coordinates, degree-8 point paths), frame "
-            "invariant (F γ G)",
+            "C2, rational (the default cubic in Study coordinates projected by eq. (7), "
+            "degree-6 point paths), frame invariant (F γ G)",
             build_ours,
             evaluate_ours,
         ),

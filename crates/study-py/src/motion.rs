@@ -247,7 +247,7 @@ impl PyMotionSpline {
                 construction: construction.borrow(),
                 max_speed_ratio,
             };
-            MotionSpline::with_rule(&poses, knots.as_deref(), rule, &options)
+            MotionSpline::from_vecs(poses, knots, rule, &options)
         });
         match built {
             Ok(inner) => Ok(Self { inner }),

@@ -33,7 +33,7 @@ use crate::construct::image::{Canonicalizer, study_frame_of_positions};
 use crate::construct::sink::SegmentSink;
 use crate::geometry::bezier::split_cubic;
 use crate::geometry::quartic::unit_scale;
-use crate::motion::quality::{gate, rate_floors};
+use crate::motion::quality::{gate, quick_accept_whole, rate_floors};
 use crate::motion::segment::Method;
 use crate::{Biquaternion, Displacement, Error, FrameChange, Real, Result, Segment, Twist};
 
@@ -252,11 +252,20 @@ pub(crate) fn build<T: Real>(
         node.slope = canonical.to_study(&node.slope);
     }
     for i in 0..n {
+        let (t0, t1) = (params[i], params[i + 1]);
+        let b = hermite_bezier(&nodes[i], &nodes[i + 1], t0, t1);
         sink.put(
             i,
-            |s| fill_segment(s, params, &nodes[i], &nodes[i + 1], i),
+            |s| fill_segment(s, &b, t0, t1),
             |s| match limit {
-                Some(limit) => gate(s, i, limit, length, rate_floors(s, poses, params, length)),
+                Some(limit) => {
+                    let floors = rate_floors(s.knots, poses, params, length);
+                    if quick_accept_whole(&b, s.knots, limit, length, &floors) {
+                        Ok(())
+                    } else {
+                        gate(s, i, limit, length, floors)
+                    }
+                }
                 None => Ok(()),
             },
         )?;
@@ -524,31 +533,29 @@ fn solve_periodic<T: Real>(params: &[T], nodes: &mut [CubicNode<T>], sign: T) {
 /// that every construction's segments are evaluated alike. Both pieces get one scale (the
 /// largest control coordinate of the cubic becomes 1; the halves' points are convex
 /// combinations of the cubic's, so none exceeds 1).
-fn fill_segment<T: Real>(
-    out: &mut Segment<T>,
-    params: &[T],
-    left: &CubicNode<T>,
-    right: &CubicNode<T>,
-    i: usize,
-) {
-    let (t0, t1) = (params[i], params[i + 1]);
+fn fill_segment<T: Real>(out: &mut Segment<T>, b: &[[T; 8]; 4], t0: T, t1: T) {
+    let scale = unit_scale(b);
+    let mid = t0 + (t1 - t0) * T::HALF;
+    let [l, r] = split_cubic(b);
+    out.knots = [t0, mid, t1];
+    out.pieces[0].set_elevated_cubic(t0, mid, &l, scale);
+    out.pieces[1].set_elevated_cubic(mid, t1, &r, scale);
+    out.control_points[..4].copy_from_slice(b);
+    out.control_points[4] = [T::ZERO; 8];
+    out.method = Method::Cubic;
+}
+
+/// The cubic Hermite piece over `[t0, t1]` of two nodes as Bézier points
+/// `y_0, y_0 + h k_0 / 3, y_1 - h k_1 / 3, y_1`.
+fn hermite_bezier<T: Real>(left: &CubicNode<T>, right: &CubicNode<T>, t0: T, t1: T) -> [[T; 8]; 4] {
     let third = (t1 - t0) / T::from_f64(3.0);
     let (y0, k0, y1, k1) = (&left.point, &left.slope, &right.point, &right.slope);
-    let b: [[T; 8]; 4] = [
+    [
         *y0,
         core::array::from_fn(|c| y0[c] + third * k0[c]),
         core::array::from_fn(|c| y1[c] - third * k1[c]),
         *y1,
-    ];
-    let scale = unit_scale(&b);
-    let mid = t0 + (t1 - t0) * T::HALF;
-    let [l, r] = split_cubic(&b);
-    out.knots = [t0, mid, t1];
-    out.pieces[0].set_elevated_cubic(t0, mid, &l, scale);
-    out.pieces[1].set_elevated_cubic(mid, t1, &r, scale);
-    out.control_points[..4].copy_from_slice(&b);
-    out.control_points[4] = [T::ZERO; 8];
-    out.method = Method::Cubic;
+    ]
 }
 
 #[cfg(test)]

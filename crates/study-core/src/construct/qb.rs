@@ -103,7 +103,7 @@ pub(crate) fn run<T: Real, I: KinematicImage<T, D> + Default, const D: usize>(
                     i,
                     limit,
                     length,
-                    rate_floors(&segment, poses, params, length),
+                    rate_floors(segment.knots, poses, params, length),
                 )
             {
                 // The gate does not know the construction: the usual cause of a QB-curve's

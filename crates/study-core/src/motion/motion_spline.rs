@@ -144,23 +144,38 @@ impl<T: Real> MotionSpline<T> {
         rule: ParameterRule<T>,
         options: &MotionOptions<'_, T>,
     ) -> Result<Self> {
+        Self::from_vecs(poses.to_vec(), params.map(<[T]>::to_vec), rule, options)
+    }
+
+    /// As [`MotionSpline::with_rule`], taking the poses and parameters over (the motion keeps
+    /// them) instead of copying them: for callers that have just made them, such as the
+    /// Python binding.
+    ///
+    /// # Errors
+    /// See [`MotionSpline::with_rule`].
+    pub fn from_vecs(
+        poses: Vec<Displacement<T>>,
+        params: Option<Vec<T>>,
+        rule: ParameterRule<T>,
+        options: &MotionOptions<'_, T>,
+    ) -> Result<Self> {
         let params: Vec<T> = match params {
-            Some(p) => p.to_vec(),
+            Some(p) => p,
             None => {
                 let mut p = alloc::vec![T::ZERO; poses.len()];
-                fill_parameters(poses, rule, &mut p)?;
+                fill_parameters(&poses, rule, &mut p)?;
                 p
             }
         };
         let mut segments = Vec::with_capacity(options.segment_count(poses.len()));
         let mut scratch = alloc::vec![CubicNode::placeholder(); options.scratch_count(poses.len())];
-        let (image, _) = build_motion_to(poses, &params, options, &mut scratch, &mut segments)?;
+        let (image, _) = build_motion_to(&poses, &params, options, &mut scratch, &mut segments)?;
         Ok(Self {
             segments,
             params,
             image,
             spec: Spec {
-                poses: poses.to_vec(),
+                poses,
                 construction: OwnedConstruction::new(&options.construction),
                 max_speed_ratio: options.max_speed_ratio,
             },

@@ -85,19 +85,10 @@ pub(crate) fn gate<T: Real>(
     let on_gu = Error::CurveMeetsExceptionalSpace { segment: index };
     // The data's rate floors only where a piece's own chord does not settle it.
     let lower = OnceCell::new();
-    // A cubic segment is one polynomial over its knot interval: one quick bound over the whole
-    // of it settles both halves on smooth data. It proves each half's ratio too: both halves
-    // touch the segment's own data interval, so each half's chord counts as at least half the
-    // segment's chord, and the smaller of the two halves' floors is a floor of both.
-    if let Some(whole) = segment.whole_cubic() {
-        let floor = || {
-            let f = lower.get_or_init(|| rate_floors.lower());
-            f[0].min(f[1])
-        };
-        let span = segment.knots[2] - segment.knots[0];
-        if quick_accept_cubic(&whole, span, limit, len, floor) {
-            return Ok(());
-        }
+    if let Some(whole) = segment.whole_cubic()
+        && quick_accept_whole(&whole, segment.knots, limit, len, &rate_floors)
+    {
+        return Ok(());
     }
     for k in 0..2 {
         let floors = || lower.get_or_init(|| rate_floors.lower())[k];
@@ -195,6 +186,32 @@ impl<T: Real> Segment<T> {
     }
 }
 
+/// The gate's common case for a cubic segment with Bézier points `b` over its whole knot
+/// interval (`knots` its knots): `true` if one quick bound settles both halves. A cubic
+/// segment is one polynomial over its knot interval, so on smooth data one bound suffices. It
+/// proves each half's ratio too: both halves touch the segment's own data interval, so each
+/// half's chord counts as at least half the segment's chord, and the smaller of the two
+/// halves' floors is a floor of both. `false` settles nothing.
+#[inline]
+pub(crate) fn quick_accept_whole<T: Real>(
+    b: &[[T; 8]; 4],
+    knots: [T; 3],
+    limit: T,
+    length: T,
+    floors: &RateFloors<'_, T>,
+) -> bool {
+    let len = if length > T::ZERO && length.is_finite() {
+        length
+    } else {
+        T::ONE
+    };
+    let floor = || {
+        let f = floors.lower();
+        f[0].min(f[1])
+    };
+    quick_accept_cubic(b, knots[2] - knots[0], limit, len, floor)
+}
+
 /// The data around a segment that floor its pieces' chords (see [`Quality`]): the poses at
 /// their parameters, the length scale and the segment's knots.
 #[derive(Clone, Copy, Debug)]
@@ -205,9 +222,9 @@ pub(crate) struct RateFloors<'a, T> {
     knots: [T; 3],
 }
 
-/// The [`RateFloors`] of `segment` in the motion through `poses` at `params`.
+/// The [`RateFloors`] of a segment with `knots` in the motion through `poses` at `params`.
 pub(crate) fn rate_floors<'a, T: Real>(
-    segment: &Segment<T>,
+    knots: [T; 3],
     poses: &'a [Displacement<T>],
     params: &'a [T],
     length: T,
@@ -221,7 +238,7 @@ pub(crate) fn rate_floors<'a, T: Real>(
         poses,
         params,
         len,
-        knots: segment.knots,
+        knots,
     }
 }
 
@@ -380,7 +397,7 @@ pub fn motion_quality<T: Real>(
         exceptional_margin_lower: T::ONE,
     };
     for (i, s) in segments.iter().enumerate() {
-        let floors = rate_floors(s, poses, params, length).exact();
+        let floors = rate_floors(s.knots, poses, params, length).exact();
         let q = s
             .quality_with_floors(samples, length, floors)
             .map_err(|_| Error::CurveMeetsExceptionalSpace { segment: i })?;
