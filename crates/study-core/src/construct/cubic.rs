@@ -33,6 +33,7 @@ use crate::construct::image::{Canonicalizer, study_frame_of_positions};
 use crate::construct::sink::SegmentSink;
 use crate::geometry::bezier::split_cubic;
 use crate::geometry::quartic::unit_scale;
+use crate::motion::certificate::LengthScale;
 use crate::motion::quality::{gate, quick_accept_whole, rate_floors};
 use crate::motion::segment::Method;
 use crate::{Biquaternion, Displacement, Error, FrameChange, Real, Result, Segment, Twist};
@@ -251,6 +252,7 @@ pub(crate) fn build<T: Real>(
         node.point = canonical.to_study(&node.point);
         node.slope = canonical.to_study(&node.slope);
     }
+    let scale = LengthScale::new(length);
     for i in 0..n {
         let (t0, t1) = (params[i], params[i + 1]);
         let b = hermite_bezier(&nodes[i], &nodes[i + 1], t0, t1);
@@ -260,7 +262,7 @@ pub(crate) fn build<T: Real>(
             |s| match limit {
                 Some(limit) => {
                     let floors = rate_floors(s.knots, poses, params, length);
-                    if quick_accept_whole(&b, s.knots, limit, length, &floors) {
+                    if quick_accept_whole(&b, s.knots, limit, &scale, &floors) {
                         Ok(())
                     } else {
                         gate(s, i, limit, length, floors)

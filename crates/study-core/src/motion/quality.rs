@@ -15,7 +15,7 @@
 //! they give, the projection onto `M6` from `G^u`.
 
 use crate::motion::certificate::{
-    Piece, Verdict, chord, margin_of_skew, quick_accept, quick_accept_cubic,
+    LengthScale, Piece, Verdict, chord, margin_of_skew, quick_accept, quick_accept_cubic,
 };
 use crate::{Displacement, Error, Real, Result, Segment};
 use core::cell::OnceCell;
@@ -86,7 +86,13 @@ pub(crate) fn gate<T: Real>(
     // The data's rate floors only where a piece's own chord does not settle it.
     let lower = OnceCell::new();
     if let Some(whole) = segment.whole_cubic()
-        && quick_accept_whole(&whole, segment.knots, limit, len, &rate_floors)
+        && quick_accept_whole(
+            &whole,
+            segment.knots,
+            limit,
+            &LengthScale::new(len),
+            &rate_floors,
+        )
     {
         return Ok(());
     }
@@ -197,19 +203,14 @@ pub(crate) fn quick_accept_whole<T: Real>(
     b: &[[T; 8]; 4],
     knots: [T; 3],
     limit: T,
-    length: T,
+    scale: &LengthScale<T>,
     floors: &RateFloors<'_, T>,
 ) -> bool {
-    let len = if length > T::ZERO && length.is_finite() {
-        length
-    } else {
-        T::ONE
-    };
     let floor = || {
         let f = floors.lower();
         f[0].min(f[1])
     };
-    quick_accept_cubic(b, knots[2] - knots[0], limit, len, floor)
+    quick_accept_cubic(b, knots[2] - knots[0], limit, scale, floor)
 }
 
 /// The data around a segment that floor its pieces' chords (see [`Quality`]): the poses at

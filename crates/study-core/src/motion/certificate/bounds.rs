@@ -15,6 +15,29 @@ pub(super) const BINOM8: [f64; 9] = [1.0, 8.0, 28.0, 56.0, 70.0, 56.0, 28.0, 8.0
 /// made of (a few tens of roundings per coefficient, doubled).
 pub(super) const ROUNDING: f64 = 128.0;
 
+/// The inverse and squared inverse of the length scale `L` of the speed
+/// `sqrt(|ω|² + |v|² / L²)`, formed once for a motion.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LengthScale<T> {
+    pub(crate) inv_len: T,
+    pub(crate) inv_len2: T,
+}
+
+impl<T: Real> LengthScale<T> {
+    /// `length` if it is positive and finite, otherwise 1.
+    pub(crate) fn new(length: T) -> Self {
+        let len = if length > T::ZERO && length.is_finite() {
+            length
+        } else {
+            T::ONE
+        };
+        Self {
+            inv_len: T::ONE / len,
+            inv_len2: T::ONE / (len * len),
+        }
+    }
+}
+
 /// Upper bounds over one subinterval.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Bounds<T> {
@@ -249,8 +272,9 @@ pub(crate) fn bound<T: Real>(
 /// factor is the degree.
 pub(crate) fn quick_bound_squared<T: Real, const N: usize>(
     b: &[[T; 8]; N],
-    inv_len2: T,
+    scale: &LengthScale<T>,
 ) -> Option<(T, T)> {
+    let (inv_len, inv_len2) = (scale.inv_len, scale.inv_len2);
     let eps = T::EPSILON * T::from_f64(ROUNDING);
     let (e1, e2) = (T::ONE + eps, eps + eps * eps);
     let last = N - 1;
@@ -281,7 +305,10 @@ pub(crate) fn quick_bound_squared<T: Real, const N: usize>(
     }
     let p0 = &b[0];
     let pa = dot4(&p0[..4], &p0[..4]);
-    let ip0 = T::ONE / pa;
+    // Any f is a translation (the bound below allows for the rounding of applying it), so
+    // `1/|p_0|²` need not be exact: it is `ia²`, with `ia = 1/|p_0|` of the chord.
+    let ia = T::ONE / pa.sqrt();
+    let ip0 = ia * ia;
     // f = -vec(p̄_0 d_0) / |p_0|² (Hamilton product with the conjugate of p_0 first).
     let (a, d) = (&p0[..4], &p0[4..]);
     let f = [
@@ -323,7 +350,7 @@ pub(crate) fn quick_bound_squared<T: Real, const N: usize>(
     // allowance).
     let p4 = &q[last];
     let pb = dot4(&p4[..4], &p4[..4]);
-    let (ia, ib) = (T::ONE / pa.sqrt(), T::ONE / pb.sqrt());
+    let ib = T::ONE / pb.sqrt();
     let ib = if dot4(&p0[..4], &p4[..4]) < T::ZERO {
         -ib
     } else {
@@ -340,7 +367,7 @@ pub(crate) fn quick_bound_squared<T: Real, const N: usize>(
     // points (eps (|d| + |p| |f|) on their dual parts, over |p|), at both ends.
     let abs = |v: &[T]| v.iter().fold(T::ZERO, |x, v| x + v.abs());
     let shift = abs(&b[0][4..]) * ia + abs(&b[last][4..]) * ib.abs() + abs(&f);
-    let size = (abs(&tb) + T::from_f64(4.0) * shift) * inv_len2.sqrt();
+    let size = (abs(&tb) + T::from_f64(4.0) * shift) * inv_len;
     let allowance = T::from_f64(16.0) * T::EPSILON * (T::ONE + size);
     let chord2 = c2 - allowance * (T::ONE + c2);
     (speed2.is_finite() && chord2.is_finite()).then_some((speed2, chord2))
@@ -365,7 +392,7 @@ pub(crate) fn quick_accept<T: Real>(
     }
     let b = q.bezier_points();
     let span = q.end - q.start;
-    match quick_bound_squared(&b, T::ONE / (len * len)) {
+    match quick_bound_squared(&b, &LengthScale::new(len)) {
         Some((speed2, chord2)) => accepts(speed2, chord2, limit, span, lower_rate),
         None => {
             // |p| varies along the piece (a QB-curve): the full bound at depth 0.
@@ -385,13 +412,13 @@ pub(crate) fn quick_accept_cubic<T: Real>(
     b: &[[T; 8]; 4],
     span: T,
     limit: T,
-    len: T,
+    scale: &LengthScale<T>,
     lower_rate: impl FnOnce() -> T,
 ) -> bool {
     if !(limit > T::ZERO) {
         return false;
     }
-    match quick_bound_squared(b, T::ONE / (len * len)) {
+    match quick_bound_squared(b, scale) {
         Some((speed2, chord2)) => accepts(speed2, chord2, limit, span, lower_rate),
         None => false,
     }

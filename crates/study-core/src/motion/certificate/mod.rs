@@ -49,7 +49,7 @@ use core::cell::Cell;
 mod bounds;
 
 use bounds::*;
-pub(crate) use bounds::{chord, quick_accept, quick_accept_cubic};
+pub(crate) use bounds::{LengthScale, chord, quick_accept, quick_accept_cubic};
 
 /// The deepest subdivision: subintervals of `2^-depth` of a knot interval (`f64`: 2^-36,
 /// `f32`: 2^-18, where the derivative's rounding allowance already exceeds most speeds).
@@ -226,7 +226,11 @@ impl<T: Real> Piece<T> {
         exact_rate: impl FnOnce() -> T,
     ) -> Verdict<T> {
         // The common case first, without setting up the refinement.
-        let quick = quick_bound_squared(&self.b, self.inv_len2).map(|q| q.0);
+        let scale = LengthScale {
+            inv_len: self.inv_len,
+            inv_len2: self.inv_len2,
+        };
+        let quick = quick_bound_squared(&self.b, &scale).map(|q| q.0);
         let settles = |chord_lo2: T| {
             quick.is_some_and(|s2| limit > T::ZERO && s2 <= limit * limit * chord_lo2)
         };
