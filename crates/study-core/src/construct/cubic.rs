@@ -33,8 +33,8 @@ use crate::construct::image::{Canonicalizer, study_frame_of_positions};
 use crate::construct::sink::SegmentSink;
 use crate::geometry::bezier::split_cubic;
 use crate::geometry::quartic::unit_scale;
-use crate::motion::certificate::LengthScale;
-use crate::motion::quality::{gate, quick_accept_whole, rate_floors};
+use crate::motion::certificate::{LengthScale, quick_bound_squared, quick_bound_squared_packed};
+use crate::motion::quality::{gate, rate_floors, settles_whole};
 use crate::motion::segment::Method;
 use crate::{Biquaternion, Displacement, Error, FrameChange, Real, Result, Segment, Twist};
 
@@ -252,27 +252,67 @@ pub(crate) fn build<T: Real>(
         node.point = canonical.to_study(&node.point);
         node.slope = canonical.to_study(&node.slope);
     }
-    let scale = LengthScale::new(length);
-    for i in 0..n {
-        let (t0, t1) = (params[i], params[i + 1]);
-        let b = hermite_bezier(&nodes[i], &nodes[i + 1], t0, t1);
-        sink.put(
-            i,
-            |s| fill_segment(s, &b, t0, t1),
-            |s| match limit {
-                Some(limit) => {
-                    let floors = rate_floors(s.knots, poses, params, length);
-                    if quick_accept_whole(&b, s.knots, limit, &scale, &floors) {
-                        Ok(())
-                    } else {
-                        gate(s, i, limit, length, floors)
-                    }
-                }
-                None => Ok(()),
-            },
-        )?;
-    }
+    // The gate's quick bound of four segments at once (the same numbers as one by one).
+    emit_segments::<T, 4>(poses, params, &nodes[..], limit, length, sink)?;
     Ok(n)
+}
+
+/// Step 3 for all segments, `L` at a time: their Bézier points, the gate's quick bound of
+/// the `L` segments side by side, then each segment filled in place and, where the quick
+/// bound does not settle it, gated in full.
+fn emit_segments<T: Real, const L: usize>(
+    poses: &[Displacement<T>],
+    params: &[T],
+    nodes: &[CubicNode<T>],
+    limit: Option<T>,
+    length: T,
+    sink: &mut (impl SegmentSink<T> + ?Sized),
+) -> Result<()> {
+    let n = nodes.len() - 1;
+    let scale = LengthScale::new(length);
+    let mut i = 0;
+    while i < n {
+        let count = (n - i).min(L);
+        let mut b = [[[T::ZERO; 8]; 4]; L];
+        for (c, bc) in b.iter_mut().enumerate().take(count) {
+            *bc = hermite_bezier(
+                &nodes[i + c],
+                &nodes[i + c + 1],
+                params[i + c],
+                params[i + c + 1],
+            );
+        }
+        let quick = match limit {
+            Some(_) if count == L => quick_bound_squared_packed(&b, &scale),
+            Some(_) => core::array::from_fn(|c| {
+                (c < count)
+                    .then(|| quick_bound_squared(&b[c], &scale))
+                    .flatten()
+            }),
+            None => [None; L],
+        };
+        for c in 0..count {
+            let j = i + c;
+            let (t0, t1) = (params[j], params[j + 1]);
+            sink.put(
+                j,
+                |s| fill_segment(s, &b[c], t0, t1),
+                |s| match limit {
+                    Some(limit) => {
+                        let floors = rate_floors(s.knots, poses, params, length);
+                        if settles_whole(quick[c], s.knots, limit, &floors) {
+                            Ok(())
+                        } else {
+                            gate(s, j, limit, length, floors)
+                        }
+                    }
+                    None => Ok(()),
+                },
+            )?;
+        }
+        i += count;
+    }
+    Ok(())
 }
 
 /// Step 1: the image points of the poses in the canonical frame, `|p| = 1`, consecutive primal

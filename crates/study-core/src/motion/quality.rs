@@ -15,7 +15,7 @@
 //! they give, the projection onto `M6` from `G^u`.
 
 use crate::motion::certificate::{
-    LengthScale, Piece, Verdict, chord, margin_of_skew, quick_accept, quick_accept_cubic,
+    LengthScale, Piece, Verdict, accepts, chord, margin_of_skew, quick_accept, quick_bound_squared,
 };
 use crate::{Displacement, Error, Real, Result, Segment};
 use core::cell::OnceCell;
@@ -206,11 +206,27 @@ pub(crate) fn quick_accept_whole<T: Real>(
     scale: &LengthScale<T>,
     floors: &RateFloors<'_, T>,
 ) -> bool {
+    settles_whole(quick_bound_squared(b, scale), knots, limit, floors)
+}
+
+/// [`quick_accept_whole`] from the quick bound `quick` (squared speed, squared chord) already
+/// formed, e.g. for four segments at once
+/// ([`quick_bound_squared_x4`](crate::motion::certificate::quick_bound_squared_x4)).
+#[inline]
+pub(crate) fn settles_whole<T: Real>(
+    quick: Option<(T, T)>,
+    knots: [T; 3],
+    limit: T,
+    floors: &RateFloors<'_, T>,
+) -> bool {
     let floor = || {
         let f = floors.lower();
         f[0].min(f[1])
     };
-    quick_accept_cubic(b, knots[2] - knots[0], limit, scale, floor)
+    limit > T::ZERO
+        && quick.is_some_and(|(speed2, chord2)| {
+            accepts(speed2, chord2, limit, knots[2] - knots[0], floor)
+        })
 }
 
 /// The data around a segment that floor its pieces' chords (see [`Quality`]): the poses at

@@ -405,31 +405,12 @@ pub(crate) fn quick_accept<T: Real>(
     }
 }
 
-/// The gate's common case on a whole cubic segment with Bézier points `b` over a knot
-/// interval of width `span`, as [`quick_accept`] (the quick bound of degree 3, no elevation).
-#[inline]
-pub(crate) fn quick_accept_cubic<T: Real>(
-    b: &[[T; 8]; 4],
-    span: T,
-    limit: T,
-    scale: &LengthScale<T>,
-    lower_rate: impl FnOnce() -> T,
-) -> bool {
-    if !(limit > T::ZERO) {
-        return false;
-    }
-    match quick_bound_squared(b, scale) {
-        Some((speed2, chord2)) => accepts(speed2, chord2, limit, span, lower_rate),
-        None => false,
-    }
-}
-
 /// `true` if a squared speed bound `speed2` (in the piece's parameter `s ∈ [0, 1]`) is at
 /// most `limit²` times the squared chord: the piece's own (`chord2`, a lower bound, at least
 /// the floor of [`chord_floor`]) or, asked for only if that does not suffice, the data's rate
 /// floor `lower_rate()` times the piece's `span`.
 #[inline]
-fn accepts<T: Real>(
+pub(crate) fn accepts<T: Real>(
     speed2: T,
     chord2: T,
     limit: T,

@@ -47,9 +47,11 @@ use crate::{Biquaternion, Real, Segment};
 use core::cell::Cell;
 
 mod bounds;
+mod packed;
 
 use bounds::*;
-pub(crate) use bounds::{LengthScale, chord, quick_accept, quick_accept_cubic};
+pub(crate) use bounds::{LengthScale, accepts, chord, quick_accept, quick_bound_squared};
+pub(crate) use packed::quick_bound_squared_packed;
 
 /// The deepest subdivision: subintervals of `2^-depth` of a knot interval (`f64`: 2^-36,
 /// `f32`: 2^-18, where the derivative's rounding allowance already exceeds most speeds).
