@@ -952,3 +952,69 @@ fn a_retimed_motion_saves_and_loads() {
     v["knots"].as_array_mut().unwrap().pop();
     assert!(serde_json::from_value::<study_core::RetimedSpline<f64>>(v).is_err());
 }
+
+/// The largest ratios of the four kinds of quantity to their limits on `per_cell + 1` points
+/// of cell `cell`.
+fn cell_samples<M: MotionCurve<f64>, K: AsRef<[TimeKnot<f64>]>>(
+    r: &study_core::Retimed<f64, M, K>,
+    lim: &RetimeLimits<'_, f64>,
+    cell: usize,
+    per_cell: usize,
+) -> [f64; 4] {
+    let points: &[[f64; 3]] = if lim.points.is_empty() {
+        &[[0.0; 3]]
+    } else {
+        lim.points
+    };
+    let inf = f64::INFINITY;
+    let l = [
+        lim.angular_speed.unwrap_or(inf),
+        lim.angular_acceleration.unwrap_or(inf),
+        lim.speed.unwrap_or(inf),
+        lim.acceleration.unwrap_or(inf),
+    ];
+    let ks = r.knots();
+    let (a, b) = (ks[cell].time(), ks[cell + 1].time());
+    let mut worst = [0.0f64; 4];
+    for i in 0..=per_cell {
+        // Inside the cell (its ends belong to two cells; evaluation takes the later one).
+        let th = (i as f64 / per_cell as f64).clamp(1e-12, 1.0 - 1e-12);
+        let tau = a + (b - a) * th;
+        for x in points {
+            let k = r.kinematics(tau, *x).unwrap();
+            let q = [
+                norm(k.angular_velocity),
+                norm(k.angular_acceleration),
+                norm(k.velocity),
+                norm(k.acceleration),
+            ];
+            for j in 0..4 {
+                worst[j] = worst[j].max(q[j] / l[j]);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn certified_bounds_are_above_dense_samples_on_every_cell() {
+    let lim = robot_limits();
+    for (name, m) in corpus() {
+        let r = m.retime(&lim).unwrap();
+        let cells = r.knots().len() - 1;
+        let mut slack = [f64::INFINITY; 4];
+        for cell in 0..cells {
+            let bound = r.certified_ratios(&lim, cell).unwrap();
+            let seen = cell_samples(&r, &lim, cell, 256);
+            for j in 0..4 {
+                assert!(
+                    bound[j] >= seen[j],
+                    "{name} cell {cell}: bound {bound:?} below samples {seen:?}"
+                );
+                assert!(bound[j] <= 1.0, "{name} cell {cell}: {bound:?}");
+                slack[j] = slack[j].min(bound[j] - seen[j]);
+            }
+        }
+        println!("{name} {:?}: {cells} cells, least slack {slack:?}", m.method());
+    }
+}

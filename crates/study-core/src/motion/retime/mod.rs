@@ -86,10 +86,13 @@ use crate::geometry::quartic::BINOM4;
 use crate::{Displacement, Error, MotionCurve, Real, Result, Twist};
 use core::marker::PhantomData;
 
+mod bounds;
+mod certify;
 mod jet;
 mod reparametrize;
 mod retimed;
 
+use certify::*;
 use jet::*;
 
 #[cfg(feature = "alloc")]
@@ -101,19 +104,20 @@ pub use retimed::{OwnedRetimed, RetimedSpline, retime};
 
 /// The profile is computed with this fraction of every limit (`1 - 2^-8`).
 const PROFILE_FRACTION: f64 = 1.0 - 1.0 / 256.0;
-/// A cell is accepted while every quantity examined stays within this fraction of its limit
-/// (`1 - 2^-12`).
+/// A cell is accepted while the certified upper bound of every quantity stays within this
+/// fraction of its limit (`1 - 2^-12`).
 const ACCEPT_FRACTION: f64 = 1.0 - 1.0 / 4096.0;
-/// Cells whose sampled largest ratio exceeds this are searched for their largest ratio.
-const SEARCH_FROM: f64 = 0.97;
-/// Golden-section steps of that search.
-const SEARCH_STEPS: usize = 14;
-/// Rounds of verification and repair before the retiming gives up.
+/// Rounds of certification and repair before the retiming gives up.
 const MAX_ROUNDS: usize = 48;
+/// The automatic resolution ([`RetimeLimits::cells_per_piece`] 0): at least this many cells a
+/// Bézier piece ...
+pub const AUTO_MIN_CELLS_PER_PIECE: usize = 2;
+/// ... and at least this many cells in all (up to [`AUTO_MAX_CELLS_PER_PIECE`] a piece).
+pub const AUTO_MIN_CELLS: usize = 256;
+/// The most cells a piece the automatic resolution takes.
+pub const AUTO_MAX_CELLS_PER_PIECE: usize = 32;
 /// The largest `cells_per_piece`.
 pub const MAX_CELLS_PER_PIECE: usize = 4096;
-/// The largest `samples_per_cell`.
-pub const MAX_SAMPLES_PER_CELL: usize = 64;
 
 /// What the retimed motion does at an end of its time range.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -147,12 +151,12 @@ pub struct RetimeLimits<'a, T> {
     pub start: Boundary,
     /// The end: at rest (default) or at the motion's own speed.
     pub end: Boundary,
-    /// Grid cells (and time-law pieces) in every Bézier piece of the motion (default 32,
-    /// at most [`MAX_CELLS_PER_PIECE`]): more is closer to time-optimal and slower.
+    /// Grid cells (and time-law pieces) in every Bézier piece of the motion, at most
+    /// [`MAX_CELLS_PER_PIECE`]; 0 (the default): automatic, at least
+    /// [`AUTO_MIN_CELLS_PER_PIECE`] a piece and at least [`AUTO_MIN_CELLS`] in all, up to
+    /// [`AUTO_MAX_CELLS_PER_PIECE`] a piece ([`cells_per_piece`]). More cells are closer to
+    /// time-optimal and slower.
     pub cells_per_piece: usize,
-    /// Points examined per cell by the verification (default 16, from 2 to
-    /// [`MAX_SAMPLES_PER_CELL`]).
-    pub samples_per_cell: usize,
 }
 
 impl<T: Real> Default for RetimeLimits<'_, T> {
@@ -165,8 +169,7 @@ impl<T: Real> Default for RetimeLimits<'_, T> {
             points: &[],
             start: Boundary::Rest,
             end: Boundary::Rest,
-            cells_per_piece: 32,
-            samples_per_cell: 16,
+            cells_per_piece: 0,
         }
     }
 }
@@ -198,14 +201,9 @@ impl<T: Real> RetimeLimits<'_, T> {
                 reason: "the limited body points must be finite",
             });
         }
-        if self.cells_per_piece == 0 || self.cells_per_piece > MAX_CELLS_PER_PIECE {
+        if self.cells_per_piece > MAX_CELLS_PER_PIECE {
             return Err(Error::InvalidLimits {
-                reason: "cells_per_piece must be between 1 and 4096",
-            });
-        }
-        if self.samples_per_cell < 2 || self.samples_per_cell > MAX_SAMPLES_PER_CELL {
-            return Err(Error::InvalidLimits {
-                reason: "samples_per_cell must be between 2 and 64",
+                reason: "cells_per_piece must be at most 4096 (0: automatic)",
             });
         }
         Ok(())
@@ -299,14 +297,32 @@ impl<T: Real> TimeKnot<T> {
     }
 }
 
-/// The number of [`TimeKnot`]s a retiming of `motion` writes: `cells_per_piece` for every
+/// The cells a Bézier piece of a retiming of `motion` under `limits` takes: `cells_per_piece`
+/// if given, else `max(AUTO_MIN_CELLS_PER_PIECE, ⌈AUTO_MIN_CELLS / pieces⌉)`, at most
+/// `AUTO_MAX_CELLS_PER_PIECE` (2 a piece for a motion of 128 pieces or more, 32 a piece for
+/// one of 8 pieces or fewer).
+#[must_use]
+pub fn cells_per_piece<T: Real, M: MotionCurve<T> + ?Sized>(
+    motion: &M,
+    limits: &RetimeLimits<'_, T>,
+) -> usize {
+    if limits.cells_per_piece > 0 {
+        return limits.cells_per_piece;
+    }
+    let pieces = (2 * motion.segments().len()).max(1);
+    AUTO_MIN_CELLS
+        .div_ceil(pieces)
+        .clamp(AUTO_MIN_CELLS_PER_PIECE, AUTO_MAX_CELLS_PER_PIECE)
+}
+
+/// The number of [`TimeKnot`]s a retiming of `motion` writes: [`cells_per_piece`] for every
 /// Bézier piece (two a segment), and one.
 #[must_use]
 pub fn time_knot_count<T: Real, M: MotionCurve<T> + ?Sized>(
     motion: &M,
     limits: &RetimeLimits<'_, T>,
 ) -> usize {
-    2 * motion.segments().len() * limits.cells_per_piece.max(1) + 1
+    2 * motion.segments().len() * cells_per_piece(motion, limits) + 1
 }
 
 /// The velocities and accelerations of a retimed motion at one time (in the fixed frame).
@@ -489,22 +505,6 @@ impl<T: Real> Node<'_, T> {
         lo
     }
 
-    /// The largest ratios of a velocity and of an acceleration of the retimed motion to
-    /// their limits at `(ṡ, σ)`.
-    fn ratio(&self, l: &Scaled<T>, rate: T, sigma: T) -> [T; 2] {
-        let u = rate * rate;
-        let mut r = [T::ZERO; 2];
-        let norm = |v: [T; 3]| dot(&v, &v).sqrt();
-        self.for_each_pair(|a, b, point| {
-            let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
-            let v = norm(*b) * rate;
-            let acc = norm([0, 1, 2].map(|k| a[k] * u + b[k] * sigma));
-            r[0] = r[0].max(v / vl);
-            r[1] = r[1].max(acc / al);
-            true
-        });
-        r
-    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -598,29 +598,25 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         })
     }
 
+    /// Cell `k` of the law `knots` for its certificate.
+    fn cell<'a>(&self, k: usize, knots: &'a [TimeKnot<T>]) -> CellData<'a, T> {
+        let (q, b, a, e) = self.cell_piece(k);
+        CellData {
+            k0: &knots[k],
+            k1: &knots[k + 1],
+            b,
+            a,
+            span: e - a,
+            segment: q / 2,
+        }
+    }
+
     /// The Bézier piece of cell `k`: its points and interval.
     fn cell_piece(&self, k: usize) -> (usize, [[T; 8]; 5], T, T) {
         let q = (k / self.g).min(self.pieces - 1);
         let (b, a, e) = piece_of(self.motion, q);
         (q, b, a, e)
     }
-}
-
-/// The data of the point `t` of a cell of piece `q` (Bézier points `b` over `[a, e]`): one
-/// side, the cell's piece.
-fn inside<'p, T: Real>(
-    piece: &(usize, [[T; 8]; 5], T, T),
-    t: T,
-    lim: &RetimeLimits<'p, T>,
-) -> Result<Node<'p, T>> {
-    let (q, b, a, e) = piece;
-    let j = jet_at(b, *e - *a, (t - *a) / (*e - *a))
-        .ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
-    Ok(Node {
-        sides: [Some(j), None],
-        points: lim.points,
-        use_points: lim.has_points(),
-    })
 }
 
 /// Retime `motion` under `limits` into the caller's storage (no allocation): `knots` must
@@ -654,7 +650,7 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     let knots = &mut knots[..n];
     let grid = Grid {
         motion,
-        g: limits.cells_per_piece,
+        g: cells_per_piece(motion, limits),
         pieces,
         _t: PhantomData,
     };
@@ -696,7 +692,13 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             {
                 continue;
             }
-            let r = verify_cell(&grid, limits, &full, knots, k)?;
+            let cert = certify_cell(&grid.cell(k, knots), limits, &full, accept, true)?;
+            let c = cert.ratio;
+            #[cfg(feature = "std")]
+            if std::env::var_os("RETIME_DEBUG").is_some() && !(c.iter().all(|v| *v <= accept)) {
+                std::println!("round cell {k} ratio {:?} at_point {}", c.map(|v| v.to_f64()), cert.at_point);
+            }
+            let r = [c[0].max(c[2]), c[1].max(c[3])];
             knots[k].passed = r[0] <= accept && r[1] <= accept;
             for (which, r) in r.into_iter().enumerate() {
                 if r > worst.0 {
@@ -937,101 +939,6 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         return Err(Error::Overflow);
     }
     Ok(())
-}
-
-/// The largest ratios of a velocity and of an acceleration to their limits on cell `k` among
-/// the points examined (`∞` where the law is not increasing).
-fn verify_cell<T: Real, M: MotionCurve<T> + ?Sized>(
-    grid: &Grid<'_, T, M>,
-    limits: &RetimeLimits<'_, T>,
-    full: &Scaled<T>,
-    knots: &[TimeKnot<T>],
-    k: usize,
-) -> Result<[T; 2]> {
-    let (k0, k1) = (&knots[k], &knots[k + 1]);
-    let m = limits.samples_per_cell;
-    let inf = T::from_f64(f64::INFINITY);
-    let mut top = [T::ZERO; 2];
-    let piece = grid.cell_piece(k);
-    let mut at = |theta: T| -> Result<T> {
-        let [t, sd, sdd] = hermite(k0, k1, theta);
-        let r = if !(sd >= T::ZERO && t >= k0.t && t <= k1.t) {
-            [inf, inf]
-        } else {
-            inside(&piece, t, limits)?.ratio(full, sd, sdd)
-        };
-        top = [top[0].max(r[0]), top[1].max(r[1])];
-        Ok(r[0].max(r[1]))
-    };
-    // Samples; a golden-section search around every local maximum among them that comes
-    // within `SEARCH_FROM` of a limit (the ratio may have several humps in a cell).
-    let step = T::ONE / T::from_usize(m);
-    let search = |i: usize, at: &mut dyn FnMut(T) -> Result<T>| -> Result<()> {
-        let mut a = (T::from_usize(i) * step - step).max(T::ZERO);
-        let mut b = (T::from_usize(i) * step + step).min(T::ONE);
-        let g = T::from_f64(0.618_033_988_749_894_9);
-        let mut x1 = b - g * (b - a);
-        let mut x2 = a + g * (b - a);
-        let (mut f1, mut f2) = (at(x1)?, at(x2)?);
-        for _ in 0..SEARCH_STEPS {
-            if f1 > f2 {
-                b = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = b - g * (b - a);
-                f1 = at(x1)?;
-            } else {
-                a = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = a + g * (b - a);
-                f2 = at(x2)?;
-            }
-        }
-        Ok(())
-    };
-    // The samples, then a search on every interval between samples where a quadratic through
-    // the neighbouring samples could rise above the accepted fraction (its rise above the
-    // chord is at most an eighth of the second difference; counted four times over), and
-    // around every local maximum that comes within `SEARCH_FROM` of a limit.
-    let mut f = [T::ZERO; MAX_SAMPLES_PER_CELL + 1];
-    for i in 0..=m {
-        f[i] = at(T::from_usize(i) * step)?;
-        if !f[i].is_finite() {
-            return Ok(top);
-        }
-    }
-    let from = T::from_f64(SEARCH_FROM);
-    let accept = T::from_f64(ACCEPT_FRACTION);
-    let second = |i: usize| {
-        if i == 0 || i >= m {
-            T::ZERO
-        } else {
-            (f[i - 1] - T::TWO * f[i] + f[i + 1]).abs()
-        }
-    };
-    let mut searched = [false; MAX_SAMPLES_PER_CELL + 1];
-    for i in 0..=m {
-        let local_max = (i == 0 || f[i] >= f[i - 1]) && (i == m || f[i] >= f[i + 1]);
-        let rise = if i < m {
-            f[i].max(f[i + 1]) + T::HALF * second(i).max(second(i + 1))
-        } else {
-            T::ZERO
-        };
-        // Around sample i (a hump), or on the interval after it (a rise between samples).
-        if local_max && f[i] > from && !searched[i] {
-            searched[i] = true;
-            search(i, &mut at)?;
-        }
-        if i < m && rise > accept && !(searched[i] && searched[i + 1]) {
-            let j = if f[i] >= f[i + 1] { i } else { i + 1 };
-            if !searched[j] {
-                searched[j] = true;
-                search(j, &mut at)?;
-            }
-        }
-    }
-    Ok(top)
 }
 
 #[cfg(test)]

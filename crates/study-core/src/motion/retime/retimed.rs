@@ -264,6 +264,38 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
         Ok(out)
     }
 
+    /// Certified upper bounds, over the whole of cell `cell` (between the time law's knots
+    /// `cell` and `cell + 1`), of the ratios to their `limits` of the angular speed, the angular
+    /// acceleration, and the speed and acceleration of the limited body points (0 for a limit
+    /// not given; `∞` where none could be proved): the certificate [`retime_into`] accepts
+    /// every cell by (see the [module documentation](super)), refined until every bound is
+    /// within `1 - 2^-12` of its limit or its budget ends. Any law can be audited so, a loaded
+    /// one too.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`] for a cell that does not exist, [`Error::InvalidLimits`],
+    /// [`Error::CurveMeetsExceptionalSpace`].
+    pub fn certified_ratios(&self, limits: &RetimeLimits<'_, T>, cell: usize) -> Result<[T; 4]> {
+        limits.validate()?;
+        let ks = self.knots.as_ref();
+        if cell + 1 >= ks.len() {
+            return Err(Error::ParameterOutOfRange { value: cell as f64 });
+        }
+        let q = (cell / self.cells_per_piece).min(2 * self.motion.segments().len() - 1);
+        let (b, a, e) = piece_of(&self.motion, q);
+        let data = CellData {
+            k0: &ks[cell],
+            k1: &ks[cell + 1],
+            b,
+            a,
+            span: e - a,
+            segment: q / 2,
+        };
+        let full = limits.scaled([T::ONE; 2]);
+        let accept = T::from_f64(ACCEPT_FRACTION);
+        Ok(certify_cell(&data, limits, &full, accept, false)?.ratio)
+    }
+
     /// The poses at the times `taus` into `out`.
     ///
     /// # Errors
@@ -440,12 +472,13 @@ pub fn retime<T: Real, M: MotionCurve<T>>(
     limits: &RetimeLimits<'_, T>,
 ) -> Result<OwnedRetimed<T, M>> {
     limits.validate()?;
+    let g = cells_per_piece(&motion, limits);
     let mut knots = knot_storage(time_knot_count(&motion, limits))?;
     retime_into(&motion, limits, &mut knots)?;
     Ok(Retimed {
         motion,
         knots,
-        cells_per_piece: limits.cells_per_piece,
+        cells_per_piece: g,
         _scalar: PhantomData,
     })
 }
