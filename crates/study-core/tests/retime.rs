@@ -527,8 +527,9 @@ fn bad_limits_are_errors() {
         ..robot_limits()
     };
     assert!(matches!(m.retime(&l), Err(Error::InvalidLimits { .. })));
+    // 0 cells a piece: automatic; more than 4096: refused.
     let l = RetimeLimits {
-        cells_per_piece: 0,
+        cells_per_piece: 4097,
         ..robot_limits()
     };
     assert!(matches!(m.retime(&l), Err(Error::InvalidLimits { .. })));
@@ -916,8 +917,8 @@ fn cells_have_an_exact_rational_form() {
                 }
                 let tau = ks[cell].time() + th * (ks[cell + 1].time() - ks[cell].time());
                 let [t, _, _] = r.time_law(tau).unwrap();
-                // The piece the cell belongs to (32 cells a piece by default).
-                let q = cell / 32;
+                // The piece the cell belongs to.
+                let q = cell / study_core::motion::retime::cells_per_piece(&m, &robot_limits());
                 let piece = &m.segments()[q / 2].pieces()[q % 2];
                 let want = piece.eval(t);
                 let size = want.iter().fold(0.0f64, |a, v| a.max(v.abs()));

@@ -57,69 +57,61 @@ const BINOM: [[f64; 5]; 5] = [
     [1.0, 4.0, 6.0, 4.0, 1.0],
 ];
 
-/// The Bézier points of a quartic `b` (over `[0, 1]`) restricted to `[s0, s1]` (blossoming:
-/// `q_k = blossom(s0^{4-k}, s1^k)`).
-pub(super) fn restrict4<T: Real>(b: &[[T; 8]; 5], s0: T, s1: T) -> [[T; 8]; 5] {
-    core::array::from_fn(|k| {
-        let mut p = *b;
-        for level in 0..4 {
-            let u = if level < 4 - k { s0 } else { s1 };
-            for i in 0..4 - level {
-                for c in 0..8 {
-                    p[i][c] = p[i][c] + u * (p[i + 1][c] - p[i][c]);
-                }
+/// The Bernstein coefficients `c[..=n]` (degree `n`, over `[0, 1]`, `M` components)
+/// restricted to `[u0, u1]` in place: de Casteljau at `u1` (the left part), then at `u0 / u1`
+/// (the right part of that).
+pub(super) fn restrict<T: Real, const M: usize>(c: &mut [[T; M]], u0: T, u1: T) {
+    let n = c.len() - 1;
+    // Left part at u1: l_k = the first point of level k.
+    for level in 1..=n {
+        for i in (level..=n).rev() {
+            for m in 0..M {
+                c[i][m] = c[i - 1][m] + u1 * (c[i][m] - c[i - 1][m]);
             }
         }
-        p[0]
-    })
-}
-
-/// Upper bounds over an interval of a piece of the derivatives in the motion's parameter `t`:
-/// `w[k] ≥ |ω^(k)|` (`k ≤ 3`), `r[k] ≥ ‖R^(k)‖_F`, `p[k] ≥ |P^(k)|` (`k ≤ 4`).
-#[derive(Clone, Copy, Debug)]
-pub(super) struct PathBounds<T> {
-    pub(super) w: [T; 4],
-    r: [T; 5],
-    p: [T; 5],
-}
-
-impl<T: Real> PathBounds<T> {
-    /// `≥ |X^(k)|` for the body point with `|x| = nx` (`1 ≤ k ≤ 4`).
-    #[inline]
-    pub(super) fn point(&self, nx: T, k: usize) -> T {
-        self.r[k] * nx + self.p[k]
+    }
+    let v = if u1 > T::ZERO { u0 / u1 } else { T::ZERO };
+    // Right part at v: r_k = the last point of level n - k.
+    for level in 1..=n {
+        for i in 0..=n - level {
+            for m in 0..M {
+                c[i][m] = c[i][m] + v * (c[i + 1][m] - c[i][m]);
+            }
+        }
     }
 }
 
-/// The sizes of a piece's Bézier points (largest primal and dual norms), for the rounding
-/// allowances of its restrictions.
-pub(super) fn piece_sizes<T: Real>(b: &[[T; 8]; 5]) -> (T, T) {
-    let (mut pp, mut dd) = (T::ZERO, T::ZERO);
-    for bi in b {
-        pp = pp.max(bi[..4].iter().fold(T::ZERO, |s, v| s + *v * *v));
-        dd = dd.max(bi[4..].iter().fold(T::ZERO, |s, v| s + *v * *v));
+/// The largest Euclidean norm of the coefficients, over the component ranges `parts`.
+fn max_norms<T: Real, const M: usize, const P: usize>(
+    c: &[[T; M]],
+    parts: [(usize, usize); P],
+) -> [T; P] {
+    let mut out = [T::ZERO; P];
+    for row in c {
+        for (o, (a, b)) in out.iter_mut().zip(parts) {
+            *o = o.max(row[a..b].iter().fold(T::ZERO, |s, v| s + *v * *v));
+        }
     }
-    (pp.sqrt(), dd.sqrt())
+    out.map(|v| v.sqrt())
 }
 
-/// The bounds of [`PathBounds`] on `[s0, s1]` of the piece `b` (over `s ∈ [0, 1]`, `t = a +
-/// span s`), with the piece's sizes `sizes` from [`piece_sizes`]; `None` if `|p|²` cannot be
-/// bounded away from 0 there.
-pub(super) fn path_bounds<T: Real>(
-    b: &[[T; 8]; 5],
-    sizes: (T, T),
-    s0: T,
-    s1: T,
-    span: T,
-) -> Option<PathBounds<T>> {
-    let q = restrict4(b, s0, s1);
-    // Bernstein coefficients of degree 8: [D, Q00..Q22, T0..T2].
+/// The numerators of eq. (7) on one piece, `[D, Q00..Q22, T0..T2]`, and their derivatives
+/// in the piece's parameter: `hod[k]` holds the `9 - k` Bernstein coefficients of the `k`-th
+/// derivative (`8!/(8-k)! Δ^k`), `allow[k]` the absolute rounding allowances of one of them
+/// (for `D` and the entries of `Q`, and for those of `T`).
+pub(super) struct PiecePolys<T> {
+    hod: [[[T; 13]; 9]; 5],
+    allow: [[T; 2]; 5],
+}
+
+/// [`PiecePolys`] of the piece with Bézier points `b`.
+pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
     let mut c = [[T::ZERO; 13]; 9];
+    let two = T::TWO;
     for i in 0..5 {
         for j in 0..5 {
-            let (x, y) = (&q[i], &q[j]);
+            let (x, y) = (&b[i], &b[j]);
             let w = T::from_f64(W44[i][j]);
-            let two = T::TWO;
             let v: [T; 13] = [
                 x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3],
                 x[0] * y[0] + x[1] * y[1] - x[2] * y[2] - x[3] * y[3],
@@ -140,48 +132,98 @@ pub(super) fn path_bounds<T: Real>(
             }
         }
     }
+    let (pp, dd) = piece_sizes(b);
     let eps = T::EPSILON * T::from_f64(ROUNDING);
-    let (pp, dd) = sizes;
-    // Absolute allowances of one coefficient of D (and each entry of Q), and of T.
-    let e_q = eps * pp * pp;
-    let e_t = eps * pp * (pp + dd);
-    let d_min = c.iter().fold(T::from_f64(f64::INFINITY), |m, v| m.min(v[0])) - e_q;
-    if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > eps * pp * pp) {
-        return None;
+    let (e_q, e_t) = (eps * pp * pp, eps * pp * (pp + dd));
+    let mut hod = [[[T::ZERO; 13]; 9]; 5];
+    let mut allow = [[T::ZERO; 2]; 5];
+    hod[0] = c;
+    allow[0] = [e_q, e_t];
+    let mut diff = c;
+    for k in 1..5 {
+        for i in 0..=8 - k {
+            for m in 0..13 {
+                diff[i][m] = diff[i + 1][m] - diff[i][m];
+            }
+        }
+        let f = T::from_f64(FALLING8[k]);
+        for i in 0..=8 - k {
+            hod[k][i] = diff[i].map(|v| v * f);
+        }
+        let g = T::from_f64(FALLING8[k] * (1u32 << k) as f64);
+        allow[k] = [g * e_q, g * e_t];
     }
-    // Hodograph sups in the local parameter, then in t.
-    let unit = T::ONE / ((s1 - s0) * span);
+    PiecePolys { hod, allow }
+}
+
+/// Upper bounds over an interval of a piece of the derivatives in the motion's parameter `t`:
+/// `w[k] ≥ |ω^(k)|` (`k ≤ 3`), `r[k] ≥ ‖R^(k)‖_F`, `p[k] ≥ |P^(k)|` (`k ≤ 4`).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct PathBounds<T> {
+    pub(super) w: [T; 4],
+    r: [T; 5],
+    p: [T; 5],
+}
+
+impl<T: Real> PathBounds<T> {
+    /// `≥ |X^(k)|` for the body point with `|x| = nx` (`1 ≤ k ≤ 4`).
+    #[inline]
+    pub(super) fn point(&self, nx: T, k: usize) -> T {
+        self.r[k] * nx + self.p[k]
+    }
+}
+
+/// The sizes of a piece's Bézier points (largest primal and dual norms), for the rounding
+/// allowances.
+pub(super) fn piece_sizes<T: Real>(b: &[[T; 8]; 5]) -> (T, T) {
+    let (mut pp, mut dd) = (T::ZERO, T::ZERO);
+    for bi in b {
+        pp = pp.max(bi[..4].iter().fold(T::ZERO, |s, v| s + *v * *v));
+        dd = dd.max(bi[4..].iter().fold(T::ZERO, |s, v| s + *v * *v));
+    }
+    (pp.sqrt(), dd.sqrt())
+}
+
+/// The bounds of [`PathBounds`] on `[s0, s1] ⊂ [0, 1]` of the piece with numerators `polys`
+/// (`t = a + span s`); `None` if `|p|²` cannot be bounded away from 0 there.
+pub(super) fn path_bounds<T: Real>(
+    polys: &PiecePolys<T>,
+    s0: T,
+    s1: T,
+    span: T,
+) -> Option<PathBounds<T>> {
+    let unit = T::ONE / span;
+    // Restriction rounds too: a few ε of the coefficients' own size.
+    let tiny = T::EPSILON * T::from_f64(32.0);
+    let three = T::from_f64(3.0);
     let mut delta = [T::ZERO; 5];
     let mut qn = [T::ZERO; 5];
     let mut tn = [T::ZERO; 5];
-    let mut diff = c;
+    let mut d_min = T::ZERO;
     let mut scale = T::ONE;
     for k in 0..5 {
-        if k > 0 {
-            for i in 0..=8 - k {
-                for m in 0..13 {
-                    diff[i][m] = diff[i + 1][m] - diff[i][m];
-                }
-            }
-            scale *= unit;
+        let n = 8 - k;
+        let mut c = polys.hod[k];
+        let full = max_norms(&c[..=n], [(0, 1), (1, 10), (10, 13)]);
+        restrict(&mut c[..=n], s0, s1);
+        let m = max_norms(&c[..=n], [(0, 1), (1, 10), (10, 13)]);
+        let [eq, et] = polys.allow[k];
+        let (ad, aq, at) = (eq + tiny * full[0], eq + tiny * full[1], et + tiny * full[2]);
+        if k == 0 {
+            d_min = c[..=n].iter().fold(T::from_f64(f64::INFINITY), |v, r| v.min(r[0])) - ad;
         }
-        let (mut dm, mut qm, mut tm) = (T::ZERO, T::ZERO, T::ZERO);
-        for row in diff.iter().take(9 - k) {
-            dm = dm.max(row[0].abs());
-            qm = qm.max(row[1..10].iter().fold(T::ZERO, |s, v| s + *v * *v));
-            tm = tm.max(row[10..].iter().fold(T::ZERO, |s, v| s + *v * *v));
-        }
-        let f = T::from_f64(FALLING8[k] * (1u32 << k) as f64);
-        let g = T::from_f64(FALLING8[k]);
-        let three = T::from_f64(3.0);
-        delta[k] = (g * dm + f * e_q) * scale;
-        qn[k] = (g * qm.sqrt() + f * three * e_q) * scale;
-        tn[k] = (g * tm.sqrt() + f * three.sqrt() * e_t) * scale;
+        delta[k] = (m[0] + ad) * scale;
+        qn[k] = (m[1] + three * aq) * scale;
+        tn[k] = (m[2] + three.sqrt() * at) * scale;
+        scale *= unit;
+    }
+    if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > tiny * delta[0]) {
+        return None;
     }
     // Leibniz on D R = Q and D P = 2 T.
     let mut r = [T::ZERO; 5];
     let mut p = [T::ZERO; 5];
-    r[0] = T::from_f64(3.0).sqrt();
+    r[0] = three.sqrt();
     p[0] = T::TWO * tn[0] / d_min;
     for k in 1..5 {
         let (mut sr, mut sp) = (qn[k], T::TWO * tn[k]);
@@ -220,66 +262,91 @@ pub(super) struct LawBounds<T> {
     pub(super) duration: T,
 }
 
-/// The Bézier ordinates of the cell's quintic law relative to `t_k` (in the cell's local time
-/// `θ ∈ [0, 1]`), as [`super::Retimed::cell_bezier`] writes them.
-pub(super) fn law_ordinates<T: Real>(k0: &TimeKnot<T>, k1: &TimeKnot<T>) -> [T; 6] {
+/// The cell's quintic law in Bernstein form: its ordinates relative to `t_k` (in the cell's
+/// local time `θ ∈ [0, 1]`, as [`super::Retimed::cell_bezier`] writes them) and the
+/// coefficients of its derivatives in `τ` (`ṡ` of degree 4 … `s⁗` of degree 1), with their
+/// rounding allowances.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Law<T> {
+    o: [[T; 1]; 6],
+    d1: [[T; 1]; 5],
+    d2: [[T; 1]; 4],
+    d3: [[T; 1]; 3],
+    d4: [[T; 1]; 2],
+    allow: [T; 5],
+    t0: T,
+    h: T,
+}
+
+/// The [`Law`] of the cell between `k0` and `k1`.
+pub(super) fn cell_law<T: Real>(k0: &TimeKnot<T>, k1: &TimeKnot<T>) -> Law<T> {
     let h = k1.tau - k0.tau;
     let dt = k1.t - k0.t;
     let (f5, f20) = (T::from_f64(0.2), T::from_f64(0.05));
-    [
+    let o = [
         T::ZERO,
         h * k0.rate * f5,
         T::TWO * h * k0.rate * f5 + h * h * k0.accel * f20,
         dt - T::TWO * h * k1.rate * f5 + h * h * k1.accel_left * f20,
         dt - h * k1.rate * f5,
         dt,
-    ]
-}
-
-/// [`LawBounds`] of the law with ordinates `o` (from [`law_ordinates`], cell duration `h`,
-/// start `t0`) on `[θ0, θ1]`.
-pub(super) fn law_bounds<T: Real>(o: &[T; 6], t0: T, h: T, th0: T, th1: T) -> LawBounds<T> {
-    // Blossoming: q_k = blossom(θ0^{5-k}, θ1^k).
-    let q: [T; 6] = core::array::from_fn(|k| {
-        let mut p = *o;
-        for level in 0..5 {
-            let u = if level < 5 - k { th0 } else { th1 };
-            for i in 0..5 - level {
-                p[i] = p[i] + u * (p[i + 1] - p[i]);
-            }
-        }
-        p[0]
-    });
-    let size = o.iter().fold(T::ZERO, |m, v| m.max(v.abs())) + t0.abs();
-    let e = T::EPSILON * T::from_f64(64.0) * size;
-    let dur = h * (th1 - th0);
-    let (mut lo, mut hi) = (q[0], q[0]);
-    for v in &q {
-        lo = lo.min(*v);
-        hi = hi.max(*v);
-    }
-    let mut diff = q;
-    let mut d = [T::ZERO; 4];
-    let mut increasing = true;
+    ];
+    let size = o.iter().fold(T::ZERO, |m, v| m.max(v.abs()));
+    let e = T::EPSILON * T::from_f64(64.0) * (size + h * (k0.rate + k1.rate));
+    let mut diff = o;
+    let mut out = [[T::ZERO; 5]; 4];
     let falling = [5.0, 20.0, 60.0, 120.0];
+    let mut allow = [e; 5];
     let mut scale = T::ONE;
     for k in 0..4 {
         for i in 0..5 - k {
             diff[i] = diff[i + 1] - diff[i];
         }
-        scale = scale / dur;
-        let m = diff[..5 - k].iter().fold(T::ZERO, |m, v| m.max(v.abs()));
-        if k == 0 {
-            increasing = diff[..5].iter().all(|v| *v >= -e);
+        scale = scale / h;
+        let f = T::from_f64(falling[k]) * scale;
+        for i in 0..5 - k {
+            out[k][i] = diff[i] * f;
         }
-        let allowance = T::from_f64((2u32 << k) as f64) * e;
-        d[k] = T::from_f64(falling[k]) * (m + allowance) * scale;
+        allow[k + 1] = T::from_f64(falling[k] * (2u32 << k) as f64) * e * scale;
     }
+    Law {
+        o: o.map(|v| [v]),
+        d1: core::array::from_fn(|i| [out[0][i]]),
+        d2: core::array::from_fn(|i| [out[1][i]]),
+        d3: core::array::from_fn(|i| [out[2][i]]),
+        d4: core::array::from_fn(|i| [out[3][i]]),
+        allow,
+        t0: k0.t,
+        h,
+    }
+}
+
+/// [`LawBounds`] of `law` on `[θ0, θ1]`.
+pub(super) fn law_bounds<T: Real>(law: &Law<T>, th0: T, th1: T) -> LawBounds<T> {
+    let tiny = T::EPSILON * T::from_f64(32.0);
+    fn part<T: Real, const N: usize>(c: &[[T; 1]; N], th0: T, th1: T, tiny: T) -> (T, T, T) {
+        let full = c.iter().fold(T::ZERO, |m, v| m.max(v[0].abs()));
+        let mut c = *c;
+        restrict(&mut c, th0, th1);
+        let (mut lo, mut hi) = (c[0][0], c[0][0]);
+        for v in &c {
+            lo = lo.min(v[0]);
+            hi = hi.max(v[0]);
+        }
+        let a = tiny * full;
+        (lo - a, hi + a, lo.abs().max(hi.abs()) + a)
+    }
+    let (s_lo, s_hi, _) = part(&law.o, th0, th1, tiny);
+    let (v_lo, _, m1) = part(&law.d1, th0, th1, tiny);
+    let (_, _, m2) = part(&law.d2, th0, th1, tiny);
+    let (_, _, m3) = part(&law.d3, th0, th1, tiny);
+    let (_, _, m4) = part(&law.d4, th0, th1, tiny);
+    let a = law.allow;
     LawBounds {
-        s_lo: t0 + lo - e,
-        s_hi: t0 + hi + e,
-        d,
-        increasing,
-        duration: dur,
+        s_lo: law.t0 + s_lo - a[0],
+        s_hi: law.t0 + s_hi + a[0],
+        d: [m1 + a[1], m2 + a[2], m3 + a[3], m4 + a[4]],
+        increasing: v_lo >= -a[1],
+        duration: law.h * (th1 - th0),
     }
 }

@@ -30,7 +30,7 @@ use super::*;
 const MAX_DEPTH: usize = 16;
 /// Parts examined per cell before the certificate gives up (the cell then fails: never an
 /// unchecked accept).
-const CELL_BUDGET: usize = 512;
+const CELL_BUDGET: usize = 2048;
 /// Relative rounding allowance on the squared ratios at the ends of a part (the jets of eq.
 /// (7) and the law evaluated there), in units of `ε`.
 const POINT_ROUNDING: f64 = 4096.0;
@@ -43,6 +43,8 @@ const POINT_ROUNDING: f64 = 4096.0;
 pub(super) struct CellCertificate<T> {
     pub(super) ratio: [T; 4],
     pub(super) at_point: bool,
+    /// The largest ratios at the ends of the parts examined (lower bounds of the largest).
+    pub(super) seen: [T; 4],
 }
 
 /// The cell between two knots of one piece, ready for point values.
@@ -178,17 +180,19 @@ pub(super) fn certify_cell<T: Real>(
     let inv = Inv::new(full, limits);
     let points = limits.has_points();
     let inf = T::from_f64(f64::INFINITY);
-    let o = law_ordinates(cell.k0, cell.k1);
+    let law = cell_law(cell.k0, cell.k1);
     let h = cell.k1.tau - cell.k0.tau;
-    let sizes = piece_sizes(&cell.b);
+    let polys = piece_polys(&cell.b);
     let rho = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
     let acc2 = accept * accept;
     let mut best = [T::ZERO; 4];
     let mut at_point = false;
+    let mut seen = [T::ZERO; 4];
     if !(h > T::ZERO && h.is_finite()) {
         return Ok(CellCertificate {
             ratio: [inf; 4],
             at_point: true,
+            seen: [inf; 4],
         });
     }
     let mut stack = [Part {
@@ -211,10 +215,11 @@ pub(super) fn certify_cell<T: Real>(
         let part = stack[top];
         used += 1;
         let ends: [T; 4] = core::array::from_fn(|i| part.ends[0][i].max(part.ends[1][i]) * rho);
+        seen = core::array::from_fn(|i| seen[i].max(ends[i]));
         if ends.iter().any(|e| !(*e <= acc2)) {
             at_point = true;
         }
-        let lb = law_bounds(&o, cell.k0.t, h, part.th[0], part.th[1]);
+        let lb = law_bounds(&law, part.th[0], part.th[1]);
         let bound_with = |pb: &PathBounds<T>| -> [T; 4] {
             let rem = remainders(&lb, pb, &inv, points);
             core::array::from_fn(|i| ends[i] + rem[i])
@@ -224,11 +229,12 @@ pub(super) fn certify_cell<T: Real>(
         let mut bound = part.parent.as_ref().map(bound_with);
         let mut own = None;
         if !bound.as_ref().is_some_and(fits) {
+            // The law stays in the cell where it increases (else the part fails anyway).
+            let (lo, hi) = (to_local(lb.s_lo), to_local(lb.s_hi));
             own = path_bounds(
-                &cell.b,
-                sizes,
-                to_local(lb.s_lo),
-                to_local(lb.s_hi),
+                &polys,
+                lo.max(T::ZERO).min(T::ONE),
+                hi.max(T::ZERO).min(T::ONE),
                 cell.span,
             );
             if let Some(pb) = &own {
@@ -285,5 +291,6 @@ pub(super) fn certify_cell<T: Real>(
     Ok(CellCertificate {
         ratio: best.map(|v| v.sqrt()),
         at_point,
+        seen: seen.map(|v| v.sqrt()),
     })
 }

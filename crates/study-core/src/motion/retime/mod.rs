@@ -113,7 +113,7 @@ const MAX_ROUNDS: usize = 48;
 /// Bézier piece ...
 pub const AUTO_MIN_CELLS_PER_PIECE: usize = 2;
 /// ... and at least this many cells in all (up to [`AUTO_MAX_CELLS_PER_PIECE`] a piece).
-pub const AUTO_MIN_CELLS: usize = 256;
+pub const AUTO_MIN_CELLS: usize = 1024;
 /// The most cells a piece the automatic resolution takes.
 pub const AUTO_MAX_CELLS_PER_PIECE: usize = 32;
 /// The largest `cells_per_piece`.
@@ -693,12 +693,31 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
                 continue;
             }
             let cert = certify_cell(&grid.cell(k, knots), limits, &full, accept, true)?;
-            let c = cert.ratio;
+            // A violation at a point is repaired by its size; a bound that did not settle
+            // within the budget by what was seen, with room for the next certificate.
+            let c = if cert.at_point {
+                cert.ratio
+            } else {
+                // (A slower law has smaller derivatives, and so smaller remainders.)
+                let room = T::ONE - T::from_f64(1.0 / 1024.0);
+                let least = accept * T::from_f64(1.02);
+                core::array::from_fn(|i| {
+                    if cert.ratio[i] > accept {
+                        (cert.seen[i] / room).max(least)
+                    } else {
+                        cert.ratio[i]
+                    }
+                })
+            };
             #[cfg(feature = "std")]
             if std::env::var_os("RETIME_DEBUG").is_some() && !(c.iter().all(|v| *v <= accept)) {
                 std::println!("round cell {k} ratio {:?} at_point {}", c.map(|v| v.to_f64()), cert.at_point);
             }
             let r = [c[0].max(c[2]), c[1].max(c[3])];
+            // A cell that failed before and whose law the repair did not change (the nodes'
+            // speeds were held by something else than the fraction lowered: a brake cap, a
+            // neighbour) is repaired more widely: both fractions, the neighbours too.
+            let stuck = !knots[k].passed && same(k) && same(k + 1);
             knots[k].passed = r[0] <= accept && r[1] <= accept;
             for (which, r) in r.into_iter().enumerate() {
                 if r > worst.0 {
@@ -727,6 +746,13 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
                         propose(k - 1, g);
                     }
                     propose(k + 2, g);
+                }
+                if stuck {
+                    for i in k.saturating_sub(1)..k + 3 {
+                        if let Some(kn) = knots.get_mut(i) {
+                            kn.proposal = [kn.proposal[0].min(f), kn.proposal[1].min(f)];
+                        }
+                    }
                 }
             }
         }
