@@ -46,6 +46,24 @@ const W44: [[f64; 5]; 5] = {
     w
 };
 
+/// `C(4, i) C(3, j) / C(7, i + j)`: the weights of the product of a quartic and a cubic.
+const W43: [[f64; 4]; 5] = {
+    let b4 = [1.0, 4.0, 6.0, 4.0, 1.0];
+    let b3 = [1.0, 3.0, 3.0, 1.0];
+    let b7 = [1.0, 7.0, 21.0, 35.0, 35.0, 21.0, 7.0, 1.0];
+    let mut w = [[0.0; 4]; 5];
+    let mut i = 0;
+    while i < 5 {
+        let mut j = 0;
+        while j < 4 {
+            w[i][j] = b4[i] * b3[j] / b7[i + j];
+            j += 1;
+        }
+        i += 1;
+    }
+    w
+};
+
 /// `8! / (8 - k)!`: the factor of the `k`-th hodograph of a polynomial of degree 8.
 const FALLING8: [f64; 5] = [1.0, 8.0, 56.0, 336.0, 1680.0];
 /// `C(k, j)` for `k ≤ 4`.
@@ -100,14 +118,47 @@ fn max_norms<T: Real, const M: usize, const P: usize>(
 /// derivative (`8!/(8-k)! Δ^k`), `allow[k]` the absolute rounding allowances of one of them
 /// (for `D` and the entries of `Q`, and for those of `T`).
 pub(super) struct PiecePolys<T> {
-    hod: [[[T; 13]; 9]; 5],
+    hod: [[[T; 16]; 9]; 5],
     allow: [[T; 2]; 5],
+}
+
+/// The numerator `N = 2 (p'_0 p_v - p_0 p'_v + p_v × p'_v)` of the spatial angular velocity
+/// `ω = N / |p|²` of eq. (7) in the kernel's order of the coordinates (the test below checks
+/// it against the jets), bilinear in `p` and `p'`.
+#[inline(always)]
+fn omega_numerator<T: Real>(p: &[T], dp: &[T]) -> [T; 3] {
+    let two = T::TWO;
+    [
+        two * ((dp[0] * p[1] - p[0] * dp[1]) + (p[2] * dp[3] - p[3] * dp[2])),
+        two * ((dp[0] * p[2] - p[0] * dp[2]) + (p[3] * dp[1] - p[1] * dp[3])),
+        two * ((dp[0] * p[3] - p[0] * dp[3]) + (p[1] * dp[2] - p[2] * dp[1])),
+    ]
 }
 
 /// [`PiecePolys`] of the piece with Bézier points `b`.
 pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
-    let mut c = [[T::ZERO; 13]; 9];
+    let mut c = [[T::ZERO; 16]; 9];
     let two = T::TWO;
+    // N (degree 7: p of degree 4 times its hodograph of degree 3), elevated to degree 8.
+    let mut nw = [[T::ZERO; 3]; 8];
+    for i in 0..5 {
+        for j in 0..4 {
+            let h: [T; 4] = core::array::from_fn(|k| T::from_f64(4.0) * (b[j + 1][k] - b[j][k]));
+            let w = T::from_f64(W43[i][j]);
+            let v = omega_numerator(&b[i][..4], &h);
+            for k in 0..3 {
+                nw[i + j][k] += w * v[k];
+            }
+        }
+    }
+    for (i, ci) in c.iter_mut().enumerate() {
+        let f = T::from_f64(i as f64 / 8.0);
+        for k in 0..3 {
+            let lo = if i > 0 { nw[i - 1][k] } else { T::ZERO };
+            let hi = if i < 8 { nw[i][k] } else { T::ZERO };
+            ci[13 + k] = f * lo + (T::ONE - f) * hi;
+        }
+    }
     for i in 0..5 {
         for j in 0..5 {
             let (x, y) = (&b[i], &b[j]);
@@ -135,14 +186,14 @@ pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
     let (pp, dd) = piece_sizes(b);
     let eps = T::EPSILON * T::from_f64(ROUNDING);
     let (e_q, e_t) = (eps * pp * pp, eps * pp * (pp + dd));
-    let mut hod = [[[T::ZERO; 13]; 9]; 5];
+    let mut hod = [[[T::ZERO; 16]; 9]; 5];
     let mut allow = [[T::ZERO; 2]; 5];
     hod[0] = c;
     allow[0] = [e_q, e_t];
     let mut diff = c;
     for k in 1..5 {
         for i in 0..=8 - k {
-            for m in 0..13 {
+            for m in 0..16 {
                 diff[i][m] = diff[i + 1][m] - diff[i][m];
             }
         }
@@ -199,14 +250,17 @@ pub(super) fn path_bounds<T: Real>(
     let mut delta = [T::ZERO; 5];
     let mut qn = [T::ZERO; 5];
     let mut tn = [T::ZERO; 5];
+    let mut nn = [T::ZERO; 5];
     let mut d_min = T::ZERO;
     let mut scale = T::ONE;
     for k in 0..5 {
         let n = 8 - k;
         let mut c = polys.hod[k];
-        let full = max_norms(&c[..=n], [(0, 1), (1, 10), (10, 13)]);
-        restrict(&mut c[..=n], s0, s1);
-        let m = max_norms(&c[..=n], [(0, 1), (1, 10), (10, 13)]);
+        let full = max_norms(&c[..=n], [(0, 1), (1, 10), (10, 13), (13, 16)]);
+        if s0 > T::ZERO || s1 < T::ONE {
+            restrict(&mut c[..=n], s0, s1);
+        }
+        let m = max_norms(&c[..=n], [(0, 1), (1, 10), (10, 13), (13, 16)]);
         let [eq, et] = polys.allow[k];
         let (ad, aq, at) = (eq + tiny * full[0], eq + tiny * full[1], et + tiny * full[2]);
         if k == 0 {
@@ -215,6 +269,8 @@ pub(super) fn path_bounds<T: Real>(
         delta[k] = (m[0] + ad) * scale;
         qn[k] = (m[1] + three * aq) * scale;
         tn[k] = (m[2] + three.sqrt() * at) * scale;
+        // N's coefficients are sums of twice as many products as T's, of p and 4 Δp.
+        nn[k] = (m[3] + T::from_f64(16.0) * three.sqrt() * (eq + tiny * full[3])) * scale;
         scale *= unit;
     }
     if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > tiny * delta[0]) {
@@ -238,13 +294,21 @@ pub(super) fn path_bounds<T: Real>(
     let grow = T::ONE + T::from_f64(64.0) * T::EPSILON;
     let r = r.map(|v| v * grow);
     let p = p.map(|v| v * grow);
+    // ω: from [ω] = R' Rᵀ, and from Leibniz on D ω = N (N in t: one more 1/span); the
+    // smaller of the two.
     let mut w = [T::ZERO; 4];
-    for (k, wk) in w.iter_mut().enumerate() {
+    let mut wn = [T::ZERO; 4];
+    for k in 0..4 {
         let mut s = T::ZERO;
         for j in 0..=k {
             s += T::from_f64(BINOM[k][j]) * r[j + 1] * r[k - j];
         }
-        *wk = s * T::HALF.sqrt() * grow;
+        let mut sn = nn[k] * unit;
+        for j in 1..=k {
+            sn += T::from_f64(BINOM[k][j]) * delta[j] * wn[k - j];
+        }
+        wn[k] = sn / d_min;
+        w[k] = (s * T::HALF.sqrt()).min(wn[k]) * grow;
     }
     let ok = r.iter().chain(p.iter()).chain(w.iter()).all(|v| v.is_finite());
     ok.then_some(PathBounds { w, r, p })
@@ -321,6 +385,29 @@ pub(super) fn cell_law<T: Real>(k0: &TimeKnot<T>, k1: &TimeKnot<T>) -> Law<T> {
     }
 }
 
+/// The law on a part `[θ0, θ1]` in Bernstein form in the part's own local time: `s - t_k`
+/// (degree 5), `ṡ` (degree 4) and `s̈` (degree 3), derivatives in `τ`.
+pub(super) fn law_part<T: Real>(law: &Law<T>, th0: T, th1: T) -> ([T; 6], [T; 5], [T; 4]) {
+    let mut o = law.o;
+    let mut d1 = law.d1;
+    let mut d2 = law.d2;
+    restrict(&mut o, th0, th1);
+    restrict(&mut d1, th0, th1);
+    restrict(&mut d2, th0, th1);
+    (o.map(|v| v[0]), d1.map(|v| v[0]), d2.map(|v| v[0]))
+}
+
+/// The absolute rounding allowances of the law's value and of its first two derivatives.
+pub(super) fn law_allowance<T: Real>(law: &Law<T>) -> [T; 3] {
+    let tiny = T::EPSILON * T::from_f64(32.0);
+    let m = |c: &[[T; 1]]| c.iter().fold(T::ZERO, |m, v| m.max(v[0].abs()));
+    [
+        law.allow[0] + tiny * m(&law.o),
+        law.allow[1] + tiny * m(&law.d1),
+        law.allow[2] + tiny * m(&law.d2),
+    ]
+}
+
 /// [`LawBounds`] of `law` on `[θ0, θ1]`.
 pub(super) fn law_bounds<T: Real>(law: &Law<T>, th0: T, th1: T) -> LawBounds<T> {
     let tiny = T::EPSILON * T::from_f64(32.0);
@@ -348,5 +435,43 @@ pub(super) fn law_bounds<T: Real>(law: &Law<T>, th0: T, th1: T) -> LawBounds<T> 
         d: [m1 + a[1], m2 + a[2], m3 + a[3], m4 + a[4]],
         increasing: v_lo >= -a[1],
         duration: law.h * (th1 - th0),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `N / |p|²` is the angular velocity of the jets (the spatial one of eq. (7)), and the
+    /// bounds of the path's derivatives hold at points (first and second derivatives, against
+    /// the jets).
+    #[test]
+    fn omega_numerator_and_bounds_match_the_jets() {
+        let b: [[f64; 8]; 5] = [
+            [1.0, 0.1, -0.2, 0.05, 0.0, 0.3, -0.1, 0.2],
+            [0.9, 0.3, -0.1, 0.2, 0.1, 0.2, 0.4, -0.1],
+            [0.7, 0.5, 0.1, 0.3, -0.2, 0.1, 0.5, 0.3],
+            [0.5, 0.6, 0.3, 0.2, 0.3, -0.4, 0.2, 0.1],
+            [0.3, 0.7, 0.4, 0.1, 0.2, 0.1, -0.3, 0.4],
+        ];
+        let span = 0.7;
+        let polys = piece_polys(&b);
+        let pb = path_bounds(&polys, 0.2, 0.6, span).unwrap();
+        for i in 0..=20 {
+            let s = 0.2 + 0.4 * i as f64 / 20.0;
+            let [c, dc, _] = jet::bezier_jet(&b, s);
+            let j = jet_at(&b, span, s).unwrap();
+            let n = omega_numerator(&c[..4], &dc[..4]);
+            let d = c[..4].iter().map(|v| v * v).sum::<f64>();
+            for k in 0..3 {
+                assert!((n[k] / d / span - j.w[k]).abs() < 1e-12, "{n:?} {:?}", j.w);
+            }
+            let nrm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            assert!(nrm(j.w) <= pb.w[0] && nrm(j.dw) <= pb.w[1]);
+            let x = [0.3, -0.2, 0.5];
+            let (d1, d2) = j.point(&x);
+            let nx = nrm(x);
+            assert!(nrm(d1) <= pb.point(nx, 1) && nrm(d2) <= pb.point(nx, 2));
+        }
     }
 }

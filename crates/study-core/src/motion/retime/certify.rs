@@ -3,25 +3,34 @@
 //! cell, not at samples.
 //!
 //! # The bound on a part of a cell
-//! On a part `[τ0, τ1]` (duration `H`) of a cell let `f(τ)` be one of the limited vectors of
-//! the retimed motion: `A(s) ṡ` (a velocity: `A = ω` or `X'`) or `A'(s) ṡ² + A(s) s̈` (an
-//! acceleration), `s = s(τ)` the cell's quintic law. Its squared norm `G = |f|²` is smooth,
-//! and a function lies below its chord plus `H²/8 · sup |G''|` (the interpolation error of
-//! the chord), so
+//! On a part `[θ0, θ1]` of a cell the law `s(θ)` is the cell's quintic restricted there (in
+//! Bernstein form: blossoming), running from `s0` to `s1`. A limited vector of the retimed
+//! motion is `b(s) ṡ` (a velocity: `b = ω` or `X'`) or `a(s) ṡ² + b(s) s̈` (an acceleration:
+//! `a = ω'` or `X''`), with `a`, `b` functions of the path parameter. Replace each by its
+//! chord in `s` between the part's ends, `a0 + (a1 - a0) λ`, `λ = (s - s0) / (s1 - s0)`: the
+//! error is at most `sup|a''| Δs² / 8` (`Δs = s1 - s0`; the interpolation error of a chord)
+//! where the law increases, so that `s` stays in `[s0, s1]`. What is left,
 //!
-//! `sup |f|² ≤ max(G(τ0), G(τ1)) + H²/8 · (2 sup|f'|² + 2 sup|f| sup|f''|)`.
+//! `P(θ) = a0 u + (a1 - a0) λ u + b0 σ + (b1 - b0) λ σ`   (`u = ṡ²`, `σ = s̈`),
 //!
-//! The end values are the exact second-order jets of eq. (7) ([`super::jet`]) and the time law
-//! there, with a relative rounding allowance. The sups come from the chain rule,
-//! `f' = A' ṡ² + A s̈`, `f'' = A'' ṡ³ + 3 A' ṡ s̈ + A s⃛`,
-//! `f''' = A''' ṡ⁴ + 6 A'' ṡ² s̈ + 3 A' s̈² + 4 A' ṡ s⃛ + A s⁗`, with bounds of the path's
-//! derivatives up to the fourth over the range of `s` on the part ([`super::bounds`]: Bernstein
-//! hulls of eq. (7)'s numerators and Leibniz's rule) and of the law's derivatives (Bernstein
-//! hulls of the quintic's hodographs). The remainder is `O(H²)` with coarse constants: where a
-//! part's bound exceeds the accepted fraction of a limit while its end values do not, it is
-//! halved (depth first, on a fixed stack: no allocation), the path bounds of the parent serving
-//! until they no longer suffice. The law is also proved non-decreasing on every part (the
-//! Bernstein coefficients of `ṡ` are not negative), so `s` stays in the cell's range of `t`.
+//! is a vector polynomial in `θ` (degree 13; for a velocity `b0 ṡ + (b1 - b0) λ ṡ`, degree 9)
+//! whose Bernstein coefficients are products of the law's: its norm is at most the largest
+//! norm of its coefficients (convex hull). So, with the law's own sups on the part,
+//!
+//! `|a u + b σ| ≤ max_i |P_i| + Δs²/8 (sup|a''| sup u + sup|b''| sup|σ|)`,
+//!
+//! and `|b ṡ| ≤ max_i |P_i| + Δs²/8 sup|b''| sup ṡ`. The end values `a0, a1, b0, b1` are the
+//! exact second-order jets of eq. (7) ([`super::jet`]) with a relative rounding allowance; the
+//! sups of the second derivatives of `a` and `b` in the path parameter (up to the fourth
+//! derivative of a point's path and the third of `ω`) come from [`super::bounds`] (Bernstein
+//! hulls of eq. (7)'s numerators and Leibniz's rule): coarse, but multiplied by `Δs²`. The law
+//! enters exactly (its coefficients), so a switch of the profile, where the C² law changes `s̈`
+//! quickly, needs no bound of the law's higher derivatives. Both the hull's excess and the
+//! chord's error are `O(H²)` in the part's width: where a part's bound exceeds the accepted
+//! fraction of a limit while its end values do not, it is halved (depth first, on a fixed
+//! stack: no allocation), the path bounds of the parent serving until they no longer suffice.
+//! The law is also proved non-decreasing on every part (the Bernstein coefficients of `ṡ` are
+//! not negative, less their rounding allowance).
 
 use super::bounds::*;
 use super::*;
@@ -31,19 +40,74 @@ const MAX_DEPTH: usize = 16;
 /// Parts examined per cell before the certificate gives up (the cell then fails: never an
 /// unchecked accept).
 const CELL_BUDGET: usize = 2048;
-/// Relative rounding allowance on the squared ratios at the ends of a part (the jets of eq.
-/// (7) and the law evaluated there), in units of `ε`.
-const POINT_ROUNDING: f64 = 4096.0;
+/// Relative rounding allowance on the values at the ends of a part (the jets of eq. (7)
+/// there), in units of `ε`.
+const POINT_ROUNDING: f64 = 2048.0;
+
+/// `C(n, k)` for `n ≤ 13`.
+const BIN: [[f64; 14]; 14] = {
+    let mut b = [[0.0; 14]; 14];
+    let mut n = 0;
+    while n < 14 {
+        b[n][0] = 1.0;
+        let mut k = 1;
+        while k <= n {
+            b[n][k] = b[n - 1][k - 1] + if k < n { b[n - 1][k] } else { 0.0 };
+            k += 1;
+        }
+        n += 1;
+    }
+    b
+};
+
+/// `1 / C(n, k)` for `n ≤ 13`.
+const INV_BIN: [[f64; 14]; 14] = {
+    let mut b = [[0.0; 14]; 14];
+    let mut n = 0;
+    while n < 14 {
+        let mut k = 0;
+        while k <= n {
+            b[n][k] = 1.0 / BIN[n][k];
+            k += 1;
+        }
+        n += 1;
+    }
+    b
+};
+
+/// The Bernstein coefficients of the product of two polynomials in Bernstein form over the
+/// same interval (degrees `A - 1`, `B - 1`; `C = A + B - 1`): in the scaled basis
+/// (`C(n, i) a_i`) a product is a convolution.
+fn bmul<T: Real, const A: usize, const B: usize, const C: usize>(a: &[T; A], b: &[T; B]) -> [T; C] {
+    let (m, n) = (A - 1, B - 1);
+    let sa: [T; A] = core::array::from_fn(|i| a[i] * T::from_f64(BIN[m][i]));
+    let sb: [T; B] = core::array::from_fn(|j| b[j] * T::from_f64(BIN[n][j]));
+    let mut out = [T::ZERO; C];
+    for (i, ai) in sa.iter().enumerate() {
+        for (j, bj) in sb.iter().enumerate() {
+            out[i + j] += *ai * *bj;
+        }
+    }
+    for (k, o) in out.iter_mut().enumerate() {
+        *o *= T::from_f64(INV_BIN[m + n][k]);
+    }
+    out
+}
+
+/// Degree elevation to `C - 1` (the product with 1).
+fn elevate<T: Real, const A: usize, const R: usize, const C: usize>(a: &[T; A]) -> [T; C] {
+    bmul::<T, A, R, C>(a, &[T::ONE; R])
+}
 
 /// What the certificate found on one cell: upper bounds of the ratios to their limits of the
 /// angular speed, angular acceleration, speed and acceleration (of the limited points) over
-/// the cell (`∞` where none could be proved), and whether the ends of some part already exceed
-/// the accepted fraction (a violation at a point, not a weakness of the bound).
+/// the cell (`∞` where none could be proved), whether the ends of some part already exceed
+/// the accepted fraction (a violation at a point, not a weakness of the bound), and the
+/// largest ratios at the ends of the parts examined (lower bounds of the largest).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct CellCertificate<T> {
     pub(super) ratio: [T; 4],
     pub(super) at_point: bool,
-    /// The largest ratios at the ends of the parts examined (lower bounds of the largest).
     pub(super) seen: [T; 4],
 }
 
@@ -57,10 +121,10 @@ pub(super) struct CellData<'a, T> {
     pub(super) segment: usize,
 }
 
-/// The inverse squares of the limits (0 where none is given) and the largest `|x|` of the
-/// limited points.
+/// The inverses of the limits (0 where none is given) and the largest `|x|` of the limited
+/// points.
 struct Inv<T> {
-    l2: [T; 4],
+    l: [T; 4],
     nx: T,
 }
 
@@ -68,7 +132,7 @@ impl<T: Real> Inv<T> {
     fn new(full: &Scaled<T>, limits: &RetimeLimits<'_, T>) -> Self {
         let inv = |v: T| {
             if v.is_finite() {
-                T::ONE / (v * v)
+                T::ONE / v
             } else {
                 T::ZERO
             }
@@ -78,34 +142,45 @@ impl<T: Real> Inv<T> {
             .iter()
             .fold(T::ZERO, |m, x| m.max(dot(x, x).sqrt()));
         Self {
-            l2: [inv(full.w), inv(full.aw), inv(full.v), inv(full.a)],
+            l: [inv(full.w), inv(full.aw), inv(full.v), inv(full.a)],
             nx,
         }
     }
 }
 
-/// The squared ratios at `θ` of the cell (`None` on `G^u`), the point's law `(t, ṡ, s̈)` first.
+/// A point of the cell: the path's jet there and the ratios of the four kinds of quantity.
+#[derive(Clone, Copy)]
+struct Pt<T> {
+    jet: PathJet<T>,
+    r: [T; 4],
+}
+
+fn norm<T: Real>(v: [T; 3]) -> T {
+    dot(&v, &v).sqrt()
+}
+
+/// The point at `θ` of the cell.
 fn at<T: Real>(
     cell: &CellData<'_, T>,
     limits: &RetimeLimits<'_, T>,
     inv: &Inv<T>,
     theta: T,
-) -> Result<[T; 4]> {
+) -> Result<Pt<T>> {
     let [t, sd, sdd] = hermite(cell.k0, cell.k1, theta);
-    let jet = jet_at(&cell.b, cell.span, (t - cell.a) / cell.span)
-        .ok_or(Error::CurveMeetsExceptionalSpace {
+    let jet = jet_at(&cell.b, cell.span, (t - cell.a) / cell.span).ok_or(
+        Error::CurveMeetsExceptionalSpace {
             segment: cell.segment,
-        })?;
+        },
+    )?;
     let u = sd * sd;
-    let sq = |v: [T; 3]| dot(&v, &v);
     let mut r = [T::ZERO; 4];
-    r[0] = sq(jet.w) * u * inv.l2[0];
-    r[1] = sq([0, 1, 2].map(|k| jet.dw[k] * u + jet.w[k] * sdd)) * inv.l2[1];
+    r[0] = norm(jet.w) * sd * inv.l[0];
+    r[1] = norm([0, 1, 2].map(|k| jet.dw[k] * u + jet.w[k] * sdd)) * inv.l[1];
     if limits.has_points() {
         let mut each = |x: &[T; 3]| {
             let (d1, d2) = jet.point(x);
-            r[2] = r[2].max(sq(d1) * u * inv.l2[2]);
-            r[3] = r[3].max(sq([0, 1, 2].map(|k| d2[k] * u + d1[k] * sdd)) * inv.l2[3]);
+            r[2] = r[2].max(norm(d1) * sd * inv.l[2]);
+            r[3] = r[3].max(norm([0, 1, 2].map(|k| d2[k] * u + d1[k] * sdd)) * inv.l[3]);
         };
         if limits.points.is_empty() {
             each(&[T::ZERO; 3]);
@@ -114,56 +189,163 @@ fn at<T: Real>(
             each(x);
         }
     }
-    Ok(r)
+    Ok(Pt { jet, r })
 }
 
-/// The remainders `H²/8 · sup|G''|` of the four squared ratios on a part with law bounds `lb`
-/// and path bounds `pb`.
-fn remainders<T: Real>(lb: &LawBounds<T>, pb: &PathBounds<T>, inv: &Inv<T>, points: bool) -> [T; 4] {
-    let [s1, s2, s3, s4] = lb.d;
-    let three = T::from_f64(3.0);
-    let (four, six) = (T::from_f64(4.0), T::from_f64(6.0));
-    // sups of |f|, |f'|, |f''|, |f'''| for A with derivative bounds a[0..4].
-    let chain = |a: [T; 4]| {
-        let m0 = a[0] * s1;
-        let m1 = a[1] * s1 * s1 + a[0] * s2;
-        let m2 = a[2] * s1 * s1 * s1 + three * a[1] * s1 * s2 + a[0] * s3;
-        let m3 = a[3] * s1 * s1 * s1 * s1
-            + six * a[2] * s1 * s1 * s2
-            + three * a[1] * s2 * s2
-            + four * a[1] * s1 * s3
-            + a[0] * s4;
-        [m0, m1, m2, m3]
+/// The law on a part as the scalar polynomials `P` is made of (all in the part's local time):
+/// `ṡ`, `λ ṡ` (degree 9), `u`, `λ u`, `σ`, `λ σ` (degree 13), and the law's sups there.
+struct PartLaw<T> {
+    v: [T; 10],
+    lv: [T; 10],
+    u: [T; 14],
+    lu: [T; 14],
+    s: [T; 14],
+    ls: [T; 14],
+    sup_v: T,
+    sup_u: T,
+    sup_s: T,
+    ds: T,
+    s0: T,
+    increasing: bool,
+}
+
+fn part_law<T: Real>(law: &Law<T>, allow: &[T; 3], th0: T, th1: T) -> PartLaw<T> {
+    let (o, d1, d2) = law_part(law, th0, th1);
+    let ds = o[5] - o[0];
+    let lam: [T; 6] = if ds > T::ZERO {
+        core::array::from_fn(|i| (o[i] - o[0]) / ds)
+    } else {
+        [T::ZERO; 6]
     };
-    let h2 = lb.duration * lb.duration / T::from_f64(8.0);
-    let g2 = |m: [T; 4], shift: usize| {
-        T::TWO * (m[shift + 1] * m[shift + 1] + m[shift] * m[shift + 2])
-    };
+    let u: [T; 9] = bmul(&d1, &d1);
+    let v: [T; 10] = elevate::<T, 5, 6, 10>(&d1);
+    let lv: [T; 10] = bmul(&lam, &d1);
+    let lu: [T; 14] = bmul(&lam, &u);
+    let ls9: [T; 9] = bmul(&lam, &d2);
+    let increasing = d1.iter().all(|v| *v >= -allow[1]);
+    let sup_v = d1.iter().fold(T::ZERO, |m, v| m.max(v.abs())) + allow[1];
+    let sup_s = d2.iter().fold(T::ZERO, |m, v| m.max(v.abs())) + allow[2];
+    PartLaw {
+        v,
+        lv,
+        u: elevate::<T, 9, 6, 14>(&u),
+        lu,
+        s: elevate::<T, 4, 11, 14>(&d2),
+        ls: elevate::<T, 9, 6, 14>(&ls9),
+        sup_v,
+        sup_u: sup_v * sup_v,
+        sup_s,
+        ds: ds + allow[0] + allow[0],
+        s0: o[0],
+        increasing,
+    }
+}
+
+/// `max_i |P_i|` of a velocity `b0 ṡ + (b1 - b0) λ ṡ`.
+fn hull_velocity<T: Real>(pl: &PartLaw<T>, b0: &[T; 3], b1: &[T; 3]) -> T {
+    let db = [0, 1, 2].map(|k| b1[k] - b0[k]);
+    let sq = (0..10).fold(T::ZERO, |m, i| {
+        let v = [0, 1, 2].map(|k| b0[k] * pl.v[i] + db[k] * pl.lv[i]);
+        m.max(dot(&v, &v))
+    });
+    sq.sqrt()
+}
+
+/// `max_i |P_i|` of an acceleration `a0 u + (a1 - a0) λ u + b0 σ + (b1 - b0) λ σ`.
+fn hull_acceleration<T: Real>(
+    pl: &PartLaw<T>,
+    a: (&[T; 3], &[T; 3]),
+    b: (&[T; 3], &[T; 3]),
+) -> T {
+    let da = [0, 1, 2].map(|k| a.1[k] - a.0[k]);
+    let db = [0, 1, 2].map(|k| b.1[k] - b.0[k]);
+    let sq = (0..14).fold(T::ZERO, |m, i| {
+        let v = [0, 1, 2]
+            .map(|k| a.0[k] * pl.u[i] + da[k] * pl.lu[i] + b.0[k] * pl.s[i] + db[k] * pl.ls[i]);
+        m.max(dot(&v, &v))
+    });
+    sq.sqrt()
+}
+
+/// The bounds of the four ratios on a part with ends `p0`, `p1`, law `pl` and path bounds
+/// `pb`.
+fn part_bound<T: Real>(
+    p0: &Pt<T>,
+    p1: &Pt<T>,
+    pl: &PartLaw<T>,
+    pb: &PathBounds<T>,
+    inv: &Inv<T>,
+    limits: &RetimeLimits<'_, T>,
+    law_allow: &[T; 3],
+) -> [T; 4] {
+    let c = pl.ds * pl.ds / T::from_f64(8.0);
+    let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
+    let (j0, j1) = (&p0.jet, &p1.jet);
+    // The law's rounding: ṡ and σ off by their allowances, u by 2 sup ṡ that of ṡ.
+    let (av, as_) = (law_allow[1], law_allow[2]);
+    let au = T::TWO * pl.sup_v * av;
+    let big = |x: &[T; 3], y: &[T; 3]| norm(*x).max(norm(*y));
     let mut out = [T::ZERO; 4];
-    let w = chain(pb.w);
-    if inv.l2[0] > T::ZERO {
-        out[0] = h2 * g2(w, 0) * inv.l2[0];
+    if inv.l[0] > T::ZERO {
+        let h = hull_velocity(pl, &j0.w, &j1.w) * grow;
+        let e = c * pb.w[2] * pl.sup_v + big(&j0.w, &j1.w) * av;
+        out[0] = (h + e) * inv.l[0];
     }
-    if inv.l2[1] > T::ZERO {
-        out[1] = h2 * g2(w, 1) * inv.l2[1];
+    if inv.l[1] > T::ZERO {
+        let h = hull_acceleration(pl, (&j0.dw, &j1.dw), (&j0.w, &j1.w)) * grow;
+        let e = c * (pb.w[3] * pl.sup_u + pb.w[2] * pl.sup_s)
+            + big(&j0.dw, &j1.dw) * au
+            + big(&j0.w, &j1.w) * as_;
+        out[1] = (h + e) * inv.l[1];
     }
-    if points {
-        let x = chain(core::array::from_fn(|k| pb.point(inv.nx, k + 1)));
-        if inv.l2[2] > T::ZERO {
-            out[2] = h2 * g2(x, 0) * inv.l2[2];
+    if limits.has_points() && (inv.l[2] > T::ZERO || inv.l[3] > T::ZERO) {
+        let (x3, x4) = (pb.point(inv.nx, 3), pb.point(inv.nx, 4));
+        let mut each = |x: &[T; 3]| {
+            let (b0, a0) = j0.point(x);
+            let (b1, a1) = j1.point(x);
+            if inv.l[2] > T::ZERO {
+                let h = hull_velocity(pl, &b0, &b1) * grow;
+                let e = c * x3 * pl.sup_v + big(&b0, &b1) * av;
+                out[2] = out[2].max((h + e) * inv.l[2]);
+            }
+            if inv.l[3] > T::ZERO {
+                let h = hull_acceleration(pl, (&a0, &a1), (&b0, &b1)) * grow;
+                let e = c * (x4 * pl.sup_u + x3 * pl.sup_s)
+                    + big(&a0, &a1) * au
+                    + big(&b0, &b1) * as_;
+                out[3] = out[3].max((h + e) * inv.l[3]);
+            }
+        };
+        if limits.points.is_empty() {
+            each(&[T::ZERO; 3]);
         }
-        if inv.l2[3] > T::ZERO {
-            out[3] = h2 * g2(x, 1) * inv.l2[3];
+        for x in limits.points {
+            each(x);
         }
     }
     out
+}
+
+/// What the certificate of a piece's cells shares: the piece's numerators and the bounds of
+/// its path over the whole piece.
+pub(super) struct PieceCache<T> {
+    polys: PiecePolys<T>,
+    whole: Option<PathBounds<T>>,
+}
+
+impl<T: Real> PieceCache<T> {
+    pub(super) fn new(b: &[[T; 8]; 5], span: T) -> Self {
+        let polys = piece_polys(b);
+        let whole = path_bounds(&polys, T::ZERO, T::ONE, span);
+        Self { polys, whole }
+    }
 }
 
 /// One part waiting on the stack.
 #[derive(Clone, Copy)]
 struct Part<T> {
     th: [T; 2],
-    ends: [[T; 4]; 2],
+    ends: [Pt<T>; 2],
     depth: usize,
     parent: Option<PathBounds<T>>,
 }
@@ -172,22 +354,15 @@ struct Part<T> {
 /// with `stop_at_point`, until the ends of a part exceed it), the depth or the budget ends.
 pub(super) fn certify_cell<T: Real>(
     cell: &CellData<'_, T>,
+    piece: &PieceCache<T>,
     limits: &RetimeLimits<'_, T>,
     full: &Scaled<T>,
     accept: T,
     stop_at_point: bool,
 ) -> Result<CellCertificate<T>> {
     let inv = Inv::new(full, limits);
-    let points = limits.has_points();
     let inf = T::from_f64(f64::INFINITY);
-    let law = cell_law(cell.k0, cell.k1);
     let h = cell.k1.tau - cell.k0.tau;
-    let polys = piece_polys(&cell.b);
-    let rho = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
-    let acc2 = accept * accept;
-    let mut best = [T::ZERO; 4];
-    let mut at_point = false;
-    let mut seen = [T::ZERO; 4];
     if !(h > T::ZERO && h.is_finite()) {
         return Ok(CellCertificate {
             ratio: [inf; 4],
@@ -195,46 +370,62 @@ pub(super) fn certify_cell<T: Real>(
             seen: [inf; 4],
         });
     }
+    let law = cell_law(cell.k0, cell.k1);
+    let allow = law_allowance(&law);
+    let polys = &piece.polys;
+    let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
+    let mut best = [T::ZERO; 4];
+    let mut seen = [T::ZERO; 4];
+    let mut at_point = false;
+    let first = at(cell, limits, &inv, T::ZERO)?;
     let mut stack = [Part {
         th: [T::ZERO; 2],
-        ends: [[T::ZERO; 4]; 2],
+        ends: [first; 2],
         depth: 0,
-        parent: None,
+        parent: piece.whole,
     }; MAX_DEPTH + 2];
-    stack[0] = Part {
-        th: [T::ZERO, T::ONE],
-        ends: [at(cell, limits, &inv, T::ZERO)?, at(cell, limits, &inv, T::ONE)?],
-        depth: 0,
-        parent: None,
-    };
+    stack[0].th = [T::ZERO, T::ONE];
+    stack[0].ends[1] = at(cell, limits, &inv, T::ONE)?;
     let mut top = 1;
     let mut used = 0;
-    let to_local = |t: T| (t - cell.a) / cell.span;
+    let to_local = |t: T| ((t - cell.a) / cell.span).max(T::ZERO).min(T::ONE);
     while top > 0 {
         top -= 1;
         let part = stack[top];
         used += 1;
-        let ends: [T; 4] = core::array::from_fn(|i| part.ends[0][i].max(part.ends[1][i]) * rho);
+        let ends: [T; 4] =
+            core::array::from_fn(|i| part.ends[0].r[i].max(part.ends[1].r[i]) * grow);
         seen = core::array::from_fn(|i| seen[i].max(ends[i]));
-        if ends.iter().any(|e| !(*e <= acc2)) {
+        if ends.iter().any(|e| !(*e <= accept)) {
             at_point = true;
+            if stop_at_point {
+                // A violation at a point: its size is what the repair needs.
+                best = core::array::from_fn(|i| best[i].max(ends[i]));
+                break;
+            }
         }
-        let lb = law_bounds(&law, part.th[0], part.th[1]);
-        let bound_with = |pb: &PathBounds<T>| -> [T; 4] {
-            let rem = remainders(&lb, pb, &inv, points);
-            core::array::from_fn(|i| ends[i] + rem[i])
+        let pl = part_law(&law, &allow, part.th[0], part.th[1]);
+        let bound_with = |pb: &PathBounds<T>| {
+            part_bound(
+                &part.ends[0],
+                &part.ends[1],
+                &pl,
+                pb,
+                &inv,
+                limits,
+                &allow,
+            )
         };
-        let fits = |b: &[T; 4]| lb.increasing && b.iter().all(|v| *v <= acc2);
+        let fits = |b: &[T; 4]| pl.increasing && b.iter().all(|v| *v <= accept);
         // The parent's path bounds hold on this part's range too; the part's own are tighter.
         let mut bound = part.parent.as_ref().map(bound_with);
         let mut own = None;
         if !bound.as_ref().is_some_and(fits) {
-            // The law stays in the cell where it increases (else the part fails anyway).
-            let (lo, hi) = (to_local(lb.s_lo), to_local(lb.s_hi));
+            let s0 = cell.k0.t + pl.s0;
             own = path_bounds(
-                &polys,
-                lo.max(T::ZERO).min(T::ONE),
-                hi.max(T::ZERO).min(T::ONE),
+                polys,
+                to_local(s0 - allow[0]),
+                to_local(s0 + pl.ds),
                 cell.span,
             );
             if let Some(pb) = &own {
@@ -246,51 +437,50 @@ pub(super) fn certify_cell<T: Real>(
             }
         }
         let b = bound.unwrap_or([inf; 4]);
-        let split = !fits(&b)
-            && !(stop_at_point && at_point)
-            && part.depth < MAX_DEPTH
-            && used + top < CELL_BUDGET;
+        let split = !fits(&b) && part.depth < MAX_DEPTH && used + top < CELL_BUDGET;
         if split {
             let mid = (part.th[0] + part.th[1]) * T::HALF;
-            let em = at(cell, limits, &inv, mid)?;
+            let pm = at(cell, limits, &inv, mid)?;
             let parent = own.or(part.parent);
             stack[top] = Part {
                 th: [mid, part.th[1]],
-                ends: [em, part.ends[1]],
+                ends: [pm, part.ends[1]],
                 depth: part.depth + 1,
                 parent,
             };
             stack[top + 1] = Part {
                 th: [part.th[0], mid],
-                ends: [part.ends[0], em],
+                ends: [part.ends[0], pm],
                 depth: part.depth + 1,
                 parent,
             };
             top += 2;
             continue;
         }
-        if stop_at_point && at_point {
-            // A violation at a point: its size is what the repair needs.
-            best = core::array::from_fn(|i| best[i].max(ends[i]));
-            break;
+        #[cfg(feature = "std")]
+        if std::env::var_os("RETIME_LEAF").is_some() && part.depth > 5 && used < 40 {
+            let pb = own.or(part.parent).unwrap();
+            std::println!("leaf d{} th {:?} b {:?} ends {:?} ds {:.3e} w {:?} x3 {:.3e} x4 {:.3e} supu {:.3e} sups {:.3e}", part.depth, part.th.map(|v| v.to_f64()), b.map(|v| v.to_f64()), ends.map(|v| v.to_f64()), pl.ds.to_f64(), pb.w.map(|v| v.to_f64()), pb.point(inv.nx, 3).to_f64(), pb.point(inv.nx, 4).to_f64(), pl.sup_u.to_f64(), pl.sup_s.to_f64());
         }
         // A leaf: its bound counts (∞ where the law is not proved increasing).
         for i in 0..4 {
-            let v = if lb.increasing { b[i] } else { inf };
+            let v = if pl.increasing { b[i] } else { inf };
             best[i] = best[i].max(v);
-        }
-        #[cfg(feature = "std")]
-        if std::env::var_os("RETIME_DEBUG").is_some() && !fits(&b) {
-            std::println!("  leaf th {:?} depth {} b {:?} ends {:?} inc {} law {:?}", part.th.map(|v| v.to_f64()), part.depth, b.map(|v| v.to_f64()), ends.map(|v| v.to_f64()), lb.increasing, lb.d.map(|v| v.to_f64()));
         }
     }
     #[cfg(feature = "std")]
-    if std::env::var_os("RETIME_DEBUG").is_some() && !best.iter().all(|v| *v <= acc2) {
-        std::println!("  used {used} at_point {at_point}");
+    {
+        PARTS.fetch_add(used, core::sync::atomic::Ordering::Relaxed);
+        CELLS.fetch_add(1, core::sync::atomic::Ordering::Relaxed);
     }
     Ok(CellCertificate {
-        ratio: best.map(|v| v.sqrt()),
+        ratio: best,
         at_point,
-        seen: seen.map(|v| v.sqrt()),
+        seen,
     })
 }
+
+#[cfg(feature = "std")]
+pub(super) static PARTS: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);
+#[cfg(feature = "std")]
+pub(super) static CELLS: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);

@@ -491,7 +491,7 @@ impl<T: Real> Node<'_, T> {
             return hi;
         }
         let mut lo = T::ZERO;
-        for _ in 0..80 {
+        for _ in 0..40 {
             let mid = (lo + hi) * T::HALF;
             if !(mid > lo && mid < hi) {
                 break;
@@ -673,7 +673,11 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             };
             knots[k].old = [knots[k].rate, knots[k].accel, dtau];
         }
+        #[cfg(feature = "std")]
+        let t_start = std::time::Instant::now();
         profile(&grid, limits, knots)?;
+        #[cfg(feature = "std")]
+        let t_prof = t_start.elapsed().as_secs_f64();
         // Verify every cell; where a cell fails, lower the velocity or the acceleration limits
         // (whichever it exceeds) used for the profile at its nodes.
         let mut failed = false;
@@ -681,6 +685,7 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         for kn in knots.iter_mut() {
             kn.proposal = [T::ONE; 2];
         }
+        let mut cache: Option<(usize, PieceCache<T>)> = None;
         for k in 0..n - 1 {
             // A cell that passed and whose law did not change passes again.
             let same =
@@ -692,7 +697,13 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             {
                 continue;
             }
-            let cert = certify_cell(&grid.cell(k, knots), limits, &full, accept, true)?;
+            let q = grid.cell_piece(k).0;
+            if cache.as_ref().is_none_or(|c| c.0 != q) {
+                let cell = grid.cell(k, knots);
+                cache = Some((q, PieceCache::new(&cell.b, cell.span)));
+            }
+            let piece = &cache.as_ref().expect("just set").1;
+            let cert = certify_cell(&grid.cell(k, knots), piece, limits, &full, accept, true)?;
             // A violation at a point is repaired by its size; a bound that did not settle
             // within the budget by what was seen, with room for the next certificate.
             let c = if cert.at_point {
@@ -731,7 +742,13 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
                 // with the acceleration fraction: lower it by a little more than the excess,
                 // and the neighbours' too where the excess is large (a switch of the profile
                 // the C² law cannot follow).
-                let f = if r.is_finite() { accept / r } else { T::HALF };
+                // (To the profile's own fraction of the limit, so that the next certificate
+                // has room and settles at a shallow depth.)
+                let f = if r.is_finite() {
+                    T::from_f64(PROFILE_FRACTION) / r
+                } else {
+                    T::HALF
+                };
                 let f = (f * f.sqrt()).min(T::from_f64(0.999)).max(T::HALF);
                 let mut propose = |i: usize, v: T| {
                     if let Some(kn) = knots.get_mut(i) {
@@ -758,6 +775,10 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         }
         for kn in knots.iter_mut() {
             kn.kappa = [kn.kappa[0] * kn.proposal[0], kn.kappa[1] * kn.proposal[1]];
+        }
+        #[cfg(feature = "std")]
+        if std::env::var_os("RETIME_STATS").is_some() {
+            std::println!("round: profile {:.3} ms, all {:.3} ms; cells {} parts {} failed {}", t_prof * 1e3, t_start.elapsed().as_secs_f64() * 1e3, CELLS.swap(0, core::sync::atomic::Ordering::Relaxed), PARTS.swap(0, core::sync::atomic::Ordering::Relaxed), failed);
         }
         if !failed {
             return Ok(knots);
@@ -799,7 +820,7 @@ fn extreme<T: Real>(lo: T, hi: T, largest: bool, ok: impl Fn(T) -> bool) -> Opti
         let x = start + (other - start) * (T::from_usize(i) / T::from_usize(PROBES));
         if ok(x) {
             let mut good = x;
-            for _ in 0..64 {
+            for _ in 0..40 {
                 let mid = (good + bad) * T::HALF;
                 if mid == good || mid == bad {
                     break;

@@ -293,7 +293,8 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
         };
         let full = limits.scaled([T::ONE; 2]);
         let accept = T::from_f64(ACCEPT_FRACTION);
-        Ok(certify_cell(&data, limits, &full, accept, false)?.ratio)
+        let piece = PieceCache::new(&data.b, data.span);
+        Ok(certify_cell(&data, &piece, limits, &full, accept, false)?.ratio)
     }
 
     /// The poses at the times `taus` into `out`.
