@@ -120,6 +120,8 @@ fn max_norms<T: Real, const M: usize, const P: usize>(
 pub(super) struct PiecePolys<T> {
     hod: [[[T; 16]; 9]; 5],
     allow: [[T; 2]; 5],
+    /// The largest norms of each order's coefficients (`D`, `Q`, `T`, `N`).
+    sizes: [[T; 4]; 5],
 }
 
 /// The numerator `N = 2 (p'_0 p_v - p_0 p'_v + p_v × p'_v)` of the spatial angular velocity
@@ -183,9 +185,37 @@ pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
             }
         }
     }
+    // Only the derivatives of P = 2 T / D matter: P - P_c for a constant P_c, that is T less
+    // P_c D / 2, has the same ones, and without P_c's size (the distance of the fixed frame)
+    // in the bounds of Leibniz's rule. P_c / 2 = T / D of the middle coefficients.
+    let half_pc: [T; 3] = if c[4][0] > T::ZERO {
+        core::array::from_fn(|k| c[4][10 + k] / c[4][0])
+    } else {
+        [T::ZERO; 3]
+    };
+    // Likewise R - R_c (R_c = Q / D of the middle coefficients), so that a body point's
+    // numerator D (X - X_c) = (Q - R_c D) x + 2 (T - P_c D / 2) is as small as its motion.
+    let r_c: [T; 9] = if c[4][0] > T::ZERO {
+        core::array::from_fn(|k| c[4][1 + k] / c[4][0])
+    } else {
+        [T::ZERO; 9]
+    };
+    for ci in c.iter_mut() {
+        for k in 0..3 {
+            ci[10 + k] -= half_pc[k] * ci[0];
+        }
+        for k in 0..9 {
+            ci[1 + k] -= r_c[k] * ci[0];
+        }
+    }
     let (pp, dd) = piece_sizes(b);
     let eps = T::EPSILON * T::from_f64(ROUNDING);
-    let (e_q, e_t) = (eps * pp * pp, eps * pp * (pp + dd));
+    let shift = half_pc.iter().fold(T::ZERO, |m, v| m + v.abs());
+    // (The shifted entries of Q: their own rounding and that of R_c D, |R_c| ≤ 1 an entry.)
+    let (e_q, e_t) = (
+        eps * pp * pp * T::TWO,
+        eps * pp * (pp + dd) + T::TWO * shift * eps * pp * pp,
+    );
     let mut hod = [[[T::ZERO; 16]; 9]; 5];
     let mut allow = [[T::ZERO; 2]; 5];
     hod[0] = c;
@@ -204,24 +234,20 @@ pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
         let g = T::from_f64(FALLING8[k] * (1u32 << k) as f64);
         allow[k] = [g * e_q, g * e_t];
     }
-    PiecePolys { hod, allow }
+    let sizes = core::array::from_fn(|k| {
+        max_norms(&hod[k][..=8 - k], [(0, 1), (1, 10), (10, 13), (13, 16)])
+    });
+    PiecePolys { hod, allow, sizes }
 }
 
 /// Upper bounds over an interval of a piece of the derivatives in the motion's parameter `t`:
-/// `w[k] ≥ |ω^(k)|` (`k ≤ 3`), `r[k] ≥ ‖R^(k)‖_F`, `p[k] ≥ |P^(k)|` (`k ≤ 4`).
+/// `w[k] ≥ |ω^(k)|` (`k ≤ 3`) and `x[k] ≥ |X^(k)|` for every limited body point (`k ≤ 4`).
+/// Both are frame-invariant (norms of vectors that rotate with the fixed frame), so a change
+/// of frames changes the certificate's decisions only through rounding.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct PathBounds<T> {
     pub(super) w: [T; 4],
-    r: [T; 5],
-    p: [T; 5],
-}
-
-impl<T: Real> PathBounds<T> {
-    /// `≥ |X^(k)|` for the body point with `|x| = nx` (`1 ≤ k ≤ 4`).
-    #[inline]
-    pub(super) fn point(&self, nx: T, k: usize) -> T {
-        self.r[k] * nx + self.p[k]
-    }
+    pub(super) x: [T; 5],
 }
 
 /// The sizes of a piece's Bézier points (largest primal and dual norms), for the rounding
@@ -236,12 +262,15 @@ pub(super) fn piece_sizes<T: Real>(b: &[[T; 8]; 5]) -> (T, T) {
 }
 
 /// The bounds of [`PathBounds`] on `[s0, s1] ⊂ [0, 1]` of the piece with numerators `polys`
-/// (`t = a + span s`); `None` if `|p|²` cannot be bounded away from 0 there.
+/// (`t = a + span s`) for the body points `points` (with `origin`: the moving frame's origin
+/// too); `None` if `|p|²` cannot be bounded away from 0 there.
 pub(super) fn path_bounds<T: Real>(
     polys: &PiecePolys<T>,
     s0: T,
     s1: T,
     span: T,
+    points: &[[T; 3]],
+    origin: bool,
 ) -> Option<PathBounds<T>> {
     let unit = T::ONE / span;
     // Restriction rounds too: a few ε of the coefficients' own size.
@@ -249,18 +278,24 @@ pub(super) fn path_bounds<T: Real>(
     let three = T::from_f64(3.0);
     let mut delta = [T::ZERO; 5];
     let mut qn = [T::ZERO; 5];
-    let mut tn = [T::ZERO; 5];
     let mut nn = [T::ZERO; 5];
+    let mut cs = polys.hod;
+    let mut allow_y = [[T::ZERO; 2]; 5];
     let mut d_min = T::ZERO;
     let mut scale = T::ONE;
+    let mut scales = [T::ONE; 5];
+    let restricted = s0 > T::ZERO || s1 < T::ONE;
     for k in 0..5 {
         let n = 8 - k;
-        let mut c = polys.hod[k];
-        let full = max_norms(&c[..=n], [(0, 1), (1, 10), (10, 13), (13, 16)]);
-        if s0 > T::ZERO || s1 < T::ONE {
+        let c = &mut cs[k];
+        let parts = [(0, 1), (1, 10), (10, 13), (13, 16)];
+        let full = polys.sizes[k];
+        let m = if restricted {
             restrict(&mut c[..=n], s0, s1);
-        }
-        let m = max_norms(&c[..=n], [(0, 1), (1, 10), (10, 13), (13, 16)]);
+            max_norms(&c[..=n], parts)
+        } else {
+            full
+        };
         let [eq, et] = polys.allow[k];
         let (ad, aq, at) = (eq + tiny * full[0], eq + tiny * full[1], et + tiny * full[2]);
         if k == 0 {
@@ -268,40 +303,66 @@ pub(super) fn path_bounds<T: Real>(
         }
         delta[k] = (m[0] + ad) * scale;
         qn[k] = (m[1] + three * aq) * scale;
-        tn[k] = (m[2] + three.sqrt() * at) * scale;
         // N's coefficients are sums of twice as many products as T's, of p and 4 Δp.
         nn[k] = (m[3] + T::from_f64(16.0) * three.sqrt() * (eq + tiny * full[3])) * scale;
+        allow_y[k] = [three * aq, T::TWO * three.sqrt() * at];
+        scales[k] = scale;
         scale *= unit;
     }
     if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > tiny * delta[0]) {
         return None;
     }
-    // Leibniz on D R = Q and D P = 2 T.
-    let mut r = [T::ZERO; 5];
-    let mut p = [T::ZERO; 5];
-    r[0] = three.sqrt();
-    p[0] = T::TWO * tn[0] / d_min;
-    for k in 1..5 {
-        let (mut sr, mut sp) = (qn[k], T::TWO * tn[k]);
-        for j in 1..=k {
-            let bk = T::from_f64(BINOM[k][j]);
-            sr += bk * delta[j] * r[k - j];
-            sp += bk * delta[j] * p[k - j];
-        }
-        r[k] = sr / d_min;
-        p[k] = sp / d_min;
-    }
     let grow = T::ONE + T::from_f64(64.0) * T::EPSILON;
-    let r = r.map(|v| v * grow);
-    let p = p.map(|v| v * grow);
-    // ω: from [ω] = R' Rᵀ, and from Leibniz on D ω = N (N in t: one more 1/span); the
-    // smaller of the two.
+    // Leibniz on D (R - R_c) = Q - R_c D: the derivatives of R.
+    let mut r = [T::ZERO; 5];
+    r[0] = qn[0] / d_min;
+    for k in 1..5 {
+        let mut sr = qn[k];
+        for j in 1..=k {
+            sr += T::from_f64(BINOM[k][j]) * delta[j] * r[k - j];
+        }
+        r[k] = sr / d_min * grow;
+    }
+    // The body points: Leibniz on D (X - X_c) = Y = (Q - R_c D) x + 2 (T - P_c D / 2).
+    let mut x = [T::ZERO; 5];
+    let mut each = |p: &[T; 3]| {
+        let nx = dot(p, p).sqrt();
+        let mut xs = [T::ZERO; 5];
+        for k in 0..5 {
+            let mut top = T::ZERO;
+            for row in &cs[k][..=8 - k] {
+                let y: [T; 3] = core::array::from_fn(|i| {
+                    row[1 + 3 * i] * p[0]
+                        + row[2 + 3 * i] * p[1]
+                        + row[3 + 3 * i] * p[2]
+                        + T::TWO * row[10 + i]
+                });
+                top = top.max(dot(&y, &y));
+            }
+            let mut s = (top.sqrt() + allow_y[k][0] * nx + allow_y[k][1]) * scales[k];
+            for j in 1..=k {
+                s += T::from_f64(BINOM[k][j]) * delta[j] * xs[k - j];
+            }
+            xs[k] = s / d_min * grow;
+            x[k] = x[k].max(xs[k]);
+        }
+    };
+    if origin {
+        each(&[T::ZERO; 3]);
+    }
+    for p in points {
+        each(p);
+    }
+    // ω: from [ω] = R' Rᵀ (‖R‖_F = √3), and from Leibniz on D ω = N (N in t: one more
+    // 1 / span); the smaller of the two.
+    let r0 = three.sqrt();
     let mut w = [T::ZERO; 4];
     let mut wn = [T::ZERO; 4];
     for k in 0..4 {
         let mut s = T::ZERO;
         for j in 0..=k {
-            s += T::from_f64(BINOM[k][j]) * r[j + 1] * r[k - j];
+            let rk = if k == j { r0 } else { r[k - j] };
+            s += T::from_f64(BINOM[k][j]) * r[j + 1] * rk;
         }
         let mut sn = nn[k] * unit;
         for j in 1..=k {
@@ -310,36 +371,20 @@ pub(super) fn path_bounds<T: Real>(
         wn[k] = sn / d_min;
         w[k] = (s * T::HALF.sqrt()).min(wn[k]) * grow;
     }
-    let ok = r.iter().chain(p.iter()).chain(w.iter()).all(|v| v.is_finite());
-    ok.then_some(PathBounds { w, r, p })
-}
-
-/// The time law on a part `[θ0, θ1]` of a cell: the range of `s` (the convex hull of its
-/// Bézier ordinates), upper bounds `d[k] ≥ |s^(k+1)|` (`k ≤ 3`, derivatives in `τ`), whether
-/// it is provably non-decreasing there, and its duration.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct LawBounds<T> {
-    pub(super) s_lo: T,
-    pub(super) s_hi: T,
-    pub(super) d: [T; 4],
-    pub(super) increasing: bool,
-    pub(super) duration: T,
+    let ok = x.iter().chain(w.iter()).all(|v| v.is_finite());
+    ok.then_some(PathBounds { w, x })
 }
 
 /// The cell's quintic law in Bernstein form: its ordinates relative to `t_k` (in the cell's
 /// local time `θ ∈ [0, 1]`, as [`super::Retimed::cell_bezier`] writes them) and the
-/// coefficients of its derivatives in `τ` (`ṡ` of degree 4 … `s⁗` of degree 1), with their
-/// rounding allowances.
+/// coefficients of `ṡ` (degree 4) and `s̈` (degree 3) in `τ`, with the rounding allowances of
+/// the three.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Law<T> {
     o: [[T; 1]; 6],
     d1: [[T; 1]; 5],
     d2: [[T; 1]; 4],
-    d3: [[T; 1]; 3],
-    d4: [[T; 1]; 2],
-    allow: [T; 5],
-    t0: T,
-    h: T,
+    allow: [T; 3],
 }
 
 /// The [`Law`] of the cell between `k0` and `k1`.
@@ -355,33 +400,19 @@ pub(super) fn cell_law<T: Real>(k0: &TimeKnot<T>, k1: &TimeKnot<T>) -> Law<T> {
         dt - h * k1.rate * f5,
         dt,
     ];
-    let size = o.iter().fold(T::ZERO, |m, v| m.max(v.abs()));
+    // Each ordinate carries a few roundings of the sizes it is made of; a difference doubles
+    // the allowance, the factors 5 / h and 20 / h² scale it.
+    let size = o.iter().fold(T::ZERO, |m, v| m.max(v.abs())) + k0.t.abs() * T::EPSILON;
     let e = T::EPSILON * T::from_f64(64.0) * (size + h * (k0.rate + k1.rate));
-    let mut diff = o;
-    let mut out = [[T::ZERO; 5]; 4];
-    let falling = [5.0, 20.0, 60.0, 120.0];
-    let mut allow = [e; 5];
-    let mut scale = T::ONE;
-    for k in 0..4 {
-        for i in 0..5 - k {
-            diff[i] = diff[i + 1] - diff[i];
-        }
-        scale = scale / h;
-        let f = T::from_f64(falling[k]) * scale;
-        for i in 0..5 - k {
-            out[k][i] = diff[i] * f;
-        }
-        allow[k + 1] = T::from_f64(falling[k] * (2u32 << k) as f64) * e * scale;
-    }
+    let d1: [[T; 1]; 5] = core::array::from_fn(|i| [T::from_f64(5.0) * (o[i + 1] - o[i]) / h]);
+    let d2: [[T; 1]; 4] = core::array::from_fn(|i| {
+        [T::from_f64(20.0) * ((o[i + 2] - o[i + 1]) - (o[i + 1] - o[i])) / (h * h)]
+    });
     Law {
         o: o.map(|v| [v]),
-        d1: core::array::from_fn(|i| [out[0][i]]),
-        d2: core::array::from_fn(|i| [out[1][i]]),
-        d3: core::array::from_fn(|i| [out[2][i]]),
-        d4: core::array::from_fn(|i| [out[3][i]]),
-        allow,
-        t0: k0.t,
-        h,
+        d1,
+        d2,
+        allow: [e, T::from_f64(10.0) * e / h, T::from_f64(80.0) * e / (h * h)],
     }
 }
 
@@ -408,36 +439,6 @@ pub(super) fn law_allowance<T: Real>(law: &Law<T>) -> [T; 3] {
     ]
 }
 
-/// [`LawBounds`] of `law` on `[θ0, θ1]`.
-pub(super) fn law_bounds<T: Real>(law: &Law<T>, th0: T, th1: T) -> LawBounds<T> {
-    let tiny = T::EPSILON * T::from_f64(32.0);
-    fn part<T: Real, const N: usize>(c: &[[T; 1]; N], th0: T, th1: T, tiny: T) -> (T, T, T) {
-        let full = c.iter().fold(T::ZERO, |m, v| m.max(v[0].abs()));
-        let mut c = *c;
-        restrict(&mut c, th0, th1);
-        let (mut lo, mut hi) = (c[0][0], c[0][0]);
-        for v in &c {
-            lo = lo.min(v[0]);
-            hi = hi.max(v[0]);
-        }
-        let a = tiny * full;
-        (lo - a, hi + a, lo.abs().max(hi.abs()) + a)
-    }
-    let (s_lo, s_hi, _) = part(&law.o, th0, th1, tiny);
-    let (v_lo, _, m1) = part(&law.d1, th0, th1, tiny);
-    let (_, _, m2) = part(&law.d2, th0, th1, tiny);
-    let (_, _, m3) = part(&law.d3, th0, th1, tiny);
-    let (_, _, m4) = part(&law.d4, th0, th1, tiny);
-    let a = law.allow;
-    LawBounds {
-        s_lo: law.t0 + s_lo - a[0],
-        s_hi: law.t0 + s_hi + a[0],
-        d: [m1 + a[1], m2 + a[2], m3 + a[3], m4 + a[4]],
-        increasing: v_lo >= -a[1],
-        duration: law.h * (th1 - th0),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -456,7 +457,8 @@ mod tests {
         ];
         let span = 0.7;
         let polys = piece_polys(&b);
-        let pb = path_bounds(&polys, 0.2, 0.6, span).unwrap();
+        let x = [0.3, -0.2, 0.5];
+        let pb = path_bounds(&polys, 0.2, 0.6, span, &[x], true).unwrap();
         for i in 0..=20 {
             let s = 0.2 + 0.4 * i as f64 / 20.0;
             let [c, dc, _] = jet::bezier_jet(&b, s);
@@ -468,10 +470,10 @@ mod tests {
             }
             let nrm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
             assert!(nrm(j.w) <= pb.w[0] && nrm(j.dw) <= pb.w[1]);
-            let x = [0.3, -0.2, 0.5];
-            let (d1, d2) = j.point(&x);
-            let nx = nrm(x);
-            assert!(nrm(d1) <= pb.point(nx, 1) && nrm(d2) <= pb.point(nx, 2));
+            for x in [x, [0.0; 3]] {
+                let (d1, d2) = j.point(&x);
+                assert!(nrm(d1) <= pb.x[1] && nrm(d2) <= pb.x[2]);
+            }
         }
     }
 }

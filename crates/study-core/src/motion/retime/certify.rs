@@ -121,11 +121,9 @@ pub(super) struct CellData<'a, T> {
     pub(super) segment: usize,
 }
 
-/// The inverses of the limits (0 where none is given) and the largest `|x|` of the limited
-/// points.
+/// The inverses of the limits (0 where none is given).
 struct Inv<T> {
     l: [T; 4],
-    nx: T,
 }
 
 impl<T: Real> Inv<T> {
@@ -137,13 +135,9 @@ impl<T: Real> Inv<T> {
                 T::ZERO
             }
         };
-        let nx = limits
-            .points
-            .iter()
-            .fold(T::ZERO, |m, x| m.max(dot(x, x).sqrt()));
+        let _ = limits;
         Self {
             l: [inv(full.w), inv(full.aw), inv(full.v), inv(full.a)],
-            nx,
         }
     }
 }
@@ -299,7 +293,7 @@ fn part_bound<T: Real>(
         out[1] = (h + e) * inv.l[1];
     }
     if limits.has_points() && (inv.l[2] > T::ZERO || inv.l[3] > T::ZERO) {
-        let (x3, x4) = (pb.point(inv.nx, 3), pb.point(inv.nx, 4));
+        let (x3, x4) = (pb.x[3], pb.x[4]);
         let mut each = |x: &[T; 3]| {
             let (b0, a0) = j0.point(x);
             let (b1, a1) = j1.point(x);
@@ -334,10 +328,20 @@ pub(super) struct PieceCache<T> {
 }
 
 impl<T: Real> PieceCache<T> {
-    pub(super) fn new(b: &[[T; 8]; 5], span: T) -> Self {
+    pub(super) fn new(b: &[[T; 8]; 5], span: T, limits: &RetimeLimits<'_, T>) -> Self {
         let polys = piece_polys(b);
-        let whole = path_bounds(&polys, T::ZERO, T::ONE, span);
+        let (points, origin) = limited_points(limits);
+        let whole = path_bounds(&polys, T::ZERO, T::ONE, span, points, origin);
         Self { polys, whole }
+    }
+}
+
+/// The body points whose path the bounds need, and whether the origin is one (the default).
+fn limited_points<'p, T: Real>(limits: &RetimeLimits<'p, T>) -> (&'p [[T; 3]], bool) {
+    if limits.has_points() {
+        (limits.points, limits.points.is_empty())
+    } else {
+        (&[], false)
     }
 }
 
@@ -377,21 +381,25 @@ pub(super) fn certify_cell<T: Real>(
     let mut best = [T::ZERO; 4];
     let mut seen = [T::ZERO; 4];
     let mut at_point = false;
-    let first = at(cell, limits, &inv, T::ZERO)?;
-    let mut stack = [Part {
-        th: [T::ZERO; 2],
-        ends: [first; 2],
+    // (Options: only the discriminants are written, not the parts.)
+    let mut stack: [Option<Part<T>>; MAX_DEPTH + 2] = [None; MAX_DEPTH + 2];
+    stack[0] = Some(Part {
+        th: [T::ZERO, T::ONE],
+        ends: [
+            at(cell, limits, &inv, T::ZERO)?,
+            at(cell, limits, &inv, T::ONE)?,
+        ],
         depth: 0,
         parent: piece.whole,
-    }; MAX_DEPTH + 2];
-    stack[0].th = [T::ZERO, T::ONE];
-    stack[0].ends[1] = at(cell, limits, &inv, T::ONE)?;
+    });
     let mut top = 1;
     let mut used = 0;
     let to_local = |t: T| ((t - cell.a) / cell.span).max(T::ZERO).min(T::ONE);
     while top > 0 {
         top -= 1;
-        let part = stack[top];
+        let Some(part) = stack[top].take() else {
+            break;
+        };
         used += 1;
         let ends: [T; 4] =
             core::array::from_fn(|i| part.ends[0].r[i].max(part.ends[1].r[i]) * grow);
@@ -422,11 +430,14 @@ pub(super) fn certify_cell<T: Real>(
         let mut own = None;
         if !bound.as_ref().is_some_and(fits) {
             let s0 = cell.k0.t + pl.s0;
+            let (points, origin) = limited_points(limits);
             own = path_bounds(
                 polys,
                 to_local(s0 - allow[0]),
                 to_local(s0 + pl.ds),
                 cell.span,
+                points,
+                origin,
             );
             if let Some(pb) = &own {
                 let b = bound_with(pb);
@@ -442,25 +453,20 @@ pub(super) fn certify_cell<T: Real>(
             let mid = (part.th[0] + part.th[1]) * T::HALF;
             let pm = at(cell, limits, &inv, mid)?;
             let parent = own.or(part.parent);
-            stack[top] = Part {
+            stack[top] = Some(Part {
                 th: [mid, part.th[1]],
                 ends: [pm, part.ends[1]],
                 depth: part.depth + 1,
                 parent,
-            };
-            stack[top + 1] = Part {
+            });
+            stack[top + 1] = Some(Part {
                 th: [part.th[0], mid],
                 ends: [part.ends[0], pm],
                 depth: part.depth + 1,
                 parent,
-            };
+            });
             top += 2;
             continue;
-        }
-        #[cfg(feature = "std")]
-        if std::env::var_os("RETIME_LEAF").is_some() && part.depth > 5 && used < 40 {
-            let pb = own.or(part.parent).unwrap();
-            std::println!("leaf d{} th {:?} b {:?} ends {:?} ds {:.3e} w {:?} x3 {:.3e} x4 {:.3e} supu {:.3e} sups {:.3e}", part.depth, part.th.map(|v| v.to_f64()), b.map(|v| v.to_f64()), ends.map(|v| v.to_f64()), pl.ds.to_f64(), pb.w.map(|v| v.to_f64()), pb.point(inv.nx, 3).to_f64(), pb.point(inv.nx, 4).to_f64(), pl.sup_u.to_f64(), pl.sup_s.to_f64());
         }
         // A leaf: its bound counts (∞ where the law is not proved increasing).
         for i in 0..4 {
@@ -468,19 +474,9 @@ pub(super) fn certify_cell<T: Real>(
             best[i] = best[i].max(v);
         }
     }
-    #[cfg(feature = "std")]
-    {
-        PARTS.fetch_add(used, core::sync::atomic::Ordering::Relaxed);
-        CELLS.fetch_add(1, core::sync::atomic::Ordering::Relaxed);
-    }
     Ok(CellCertificate {
         ratio: best,
         at_point,
         seen,
     })
 }
-
-#[cfg(feature = "std")]
-pub(super) static PARTS: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);
-#[cfg(feature = "std")]
-pub(super) static CELLS: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);

@@ -267,6 +267,10 @@ pub struct TimeKnot<T> {
     old: [T; 3],
     #[cfg_attr(feature = "serde", serde(skip))]
     passed: bool,
+    /// The node's largest admissible `u` and the fractions it was found for (a cache across
+    /// rounds: it depends on nothing else).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    cap: [T; 3],
 }
 
 impl<T: Real> TimeKnot<T> {
@@ -491,7 +495,7 @@ impl<T: Real> Node<'_, T> {
             return hi;
         }
         let mut lo = T::ZERO;
-        for _ in 0..40 {
+        for _ in 0..80 {
             let mid = (lo + hi) * T::HALF;
             if !(mid > lo && mid < hi) {
                 break;
@@ -673,11 +677,7 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             };
             knots[k].old = [knots[k].rate, knots[k].accel, dtau];
         }
-        #[cfg(feature = "std")]
-        let t_start = std::time::Instant::now();
         profile(&grid, limits, knots)?;
-        #[cfg(feature = "std")]
-        let t_prof = t_start.elapsed().as_secs_f64();
         // Verify every cell; where a cell fails, lower the velocity or the acceleration limits
         // (whichever it exceeds) used for the profile at its nodes.
         let mut failed = false;
@@ -700,7 +700,7 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             let q = grid.cell_piece(k).0;
             if cache.as_ref().is_none_or(|c| c.0 != q) {
                 let cell = grid.cell(k, knots);
-                cache = Some((q, PieceCache::new(&cell.b, cell.span)));
+                cache = Some((q, PieceCache::new(&cell.b, cell.span, limits)));
             }
             let piece = &cache.as_ref().expect("just set").1;
             let cert = certify_cell(&grid.cell(k, knots), piece, limits, &full, accept, true)?;
@@ -720,10 +720,6 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
                     }
                 })
             };
-            #[cfg(feature = "std")]
-            if std::env::var_os("RETIME_DEBUG").is_some() && !(c.iter().all(|v| *v <= accept)) {
-                std::println!("round cell {k} ratio {:?} at_point {}", c.map(|v| v.to_f64()), cert.at_point);
-            }
             let r = [c[0].max(c[2]), c[1].max(c[3])];
             // A cell that failed before and whose law the repair did not change (the nodes'
             // speeds were held by something else than the fraction lowered: a brake cap, a
@@ -776,10 +772,6 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         for kn in knots.iter_mut() {
             kn.kappa = [kn.kappa[0] * kn.proposal[0], kn.kappa[1] * kn.proposal[1]];
         }
-        #[cfg(feature = "std")]
-        if std::env::var_os("RETIME_STATS").is_some() {
-            std::println!("round: profile {:.3} ms, all {:.3} ms; cells {} parts {} failed {}", t_prof * 1e3, t_start.elapsed().as_secs_f64() * 1e3, CELLS.swap(0, core::sync::atomic::Ordering::Relaxed), PARTS.swap(0, core::sync::atomic::Ordering::Relaxed), failed);
-        }
         if !failed {
             return Ok(knots);
         }
@@ -820,7 +812,7 @@ fn extreme<T: Real>(lo: T, hi: T, largest: bool, ok: impl Fn(T) -> bool) -> Opti
         let x = start + (other - start) * (T::from_usize(i) / T::from_usize(PROBES));
         if ok(x) {
             let mut good = x;
-            for _ in 0..40 {
+            for _ in 0..80 {
                 let mid = (good + bad) * T::HALF;
                 if mid == good || mid == bad {
                     break;
@@ -861,7 +853,13 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             (Some(p), false) => knots[k].t - knots[p].t,
             (None, _) => knots[1].t - knots[0].t,
         };
-        let cap = node.cap(&l, T::ONE / (T::from_f64(4.0) * h));
+        let cap = if knots[k].cap[1] == knots[k].kappa[0] && knots[k].cap[2] == knots[k].kappa[1] {
+            knots[k].cap[0]
+        } else {
+            let c = node.cap(&l, T::ONE / (T::from_f64(4.0) * h));
+            knots[k].cap = [c, knots[k].kappa[0], knots[k].kappa[1]];
+            c
+        };
         let u = match &prev {
             None => {
                 let u0 = own(limits.start);

@@ -293,7 +293,7 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
         };
         let full = limits.scaled([T::ONE; 2]);
         let accept = T::from_f64(ACCEPT_FRACTION);
-        let piece = PieceCache::new(&data.b, data.span);
+        let piece = PieceCache::new(&data.b, data.span, limits);
         Ok(certify_cell(&data, &piece, limits, &full, accept, false)?.ratio)
     }
 
