@@ -161,8 +161,7 @@ class MotionSpline:
         points: ArrayLike | None = None,
         start: Literal["rest", "own-speed"] = "rest",
         end: Literal["rest", "own-speed"] = "rest",
-        cells_per_piece: int = 32,
-        samples_per_cell: int = 16,
+        cells_per_piece: int = 0,
     ) -> RetimedMotion:
         """This motion run as fast as the limits allow (``retime``)."""
     def reparametrize(
@@ -208,8 +207,7 @@ def retime(
     points: ArrayLike | None = None,
     start: Literal["rest", "own-speed"] = "rest",
     end: Literal["rest", "own-speed"] = "rest",
-    cells_per_piece: int = 32,
-    samples_per_cell: int = 16,
+    cells_per_piece: int = 0,
 ) -> RetimedMotion: ...
 def reparametrize(
     motion: MotionSpline,

@@ -1016,6 +1016,81 @@ fn certified_bounds_are_above_dense_samples_on_every_cell() {
                 slack[j] = slack[j].min(bound[j] - seen[j]);
             }
         }
-        println!("{name} {:?}: {cells} cells, least slack {slack:?}", m.method());
+        println!(
+            "{name} {:?}: {cells} cells, least slack {slack:?}",
+            m.method()
+        );
+    }
+}
+
+fn cases(default: u32) -> proptest::test_runner::Config {
+    let n = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default);
+    proptest::test_runner::Config {
+        max_global_rejects: n.max(1024),
+        ..proptest::test_runner::Config::with_cases(n)
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(cases(64))]
+
+    /// Random motions (both constructions, turns of up to 2 rad between poses), random limits
+    /// and coarse resolutions: on every cell of every accepted retiming the certified bound of
+    /// every quantity is at least its largest value on 65 points of the cell, and within the
+    /// limit.
+    #[test]
+    fn certified_bounds_are_above_samples_on_random_motions(
+        steps in proptest::collection::vec(
+            (-0.5f64..0.5, -0.5f64..0.5, 0.2f64..1.2, 0.0f64..2.0, -0.5f64..0.5, -0.5f64..0.5, -0.15f64..0.15),
+            2..6,
+        ),
+        lim in (0.2f64..2.2, 0.2f64..5.2, 0.1f64..1.1, 0.1f64..3.1),
+        mask in 1u8..16,
+        point in (-0.5f64..0.5, -0.5f64..0.5, -0.5f64..0.5),
+        with_point in proptest::bool::ANY,
+        qb in proptest::bool::ANY,
+        cells in 1usize..6,
+    ) {
+        let mut pose = Displacement::identity();
+        let mut poses = vec![pose];
+        for (ax, ay, az, angle, px, py, pz) in steps {
+            let step = Displacement::from_axis_angle([ax, ay, az], angle, [px, py, pz]).unwrap();
+            pose = pose * step;
+            poses.push(pose);
+        }
+        let options = if qb { MotionOptions::algorithm1() } else { MotionOptions::default() };
+        let Ok(m) = MotionSpline::new(&poses, None, &options) else {
+            return Ok(());
+        };
+        let points = [[point.0, point.1, point.2]];
+        let pick = |bit: u8, v: f64| (mask & bit != 0).then_some(v);
+        let lim = RetimeLimits {
+            angular_speed: pick(1, lim.0),
+            angular_acceleration: pick(2, lim.1),
+            speed: pick(4, lim.2),
+            acceleration: pick(8, lim.3),
+            points: if with_point { &points } else { &[] },
+            cells_per_piece: cells,
+            ..RetimeLimits::default()
+        };
+        let r = match m.retime(&lim) {
+            Ok(r) => r,
+            Err(Error::RetimeInfeasible { .. }) => return Ok(()),
+            Err(e) => panic!("{e}"),
+        };
+        for cell in 0..r.knots().len() - 1 {
+            let bound = r.certified_ratios(&lim, cell).unwrap();
+            let seen = cell_samples(&r, &lim, cell, 64);
+            for j in 0..4 {
+                proptest::prop_assert!(
+                    bound[j] >= seen[j],
+                    "cell {cell}: bound {bound:?} below samples {seen:?}"
+                );
+                proptest::prop_assert!(bound[j] <= 1.0, "cell {cell}: {bound:?}");
+            }
+        }
     }
 }

@@ -297,13 +297,15 @@ fn positive(name: &str, v: Option<f64>) -> PyResult<Option<f64>> {
 /// Retime ``motion`` (a ``MotionSpline``) to run as fast as the limits allow: the
 /// time-optimal profile along the path (phase plane: largest path speed from the velocity
 /// limits, forward and backward passes under the acceleration limits), represented by a C2
-/// piecewise-quintic time law and verified against the limits on every cell. Limits (any of
-/// them, at least one): ``angular_speed``, ``angular_acceleration`` of the body, ``speed``,
-/// ``acceleration`` of each of ``points`` (``(K, 3)`` body points, default the moving frame's
-/// origin); ``start``/``end``: ``"rest"`` (default) or ``"own-speed"``.
+/// piecewise-quintic time law certified against the limits on every cell (upper bounds over
+/// the whole cell, not samples). Limits (any of them, at least one): ``angular_speed``,
+/// ``angular_acceleration`` of the body, ``speed``, ``acceleration`` of each of ``points``
+/// (``(K, 3)`` body points, default the moving frame's origin); ``start``/``end``: ``"rest"``
+/// (default) or ``"own-speed"``; ``cells_per_piece``: cells of the time law in every Bézier
+/// piece (0, the default: automatic, at least 2 a piece and 1,024 in all, at most 32 a piece).
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (motion, *, angular_speed = None, angular_acceleration = None, speed = None, acceleration = None, points = None, start = "rest", end = "rest", cells_per_piece = 32, samples_per_cell = 16))]
+#[pyo3(signature = (motion, *, angular_speed = None, angular_acceleration = None, speed = None, acceleration = None, points = None, start = "rest", end = "rest", cells_per_piece = 0))]
 pub fn retime(
     py: Python<'_>,
     motion: &PyMotionSpline,
@@ -315,7 +317,6 @@ pub fn retime(
     start: &str,
     end: &str,
     cells_per_piece: usize,
-    samples_per_cell: usize,
 ) -> PyResult<PyRetimed> {
     let pts: Vec<[f64; 3]> = match points {
         Some(p) if !p.is_none() => {
@@ -344,7 +345,6 @@ pub fn retime(
         start: parse_boundary("start", start)?,
         end: parse_boundary("end", end)?,
         cells_per_piece,
-        samples_per_cell,
     };
     let m: &MotionSpline<f64> = motion.core();
     let res = py.detach(|| m.retime(&limits));

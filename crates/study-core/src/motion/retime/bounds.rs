@@ -297,9 +297,16 @@ pub(super) fn path_bounds<T: Real>(
             full
         };
         let [eq, et] = polys.allow[k];
-        let (ad, aq, at) = (eq + tiny * full[0], eq + tiny * full[1], et + tiny * full[2]);
+        let (ad, aq, at) = (
+            eq + tiny * full[0],
+            eq + tiny * full[1],
+            et + tiny * full[2],
+        );
         if k == 0 {
-            d_min = c[..=n].iter().fold(T::from_f64(f64::INFINITY), |v, r| v.min(r[0])) - ad;
+            d_min = c[..=n]
+                .iter()
+                .fold(T::from_f64(f64::INFINITY), |v, r| v.min(r[0]))
+                - ad;
         }
         delta[k] = (m[0] + ad) * scale;
         qn[k] = (m[1] + three * aq) * scale;
@@ -412,7 +419,11 @@ pub(super) fn cell_law<T: Real>(k0: &TimeKnot<T>, k1: &TimeKnot<T>) -> Law<T> {
         o: o.map(|v| [v]),
         d1,
         d2,
-        allow: [e, T::from_f64(10.0) * e / h, T::from_f64(80.0) * e / (h * h)],
+        allow: [
+            e,
+            T::from_f64(10.0) * e / h,
+            T::from_f64(80.0) * e / (h * h),
+        ],
     }
 }
 

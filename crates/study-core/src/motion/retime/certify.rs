@@ -129,11 +129,7 @@ struct Inv<T> {
 impl<T: Real> Inv<T> {
     fn new(full: &Scaled<T>, limits: &RetimeLimits<'_, T>) -> Self {
         let inv = |v: T| {
-            if v.is_finite() {
-                T::ONE / v
-            } else {
-                T::ZERO
-            }
+            if v.is_finite() { T::ONE / v } else { T::ZERO }
         };
         let _ = limits;
         Self {
@@ -246,11 +242,7 @@ fn hull_velocity<T: Real>(pl: &PartLaw<T>, b0: &[T; 3], b1: &[T; 3]) -> T {
 }
 
 /// `max_i |P_i|` of an acceleration `a0 u + (a1 - a0) λ u + b0 σ + (b1 - b0) λ σ`.
-fn hull_acceleration<T: Real>(
-    pl: &PartLaw<T>,
-    a: (&[T; 3], &[T; 3]),
-    b: (&[T; 3], &[T; 3]),
-) -> T {
+fn hull_acceleration<T: Real>(pl: &PartLaw<T>, a: (&[T; 3], &[T; 3]), b: (&[T; 3], &[T; 3])) -> T {
     let da = [0, 1, 2].map(|k| a.1[k] - a.0[k]);
     let db = [0, 1, 2].map(|k| b.1[k] - b.0[k]);
     let sq = (0..14).fold(T::ZERO, |m, i| {
@@ -304,9 +296,8 @@ fn part_bound<T: Real>(
             }
             if inv.l[3] > T::ZERO {
                 let h = hull_acceleration(pl, (&a0, &a1), (&b0, &b1)) * grow;
-                let e = c * (x4 * pl.sup_u + x3 * pl.sup_s)
-                    + big(&a0, &a1) * au
-                    + big(&b0, &b1) * as_;
+                let e =
+                    c * (x4 * pl.sup_u + x3 * pl.sup_s) + big(&a0, &a1) * au + big(&b0, &b1) * as_;
                 out[3] = out[3].max((h + e) * inv.l[3]);
             }
         };
@@ -414,15 +405,7 @@ pub(super) fn certify_cell<T: Real>(
         }
         let pl = part_law(&law, &allow, part.th[0], part.th[1]);
         let bound_with = |pb: &PathBounds<T>| {
-            part_bound(
-                &part.ends[0],
-                &part.ends[1],
-                &pl,
-                pb,
-                &inv,
-                limits,
-                &allow,
-            )
+            part_bound(&part.ends[0], &part.ends[1], &pl, pb, &inv, limits, &allow)
         };
         let fits = |b: &[T; 4]| pl.increasing && b.iter().all(|v| *v <= accept);
         // The parent's path bounds hold on this part's range too; the part's own are tighter.

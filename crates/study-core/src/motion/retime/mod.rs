@@ -20,7 +20,7 @@
 //! `ω' = vee(skew(R'' Rᵀ))` (`R'' Rᵀ = [ω'] + [ω]²`, and `[ω]²` is symmetric).
 //!
 //! # The time-optimal profile (phase plane)
-//! On a grid of the path parameter (`cells_per_piece` cells in every Bézier piece, so that
+//! On a grid of the path parameter ([`cells_per_piece`] cells in every Bézier piece, so that
 //! every knot `t_i` is a grid node; at a joint of pieces both one-sided derivatives must
 //! hold), a velocity limit bounds `u` directly (`u ≤ (V / |X'|)²`), and an acceleration limit
 //! `|a u + b σ| ≤ A` admits at a given `u` the interval of `σ` where the quadratic
@@ -45,34 +45,42 @@
 //! and `s(τ_k) = t_k` exactly, so the retimed motion passes through every pose at the time of
 //! its knot. Where `σ` jumps (the switches of the bang-bang profile), a C² law must take the
 //! jump over some time: there it leaves the admissible region (by up to about 38 % of the
-//! jump in `s̈`, the overshoot of the quintic). So the law is **verified** on every cell
-//! against the true limits (`samples_per_cell + 1` points, then a golden-section search for the
-//! largest ratio of a quantity to its limit around every sampled local maximum within 3 % of a
-//! limit, and around every pair of samples whose second differences leave room for a rise
-//! above the accepted fraction between them), and where a cell
-//! exceeds `1 - 2^-12` of a velocity (or an acceleration) limit, the fraction of the velocity
-//! (or acceleration) limits used for the profile at its nodes (and, past a 2 % excess, at their
-//! neighbours) is lowered by a little more than the excess, and the profile is computed again
-//! (cells whose law did not change are not verified again). The profile is computed with
-//! `1 - 2^-8` of the limits to begin with, so the verified law keeps a margin.
+//! jump in `s̈`, the overshoot of the quintic). So the law is **certified** on every cell
+//! against the true limits (`retime/certify.rs`): upper bounds of every limited quantity over the
+//! whole cell, from the jets of eq. (7) at the ends of parts of the cell, the law's exact
+//! Bernstein coefficients, and rigorous bounds of the path's higher derivatives
+//! (`retime/bounds.rs`), the parts halved where a bound is not yet below the limit. Where a cell's
+//! quantities exceed `1 - 2^-12` of a velocity (or an acceleration) limit at a point, the
+//! fraction of the velocity (or acceleration) limits used for the profile at its nodes (and,
+//! past a 2 % excess, at their neighbours) is lowered to bring the excess below the profile's
+//! own fraction, and the profile is computed again (cells whose law did not change are not
+//! certified again); a cell whose certificate does not settle within its budget (2,048 parts,
+//! 16 halvings) is lowered as well, by at least 3 %. The profile is computed with `1 - 2^-8`
+//! of the limits to begin with, so the certified law keeps a margin.
 //!
-//! **What holds**: every cell's quantities are within `1 - 2^-12` of their limits at every
-//! point examined (`samples_per_cell + 1` per cell, default 17, and 16 more around each
-//! sampled hump near a limit), and the law is increasing there. It is a verification on
-//! points, not a certificate by bounds: a limit can be exceeded between the points examined
-//! where a quantity has a feature narrower than the samples. The tests find nothing above
-//! `1 + 10⁻⁹` of a limit on 4,096 points a piece (the corpus and the test motions), nor on 512
-//! points a piece for the 291 random motions of `tests/retime.rs` that build (turns of up to
-//! 2.5 rad between poses, random limits and resolutions) and 1,110 of another seed tried once;
-//! with 8 samples a cell, one of the 291 exceeded an angular-acceleration limit by `2.8·10⁻⁴`
-//! (a narrow hump between samples), hence the default of 16.
+//! **What holds**: every accepted cell's certified upper bounds are within `1 - 2^-12` of
+//! their limits, and its law is proved non-decreasing: the limits hold everywhere on the
+//! retimed motion, not only at points (up to the rounding allowances of the certificate: a
+//! few thousand `ε` relative on the values at points, `ROUNDING ε` of the sizes of the
+//! products in every Bernstein coefficient, as in the quality gate's certificate). A
+//! retiming that finds no certified law within 48 rounds is an error
+//! ([`Error::RetimeInfeasible`]), never an unchecked accept.
+//! [`Retimed::certified_ratios`] gives the certificate's bounds of any cell of any law (a
+//! loaded one too).
 //!
-//! # Cost
-//! Every round evaluates the path's second-order jets at every node twice and verifies the
-//! changed cells (the first round: all of them); retiming a 1,001-pose motion at the default
-//! resolution takes 0.7–1 s, over a thousand times its construction (BENCHMARKS.md,
-//! "Retiming"). Fewer `cells_per_piece` or `samples_per_cell` are faster; fewer cells are
-//! further from time-optimal, fewer samples less safe.
+//! # Resolution and cost
+//! [`RetimeLimits::cells_per_piece`] 0 (the default) takes at least
+//! [`AUTO_MIN_CELLS_PER_PIECE`] (2) cells a piece and at least [`AUTO_MIN_CELLS`] (1,024) in
+//! all, up to [`AUTO_MAX_CELLS_PER_PIECE`] (32) a piece: long motions get 2 cells a piece
+//! (their pieces are short against the variation of their quantities), short ones enough
+//! cells to stay within a few per cent of time-optimal (the corpus tests: at most +3.9 %,
+//! against +2.2 % with 32 cells a piece everywhere). Every round evaluates the path's
+//! second-order jets at every node twice; the certificate costs a few polynomial products a
+//! part and one jet a halving, most cells settling at their first part. Retiming the
+//! benchmark's 1,001-pose motion takes about 25–30 times its construction for the cubic
+//! construction and about 110–150 times for Algorithm 1 (whose C¹ joints and fast-turning
+//! pieces make the profile overshoot at the nodes of 2-cell pieces, so it takes several
+//! rounds of repairs); BENCHMARKS.md, "Retiming".
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
@@ -508,7 +516,6 @@ impl<T: Real> Node<'_, T> {
         }
         lo
     }
-
 }
 
 // ---------------------------------------------------------------------------------------
