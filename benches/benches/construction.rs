@@ -144,7 +144,8 @@ fn summary(sizes: &[usize], rounds: usize) {
 }
 
 /// Retiming (issue 14): the time to retime a motion of `n` poses (both constructions, f64,
-/// the default time-law resolution) against the time to construct it, best of `rounds`.
+/// the default, automatic time-law resolution; every cell certified) against the time to
+/// construct it, best of `rounds`, with the law's cell count.
 fn retime_cost(n: usize, rounds: usize) {
     let data = poses::<f64>(n, SEED);
     let limits = study_core::RetimeLimits {
@@ -157,14 +158,14 @@ fn retime_cost(n: usize, rounds: usize) {
     println!();
     println!("## Retiming a {n}-pose motion (best of {rounds})");
     println!();
-    println!("| construction | construct ms | retime ms | ratio | duration |");
-    println!("| --- | ---: | ---: | ---: | ---: |");
+    println!("| construction | construct ms | retime ms | ratio | duration | cells |");
+    println!("| --- | ---: | ---: | ---: | ---: | ---: |");
     for (name, options) in [
         ("cubic", MotionOptions::default()),
         ("qb", MotionOptions::algorithm1()),
     ] {
         let (mut build, mut retime) = (f64::MAX, f64::MAX);
-        let mut duration = 0.0;
+        let (mut duration, mut cells) = (0.0, 0);
         for _ in 0..rounds {
             let start = Instant::now();
             let m = black_box(MotionSpline::new(&data, None, &options).expect("builds"));
@@ -173,9 +174,10 @@ fn retime_cost(n: usize, rounds: usize) {
             let r = black_box(m.retime(&limits).expect("retimes"));
             retime = retime.min(start.elapsed().as_secs_f64());
             duration = r.duration();
+            cells = r.knots().len() - 1;
         }
         println!(
-            "| {name} | {:.3} | {:.3} | {:.0} | {duration:.3} |",
+            "| {name} | {:.3} | {:.3} | {:.0} | {duration:.3} | {cells} |",
             build * 1e3,
             retime * 1e3,
             retime / build
