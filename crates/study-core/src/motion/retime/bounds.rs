@@ -279,19 +279,28 @@ pub(super) fn path_bounds<T: Real>(
     let mut delta = [T::ZERO; 5];
     let mut qn = [T::ZERO; 5];
     let mut nn = [T::ZERO; 5];
-    let mut cs = polys.hod;
     let mut allow_y = [[T::ZERO; 2]; 5];
     let mut d_min = T::ZERO;
     let mut scale = T::ONE;
     let mut scales = [T::ONE; 5];
     let restricted = s0 > T::ZERO || s1 < T::ONE;
+    // The coefficients on [s0, s1] (copied only when restricted).
+    let mut storage;
+    let cs: &[[[T; 16]; 9]; 5] = if restricted {
+        storage = polys.hod;
+        for (k, c) in storage.iter_mut().enumerate() {
+            restrict(&mut c[..=8 - k], s0, s1);
+        }
+        &storage
+    } else {
+        &polys.hod
+    };
     for k in 0..5 {
         let n = 8 - k;
-        let c = &mut cs[k];
+        let c = &cs[k];
         let parts = [(0, 1), (1, 10), (10, 13), (13, 16)];
         let full = polys.sizes[k];
         let m = if restricted {
-            restrict(&mut c[..=n], s0, s1);
             max_norms(&c[..=n], parts)
         } else {
             full

@@ -704,13 +704,13 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             {
                 continue;
             }
-            let q = grid.cell_piece(k).0;
+            let cell = grid.cell(k, knots);
+            let q = (k / grid.g).min(grid.pieces - 1);
             if cache.as_ref().is_none_or(|c| c.0 != q) {
-                let cell = grid.cell(k, knots);
                 cache = Some((q, PieceCache::new(&cell.b, cell.span, limits)));
             }
             let piece = &cache.as_ref().expect("just set").1;
-            let cert = certify_cell(&grid.cell(k, knots), piece, limits, &full, accept, true)?;
+            let cert = certify_cell(&cell, piece, limits, &full, accept, true)?;
             // A violation at a point is repaired by its size; a bound that did not settle
             // within the budget by what was seen, with room for the next certificate.
             let c = if cert.at_point {
