@@ -33,8 +33,11 @@
 //! follow. Then the classic passes, from the end conditions (`u = 0` at rest, `u = 1` at the
 //! motion's own speed), with the cell's constant `σ = (u_{k+1} - u_k) / 2h` (`du/dt = 2σ`)
 //! admissible at **both** of its nodes: forward the largest `u_{k+1}`, backward the largest
-//! `u_k` up to the forward value (a line through the convex admissible set of the other node:
-//! probes and bisection).
+//! `u_k` up to the forward value (a line through the convex admissible set of the other node,
+//! met in closed form: every limit is a quadratic inequality in `σ` along the line). Where no
+//! `σ` is admissible at both nodes (a cell too coarse for the way the path's derivatives change
+//! across it), the pass takes the extreme `σ` of the first node, and the certificate below
+//! finds the excess and repairs it.
 //!
 //! # The polynomial time law
 //! Between grid nodes the profile has constant `σ`, i.e. `s` is quadratic in `τ`, and the time
@@ -467,6 +470,56 @@ impl<T: Real> Node<'_, T> {
         (ok && lo <= hi).then_some((lo, hi))
     }
 
+    /// The interval of `σ` for which `(u0 + slope σ, σ)` is admissible under the limits `l`
+    /// (`u ≥ 0` too), `None` if empty: in closed form, as every limit is a quadratic
+    /// inequality in `σ` along the line, `|a u0 + (b + slope a) σ| ≤ A` and
+    /// `|b|² (u0 + slope σ) ≤ V²` (the same slack as [`Node::interval`]).
+    fn line_interval(&self, l: &Scaled<T>, u0: T, slope: T) -> Option<(T, T)> {
+        let inf = T::from_f64(f64::INFINITY);
+        // u ≥ 0.
+        let (mut lo, mut hi) = if slope > T::ZERO {
+            (-u0 / slope, inf)
+        } else {
+            (-inf, -u0 / slope)
+        };
+        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
+        let ok = self.for_each_pair(|a, b, point| {
+            let (vl, lim) = if point { (l.v, l.a) } else { (l.w, l.aw) };
+            let bb = dot(b, b);
+            if vl.is_finite() && bb > T::ZERO {
+                // bb (u0 + slope σ) ≤ V² slack.
+                let edge = (vl * vl * slack / bb - u0) / slope;
+                if slope > T::ZERO {
+                    hi = hi.min(edge);
+                } else {
+                    lo = lo.max(edge);
+                }
+            }
+            if lim.is_finite() {
+                let c = a.map(|v| v * u0);
+                let d: [T; 3] = core::array::from_fn(|i| b[i] + slope * a[i]);
+                let dd = dot(&d, &d);
+                if dd == T::ZERO {
+                    if dot(&c, &c).sqrt() > lim {
+                        return false;
+                    }
+                } else {
+                    let cxd = cross(&c, &d);
+                    let disc = dd * lim * lim - dot(&cxd, &cxd);
+                    if !(disc >= T::ZERO) {
+                        return false;
+                    }
+                    let mid = -dot(&c, &d) / dd;
+                    let half = disc.sqrt() / dd;
+                    lo = lo.max(mid - half);
+                    hi = hi.min(mid + half);
+                }
+            }
+            lo <= hi
+        });
+        (ok && lo <= hi).then_some((lo, hi))
+    }
+
     /// The largest admissible `u` (`∞` if nothing bounds it) at which the motion need not
     /// brake harder than `σ ≥ -brake u` (with `brake = 1 / 4h` for the cells `h` at the node:
     /// `u` may fall by at most half across a cell). Without that rule a limit `|a u + b σ| ≤ A`
@@ -802,41 +855,6 @@ fn node_acceleration<T: Real>(a: T, b: T) -> T {
     }
 }
 
-/// The largest (`largest`) or smallest `σ` in `[lo, hi]` where `ok` holds, for an `ok` that
-/// holds on an interval (a line through a convex admissible set): the end itself, or probes
-/// from that end, then bisection; `None` if no probe is admissible.
-fn extreme<T: Real>(lo: T, hi: T, largest: bool, ok: impl Fn(T) -> bool) -> Option<T> {
-    if !(lo <= hi) {
-        return None;
-    }
-    let (start, other) = if largest { (hi, lo) } else { (lo, hi) };
-    if ok(start) {
-        return Some(start);
-    }
-    const PROBES: usize = 16;
-    let mut bad = start;
-    for i in 1..=PROBES {
-        let x = start + (other - start) * (T::from_usize(i) / T::from_usize(PROBES));
-        if ok(x) {
-            let mut good = x;
-            for _ in 0..80 {
-                let mid = (good + bad) * T::HALF;
-                if mid == good || mid == bad {
-                    break;
-                }
-                if ok(mid) {
-                    good = mid;
-                } else {
-                    bad = mid;
-                }
-            }
-            return Some(good);
-        }
-        bad = x;
-    }
-    None
-}
-
 /// The time-optimal profile under the nodes' fractions of the limits, then the Hermite data.
 fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     grid: &Grid<'_, T, M>,
@@ -888,16 +906,12 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
                 if !(s_hi.is_finite() && s_lo.is_finite()) {
                     cap
                 } else {
-                    let admissible = |sg: T| {
-                        let u = u0 + two_h * sg;
-                        u >= T::ZERO
-                            && node
-                                .interval(&l, u)
-                                .is_some_and(|(a, b)| a <= sg && sg <= b)
-                    };
-                    match extreme(s_lo, s_hi, true, admissible) {
-                        Some(sg) => (u0 + two_h * sg).max(T::ZERO).min(cap),
-                        None => (u0 + two_h * hi0).max(T::ZERO).min(cap),
+                    // The largest σ of the window admissible at node k (closed form).
+                    match node.line_interval(&l, u0, two_h) {
+                        Some((a, b)) if s_lo.max(a) <= s_hi.min(b) => {
+                            (u0 + two_h * s_hi.min(b)).max(T::ZERO).min(cap)
+                        }
+                        _ => (u0 + two_h * hi0).max(T::ZERO).min(cap),
                     }
                 }
             }
@@ -930,16 +944,12 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         let s_hi = hi1.min(u1 / two_h);
         let explicit = uf.min((u1 - two_h * lo1).max(T::ZERO));
         knots[k].u = if s_lo.is_finite() && s_hi.is_finite() {
-            let admissible = |sg: T| {
-                let u = u1 - two_h * sg;
-                u >= T::ZERO
-                    && node
-                        .interval(&l, u)
-                        .is_some_and(|(a, b)| a <= sg && sg <= b)
-            };
-            match extreme(s_lo, s_hi, false, admissible) {
-                Some(sg) => (u1 - two_h * sg).max(T::ZERO).min(uf),
-                None => explicit,
+            // The smallest σ of the window admissible at node k (closed form).
+            match node.line_interval(&l, u1, -two_h) {
+                Some((a, b)) if s_lo.max(a) <= s_hi.min(b) => {
+                    (u1 - two_h * s_lo.max(a)).max(T::ZERO).min(uf)
+                }
+                _ => explicit,
             }
         } else {
             explicit
