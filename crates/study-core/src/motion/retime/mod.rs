@@ -80,8 +80,8 @@
 //! against +2.2 % with 32 cells a piece everywhere). Every round evaluates the path's
 //! second-order jets at every node twice; the certificate costs a few polynomial products a
 //! part and one jet a halving, most cells settling at their first part. Retiming the
-//! benchmark's 1,001-pose motion takes about 25–30 times its construction for the cubic
-//! construction and about 110–150 times for Algorithm 1 (whose C¹ joints and fast-turning
+//! benchmark's 1,001-pose motion takes about 25–45 times its construction for the cubic
+//! construction and about 105–130 times for Algorithm 1 (whose C¹ joints and fast-turning
 //! pieces make the profile overshoot at the nodes of 2-cell pieces, so it takes several
 //! rounds of repairs); BENCHMARKS.md, "Retiming".
 //!
