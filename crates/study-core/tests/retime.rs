@@ -943,6 +943,15 @@ fn a_retimed_motion_saves_and_loads() {
     let text = serde_json::to_string(&r).unwrap();
     let back: study_core::RetimedSpline<f64> = serde_json::from_str(&text).unwrap();
     assert_eq!(back.duration(), r.duration());
+    // The loaded law's certificate is the saved one's.
+    for cell in [0, r.knots().len() / 2, r.knots().len() - 2] {
+        let (a, b) = (
+            r.certified_ratios(&robot_limits(), cell).unwrap(),
+            back.certified_ratios(&robot_limits(), cell).unwrap(),
+        );
+        assert_eq!(a, b);
+        assert!(a.iter().all(|v| *v <= 1.0), "{a:?}");
+    }
     for i in 0..=100 {
         let tau = r.duration() * i as f64 / 100.0;
         assert_eq!(back.matrix(tau).unwrap(), r.matrix(tau).unwrap());
