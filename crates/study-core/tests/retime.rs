@@ -310,7 +310,7 @@ fn a_change_of_frames_gives_the_same_time_law() {
             let b = MotionSpline::new(&other, None, &options).unwrap();
             let (ra, rb) = (a.retime(&lim).unwrap(), b.retime(&lim2).unwrap());
             // Equal up to the rounding of the two constructions (and of the decisions it can
-            // tip at the verification's threshold).
+            // tip at the certificate's threshold).
             let rel = (ra.duration() - rb.duration()).abs() / ra.duration();
             assert!(rel < 1e-8, "{name}: {} vs {}", ra.duration(), rb.duration());
             for (x, y) in ra.knots().iter().zip(rb.knots()) {
@@ -621,7 +621,7 @@ fn f32_retiming_respects_the_limits() {
             ..robot_limits()
         })
         .unwrap();
-    // The repairs of the f32 law tip differently at the verification's threshold.
+    // The repairs of the f32 law tip differently at the certificate's threshold.
     let rel = (r.duration() as f64 / r64.duration() - 1.0).abs();
     assert!(rel < 1e-2, "{} vs {}", r.duration(), r64.duration());
     let d = r.duration();

@@ -269,11 +269,11 @@ pub struct TimeKnot<T> {
     /// The fractions of the velocity and acceleration limits used at the node.
     #[cfg_attr(feature = "serde", serde(skip))]
     kappa: [T; 2],
-    /// The factors proposed for `kappa` by the verification of a round.
+    /// The factors proposed for `kappa` by the certificates of a round.
     #[cfg_attr(feature = "serde", serde(skip))]
     proposal: [T; 2],
     /// `ṡ`, `s̈` and the cell's `Δτ` of the previous round, and whether the cell starting
-    /// here passed its verification then.
+    /// here passed its certificate then.
     #[cfg_attr(feature = "serde", serde(skip))]
     old: [T; 3],
     #[cfg_attr(feature = "serde", serde(skip))]
@@ -687,12 +687,12 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
 /// hold at least [`time_knot_count`] knots; the time law is written into its first that many
 /// and returned.
 ///
-/// See the [module documentation](self) for the method and what it verifies.
+/// See the [module documentation](self) for the method and what it certifies.
 ///
 /// # Errors
 /// [`Error::InvalidLimits`], [`Error::CapacityExceeded`], [`Error::RetimeInfeasible`] (an end
 /// at the motion's own speed the limits do not allow, limits that leave the speed unbounded,
-/// or no verified law within 48 rounds of repairs),
+/// or no certified law within 48 rounds of repairs),
 /// [`Error::CurveMeetsExceptionalSpace`].
 pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     motion: &M,
@@ -738,7 +738,7 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             knots[k].old = [knots[k].rate, knots[k].accel, dtau];
         }
         profile(&grid, limits, knots)?;
-        // Verify every cell; where a cell fails, lower the velocity or the acceleration limits
+        // Certify every cell; where a cell fails, lower the velocity or the acceleration limits
         // (whichever it exceeds) used for the profile at its nodes.
         let mut failed = false;
         worst = (T::ZERO, 0);
@@ -837,7 +837,7 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         }
     }
     Err(Error::RetimeInfeasible {
-        reason: "no C2 time law within the limits was found (the limits are exceeded in this cell after every repair)",
+        reason: "no C2 time law certified within the limits was found (the limits are exceeded, or not provably met, in this cell after every repair)",
         parameter: knots[worst.1].t.to_f64(),
     })
 }
