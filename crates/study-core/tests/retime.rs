@@ -310,7 +310,7 @@ fn a_change_of_frames_gives_the_same_time_law() {
             let b = MotionSpline::new(&other, None, &options).unwrap();
             let (ra, rb) = (a.retime(&lim).unwrap(), b.retime(&lim2).unwrap());
             // Equal up to the rounding of the two constructions (and of the decisions it can
-            // tip at the verification's threshold).
+            // tip at the certificate's threshold).
             let rel = (ra.duration() - rb.duration()).abs() / ra.duration();
             assert!(rel < 1e-8, "{name}: {} vs {}", ra.duration(), rb.duration());
             for (x, y) in ra.knots().iter().zip(rb.knots()) {
@@ -527,8 +527,9 @@ fn bad_limits_are_errors() {
         ..robot_limits()
     };
     assert!(matches!(m.retime(&l), Err(Error::InvalidLimits { .. })));
+    // 0 cells a piece: automatic; more than 4096: refused.
     let l = RetimeLimits {
-        cells_per_piece: 0,
+        cells_per_piece: 4097,
         ..robot_limits()
     };
     assert!(matches!(m.retime(&l), Err(Error::InvalidLimits { .. })));
@@ -620,7 +621,7 @@ fn f32_retiming_respects_the_limits() {
             ..robot_limits()
         })
         .unwrap();
-    // The repairs of the f32 law tip differently at the verification's threshold.
+    // The repairs of the f32 law tip differently at the certificate's threshold.
     let rel = (r.duration() as f64 / r64.duration() - 1.0).abs();
     assert!(rel < 1e-2, "{} vs {}", r.duration(), r64.duration());
     let d = r.duration();
@@ -916,8 +917,8 @@ fn cells_have_an_exact_rational_form() {
                 }
                 let tau = ks[cell].time() + th * (ks[cell + 1].time() - ks[cell].time());
                 let [t, _, _] = r.time_law(tau).unwrap();
-                // The piece the cell belongs to (32 cells a piece by default).
-                let q = cell / 32;
+                // The piece the cell belongs to.
+                let q = cell / study_core::motion::retime::cells_per_piece(&m, &robot_limits());
                 let piece = &m.segments()[q / 2].pieces()[q % 2];
                 let want = piece.eval(t);
                 let size = want.iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -942,6 +943,15 @@ fn a_retimed_motion_saves_and_loads() {
     let text = serde_json::to_string(&r).unwrap();
     let back: study_core::RetimedSpline<f64> = serde_json::from_str(&text).unwrap();
     assert_eq!(back.duration(), r.duration());
+    // The loaded law's certificate is the saved one's.
+    for cell in [0, r.knots().len() / 2, r.knots().len() - 2] {
+        let (a, b) = (
+            r.certified_ratios(&robot_limits(), cell).unwrap(),
+            back.certified_ratios(&robot_limits(), cell).unwrap(),
+        );
+        assert_eq!(a, b);
+        assert!(a.iter().all(|v| *v <= 1.0), "{a:?}");
+    }
     for i in 0..=100 {
         let tau = r.duration() * i as f64 / 100.0;
         assert_eq!(back.matrix(tau).unwrap(), r.matrix(tau).unwrap());
@@ -951,4 +961,145 @@ fn a_retimed_motion_saves_and_loads() {
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["knots"].as_array_mut().unwrap().pop();
     assert!(serde_json::from_value::<study_core::RetimedSpline<f64>>(v).is_err());
+}
+
+/// The largest ratios of the four kinds of quantity to their limits on `per_cell + 1` points
+/// of cell `cell`.
+fn cell_samples<M: MotionCurve<f64>, K: AsRef<[TimeKnot<f64>]>>(
+    r: &study_core::Retimed<f64, M, K>,
+    lim: &RetimeLimits<'_, f64>,
+    cell: usize,
+    per_cell: usize,
+) -> [f64; 4] {
+    let points: &[[f64; 3]] = if lim.points.is_empty() {
+        &[[0.0; 3]]
+    } else {
+        lim.points
+    };
+    let inf = f64::INFINITY;
+    let l = [
+        lim.angular_speed.unwrap_or(inf),
+        lim.angular_acceleration.unwrap_or(inf),
+        lim.speed.unwrap_or(inf),
+        lim.acceleration.unwrap_or(inf),
+    ];
+    let ks = r.knots();
+    let (a, b) = (ks[cell].time(), ks[cell + 1].time());
+    let mut worst = [0.0f64; 4];
+    for i in 0..=per_cell {
+        // Inside the cell (its ends belong to two cells; evaluation takes the later one).
+        let th = (i as f64 / per_cell as f64).clamp(1e-12, 1.0 - 1e-12);
+        let tau = a + (b - a) * th;
+        for x in points {
+            let k = r.kinematics(tau, *x).unwrap();
+            let q = [
+                norm(k.angular_velocity),
+                norm(k.angular_acceleration),
+                norm(k.velocity),
+                norm(k.acceleration),
+            ];
+            for j in 0..4 {
+                worst[j] = worst[j].max(q[j] / l[j]);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn certified_bounds_are_above_dense_samples_on_every_cell() {
+    let lim = robot_limits();
+    for (name, m) in corpus() {
+        let r = m.retime(&lim).unwrap();
+        let cells = r.knots().len() - 1;
+        let mut slack = [f64::INFINITY; 4];
+        for cell in 0..cells {
+            let bound = r.certified_ratios(&lim, cell).unwrap();
+            let seen = cell_samples(&r, &lim, cell, 256);
+            for j in 0..4 {
+                assert!(
+                    bound[j] >= seen[j],
+                    "{name} cell {cell}: bound {bound:?} below samples {seen:?}"
+                );
+                assert!(bound[j] <= 1.0, "{name} cell {cell}: {bound:?}");
+                slack[j] = slack[j].min(bound[j] - seen[j]);
+            }
+        }
+        println!(
+            "{name} {:?}: {cells} cells, least slack {slack:?}",
+            m.method()
+        );
+    }
+}
+
+fn cases(default: u32) -> proptest::test_runner::Config {
+    let n = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default);
+    proptest::test_runner::Config {
+        max_global_rejects: n.max(1024),
+        ..proptest::test_runner::Config::with_cases(n)
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(cases(64))]
+
+    /// Random motions (both constructions, turns of up to 2 rad between poses), random limits
+    /// and coarse resolutions: on every cell of every accepted retiming the certified bound of
+    /// every quantity is at least its largest value on 65 points of the cell, and within the
+    /// limit.
+    #[test]
+    fn certified_bounds_are_above_samples_on_random_motions(
+        steps in proptest::collection::vec(
+            (-0.5f64..0.5, -0.5f64..0.5, 0.2f64..1.2, 0.0f64..2.0, -0.5f64..0.5, -0.5f64..0.5, -0.15f64..0.15),
+            2..6,
+        ),
+        lim in (0.2f64..2.2, 0.2f64..5.2, 0.1f64..1.1, 0.1f64..3.1),
+        mask in 1u8..16,
+        point in (-0.5f64..0.5, -0.5f64..0.5, -0.5f64..0.5),
+        with_point in proptest::bool::ANY,
+        qb in proptest::bool::ANY,
+        cells in 1usize..6,
+    ) {
+        let mut pose = Displacement::identity();
+        let mut poses = vec![pose];
+        for (ax, ay, az, angle, px, py, pz) in steps {
+            let step = Displacement::from_axis_angle([ax, ay, az], angle, [px, py, pz]).unwrap();
+            pose = pose * step;
+            poses.push(pose);
+        }
+        let options = if qb { MotionOptions::algorithm1() } else { MotionOptions::default() };
+        let Ok(m) = MotionSpline::new(&poses, None, &options) else {
+            return Ok(());
+        };
+        let points = [[point.0, point.1, point.2]];
+        let pick = |bit: u8, v: f64| (mask & bit != 0).then_some(v);
+        let lim = RetimeLimits {
+            angular_speed: pick(1, lim.0),
+            angular_acceleration: pick(2, lim.1),
+            speed: pick(4, lim.2),
+            acceleration: pick(8, lim.3),
+            points: if with_point { &points } else { &[] },
+            cells_per_piece: cells,
+            ..RetimeLimits::default()
+        };
+        let r = match m.retime(&lim) {
+            Ok(r) => r,
+            Err(Error::RetimeInfeasible { .. }) => return Ok(()),
+            Err(e) => panic!("{e}"),
+        };
+        for cell in 0..r.knots().len() - 1 {
+            let bound = r.certified_ratios(&lim, cell).unwrap();
+            let seen = cell_samples(&r, &lim, cell, 64);
+            for j in 0..4 {
+                proptest::prop_assert!(
+                    bound[j] >= seen[j],
+                    "cell {cell}: bound {bound:?} below samples {seen:?}"
+                );
+                proptest::prop_assert!(bound[j] <= 1.0, "cell {cell}: {bound:?}");
+            }
+        }
+    }
 }

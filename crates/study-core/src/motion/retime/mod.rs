@@ -20,7 +20,7 @@
 //! `ω' = vee(skew(R'' Rᵀ))` (`R'' Rᵀ = [ω'] + [ω]²`, and `[ω]²` is symmetric).
 //!
 //! # The time-optimal profile (phase plane)
-//! On a grid of the path parameter (`cells_per_piece` cells in every Bézier piece, so that
+//! On a grid of the path parameter ([`cells_per_piece`] cells in every Bézier piece, so that
 //! every knot `t_i` is a grid node; at a joint of pieces both one-sided derivatives must
 //! hold), a velocity limit bounds `u` directly (`u ≤ (V / |X'|)²`), and an acceleration limit
 //! `|a u + b σ| ≤ A` admits at a given `u` the interval of `σ` where the quadratic
@@ -33,8 +33,11 @@
 //! follow. Then the classic passes, from the end conditions (`u = 0` at rest, `u = 1` at the
 //! motion's own speed), with the cell's constant `σ = (u_{k+1} - u_k) / 2h` (`du/dt = 2σ`)
 //! admissible at **both** of its nodes: forward the largest `u_{k+1}`, backward the largest
-//! `u_k` up to the forward value (a line through the convex admissible set of the other node:
-//! probes and bisection).
+//! `u_k` up to the forward value (a line through the convex admissible set of the other node,
+//! met in closed form: every limit is a quadratic inequality in `σ` along the line). Where no
+//! `σ` is admissible at both nodes (a cell too coarse for the way the path's derivatives change
+//! across it), the pass takes the extreme `σ` of the first node, and the certificate below
+//! finds the excess and repairs it.
 //!
 //! # The polynomial time law
 //! Between grid nodes the profile has constant `σ`, i.e. `s` is quadratic in `τ`, and the time
@@ -45,34 +48,42 @@
 //! and `s(τ_k) = t_k` exactly, so the retimed motion passes through every pose at the time of
 //! its knot. Where `σ` jumps (the switches of the bang-bang profile), a C² law must take the
 //! jump over some time: there it leaves the admissible region (by up to about 38 % of the
-//! jump in `s̈`, the overshoot of the quintic). So the law is **verified** on every cell
-//! against the true limits (`samples_per_cell + 1` points, then a golden-section search for the
-//! largest ratio of a quantity to its limit around every sampled local maximum within 3 % of a
-//! limit, and around every pair of samples whose second differences leave room for a rise
-//! above the accepted fraction between them), and where a cell
-//! exceeds `1 - 2^-12` of a velocity (or an acceleration) limit, the fraction of the velocity
-//! (or acceleration) limits used for the profile at its nodes (and, past a 2 % excess, at their
-//! neighbours) is lowered by a little more than the excess, and the profile is computed again
-//! (cells whose law did not change are not verified again). The profile is computed with
-//! `1 - 2^-8` of the limits to begin with, so the verified law keeps a margin.
+//! jump in `s̈`, the overshoot of the quintic). So the law is **certified** on every cell
+//! against the true limits (`retime/certify.rs`): upper bounds of every limited quantity over the
+//! whole cell, from the jets of eq. (7) at the ends of parts of the cell, the law's exact
+//! Bernstein coefficients, and rigorous bounds of the path's higher derivatives
+//! (`retime/bounds.rs`), the parts halved where a bound is not yet below the limit. Where a cell's
+//! quantities exceed `1 - 2^-12` of a velocity (or an acceleration) limit at a point, the
+//! fraction of the velocity (or acceleration) limits used for the profile at its nodes (and,
+//! past a 2 % excess, at their neighbours) is lowered to bring the excess below the profile's
+//! own fraction, and the profile is computed again (cells whose law did not change are not
+//! certified again); a cell whose certificate does not settle within its budget (2,048 parts,
+//! 16 halvings) is lowered as well, by at least 3 %. The profile is computed with `1 - 2^-8`
+//! of the limits to begin with, so the certified law keeps a margin.
 //!
-//! **What holds**: every cell's quantities are within `1 - 2^-12` of their limits at every
-//! point examined (`samples_per_cell + 1` per cell, default 17, and 16 more around each
-//! sampled hump near a limit), and the law is increasing there. It is a verification on
-//! points, not a certificate by bounds: a limit can be exceeded between the points examined
-//! where a quantity has a feature narrower than the samples. The tests find nothing above
-//! `1 + 10⁻⁹` of a limit on 4,096 points a piece (the corpus and the test motions), nor on 512
-//! points a piece for the 291 random motions of `tests/retime.rs` that build (turns of up to
-//! 2.5 rad between poses, random limits and resolutions) and 1,110 of another seed tried once;
-//! with 8 samples a cell, one of the 291 exceeded an angular-acceleration limit by `2.8·10⁻⁴`
-//! (a narrow hump between samples), hence the default of 16.
+//! **What holds**: every accepted cell's certified upper bounds are within `1 - 2^-12` of
+//! their limits, and its law is proved non-decreasing: the limits hold everywhere on the
+//! retimed motion, not only at points (up to the rounding allowances of the certificate: a
+//! few thousand `ε` relative on the values at points, `ROUNDING ε` of the sizes of the
+//! products in every Bernstein coefficient, as in the quality gate's certificate). A
+//! retiming that finds no certified law within 48 rounds is an error
+//! ([`Error::RetimeInfeasible`]), never an unchecked accept.
+//! [`Retimed::certified_ratios`] gives the certificate's bounds of any cell of any law (a
+//! loaded one too).
 //!
-//! # Cost
-//! Every round evaluates the path's second-order jets at every node twice and verifies the
-//! changed cells (the first round: all of them); retiming a 1,001-pose motion at the default
-//! resolution takes 0.7–1 s, over a thousand times its construction (BENCHMARKS.md,
-//! "Retiming"). Fewer `cells_per_piece` or `samples_per_cell` are faster; fewer cells are
-//! further from time-optimal, fewer samples less safe.
+//! # Resolution and cost
+//! [`RetimeLimits::cells_per_piece`] 0 (the default) takes at least
+//! [`AUTO_MIN_CELLS_PER_PIECE`] (2) cells a piece and at least [`AUTO_MIN_CELLS`] (1,024) in
+//! all, up to [`AUTO_MAX_CELLS_PER_PIECE`] (32) a piece: long motions get 2 cells a piece
+//! (their pieces are short against the variation of their quantities), short ones enough
+//! cells to stay within a few per cent of time-optimal (the corpus tests: at most +3.9 %,
+//! against +2.2 % with 32 cells a piece everywhere). Every round evaluates the path's
+//! second-order jets at every node twice; the certificate costs a few polynomial products a
+//! part and one jet a halving, most cells settling at their first part. Retiming the
+//! benchmark's 1,001-pose motion takes about 25–45 times its construction for the cubic
+//! construction and about 105–130 times for Algorithm 1 (whose C¹ joints and fast-turning
+//! pieces make the profile overshoot at the nodes of 2-cell pieces, so it takes several
+//! rounds of repairs); BENCHMARKS.md, "Retiming".
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
@@ -86,10 +97,13 @@ use crate::geometry::quartic::BINOM4;
 use crate::{Displacement, Error, MotionCurve, Real, Result, Twist};
 use core::marker::PhantomData;
 
+mod bounds;
+mod certify;
 mod jet;
 mod reparametrize;
 mod retimed;
 
+use certify::*;
 use jet::*;
 
 #[cfg(feature = "alloc")]
@@ -101,19 +115,20 @@ pub use retimed::{OwnedRetimed, RetimedSpline, retime};
 
 /// The profile is computed with this fraction of every limit (`1 - 2^-8`).
 const PROFILE_FRACTION: f64 = 1.0 - 1.0 / 256.0;
-/// A cell is accepted while every quantity examined stays within this fraction of its limit
-/// (`1 - 2^-12`).
+/// A cell is accepted while the certified upper bound of every quantity stays within this
+/// fraction of its limit (`1 - 2^-12`).
 const ACCEPT_FRACTION: f64 = 1.0 - 1.0 / 4096.0;
-/// Cells whose sampled largest ratio exceeds this are searched for their largest ratio.
-const SEARCH_FROM: f64 = 0.97;
-/// Golden-section steps of that search.
-const SEARCH_STEPS: usize = 14;
-/// Rounds of verification and repair before the retiming gives up.
+/// Rounds of certification and repair before the retiming gives up.
 const MAX_ROUNDS: usize = 48;
+/// The automatic resolution ([`RetimeLimits::cells_per_piece`] 0): at least this many cells a
+/// Bézier piece ...
+pub const AUTO_MIN_CELLS_PER_PIECE: usize = 2;
+/// ... and at least this many cells in all (up to [`AUTO_MAX_CELLS_PER_PIECE`] a piece).
+pub const AUTO_MIN_CELLS: usize = 1024;
+/// The most cells a piece the automatic resolution takes.
+pub const AUTO_MAX_CELLS_PER_PIECE: usize = 32;
 /// The largest `cells_per_piece`.
 pub const MAX_CELLS_PER_PIECE: usize = 4096;
-/// The largest `samples_per_cell`.
-pub const MAX_SAMPLES_PER_CELL: usize = 64;
 
 /// What the retimed motion does at an end of its time range.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -147,12 +162,12 @@ pub struct RetimeLimits<'a, T> {
     pub start: Boundary,
     /// The end: at rest (default) or at the motion's own speed.
     pub end: Boundary,
-    /// Grid cells (and time-law pieces) in every Bézier piece of the motion (default 32,
-    /// at most [`MAX_CELLS_PER_PIECE`]): more is closer to time-optimal and slower.
+    /// Grid cells (and time-law pieces) in every Bézier piece of the motion, at most
+    /// [`MAX_CELLS_PER_PIECE`]; 0 (the default): automatic, at least
+    /// [`AUTO_MIN_CELLS_PER_PIECE`] a piece and at least [`AUTO_MIN_CELLS`] in all, up to
+    /// [`AUTO_MAX_CELLS_PER_PIECE`] a piece ([`cells_per_piece`]). More cells are closer to
+    /// time-optimal and slower.
     pub cells_per_piece: usize,
-    /// Points examined per cell by the verification (default 16, from 2 to
-    /// [`MAX_SAMPLES_PER_CELL`]).
-    pub samples_per_cell: usize,
 }
 
 impl<T: Real> Default for RetimeLimits<'_, T> {
@@ -165,8 +180,7 @@ impl<T: Real> Default for RetimeLimits<'_, T> {
             points: &[],
             start: Boundary::Rest,
             end: Boundary::Rest,
-            cells_per_piece: 32,
-            samples_per_cell: 16,
+            cells_per_piece: 0,
         }
     }
 }
@@ -198,14 +212,9 @@ impl<T: Real> RetimeLimits<'_, T> {
                 reason: "the limited body points must be finite",
             });
         }
-        if self.cells_per_piece == 0 || self.cells_per_piece > MAX_CELLS_PER_PIECE {
+        if self.cells_per_piece > MAX_CELLS_PER_PIECE {
             return Err(Error::InvalidLimits {
-                reason: "cells_per_piece must be between 1 and 4096",
-            });
-        }
-        if self.samples_per_cell < 2 || self.samples_per_cell > MAX_SAMPLES_PER_CELL {
-            return Err(Error::InvalidLimits {
-                reason: "samples_per_cell must be between 2 and 64",
+                reason: "cells_per_piece must be at most 4096 (0: automatic)",
             });
         }
         Ok(())
@@ -260,15 +269,19 @@ pub struct TimeKnot<T> {
     /// The fractions of the velocity and acceleration limits used at the node.
     #[cfg_attr(feature = "serde", serde(skip))]
     kappa: [T; 2],
-    /// The factors proposed for `kappa` by the verification of a round.
+    /// The factors proposed for `kappa` by the certificates of a round.
     #[cfg_attr(feature = "serde", serde(skip))]
     proposal: [T; 2],
     /// `ṡ`, `s̈` and the cell's `Δτ` of the previous round, and whether the cell starting
-    /// here passed its verification then.
+    /// here passed its certificate then.
     #[cfg_attr(feature = "serde", serde(skip))]
     old: [T; 3],
     #[cfg_attr(feature = "serde", serde(skip))]
     passed: bool,
+    /// The node's largest admissible `u` and the fractions it was found for (a cache across
+    /// rounds: it depends on nothing else).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    cap: [T; 3],
 }
 
 impl<T: Real> TimeKnot<T> {
@@ -299,14 +312,32 @@ impl<T: Real> TimeKnot<T> {
     }
 }
 
-/// The number of [`TimeKnot`]s a retiming of `motion` writes: `cells_per_piece` for every
+/// The cells a Bézier piece of a retiming of `motion` under `limits` takes: `cells_per_piece`
+/// if given, else `max(AUTO_MIN_CELLS_PER_PIECE, ⌈AUTO_MIN_CELLS / pieces⌉)`, at most
+/// `AUTO_MAX_CELLS_PER_PIECE` (2 a piece for a motion of 128 pieces or more, 32 a piece for
+/// one of 8 pieces or fewer).
+#[must_use]
+pub fn cells_per_piece<T: Real, M: MotionCurve<T> + ?Sized>(
+    motion: &M,
+    limits: &RetimeLimits<'_, T>,
+) -> usize {
+    if limits.cells_per_piece > 0 {
+        return limits.cells_per_piece;
+    }
+    let pieces = (2 * motion.segments().len()).max(1);
+    AUTO_MIN_CELLS
+        .div_ceil(pieces)
+        .clamp(AUTO_MIN_CELLS_PER_PIECE, AUTO_MAX_CELLS_PER_PIECE)
+}
+
+/// The number of [`TimeKnot`]s a retiming of `motion` writes: [`cells_per_piece`] for every
 /// Bézier piece (two a segment), and one.
 #[must_use]
 pub fn time_knot_count<T: Real, M: MotionCurve<T> + ?Sized>(
     motion: &M,
     limits: &RetimeLimits<'_, T>,
 ) -> usize {
-    2 * motion.segments().len() * limits.cells_per_piece.max(1) + 1
+    2 * motion.segments().len() * cells_per_piece(motion, limits) + 1
 }
 
 /// The velocities and accelerations of a retimed motion at one time (in the fixed frame).
@@ -439,6 +470,56 @@ impl<T: Real> Node<'_, T> {
         (ok && lo <= hi).then_some((lo, hi))
     }
 
+    /// The interval of `σ` for which `(u0 + slope σ, σ)` is admissible under the limits `l`
+    /// (`u ≥ 0` too), `None` if empty: in closed form, as every limit is a quadratic
+    /// inequality in `σ` along the line, `|a u0 + (b + slope a) σ| ≤ A` and
+    /// `|b|² (u0 + slope σ) ≤ V²` (the same slack as [`Node::interval`]).
+    fn line_interval(&self, l: &Scaled<T>, u0: T, slope: T) -> Option<(T, T)> {
+        let inf = T::from_f64(f64::INFINITY);
+        // u ≥ 0.
+        let (mut lo, mut hi) = if slope > T::ZERO {
+            (-u0 / slope, inf)
+        } else {
+            (-inf, -u0 / slope)
+        };
+        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
+        let ok = self.for_each_pair(|a, b, point| {
+            let (vl, lim) = if point { (l.v, l.a) } else { (l.w, l.aw) };
+            let bb = dot(b, b);
+            if vl.is_finite() && bb > T::ZERO {
+                // bb (u0 + slope σ) ≤ V² slack.
+                let edge = (vl * vl * slack / bb - u0) / slope;
+                if slope > T::ZERO {
+                    hi = hi.min(edge);
+                } else {
+                    lo = lo.max(edge);
+                }
+            }
+            if lim.is_finite() {
+                let c = a.map(|v| v * u0);
+                let d: [T; 3] = core::array::from_fn(|i| b[i] + slope * a[i]);
+                let dd = dot(&d, &d);
+                if dd == T::ZERO {
+                    if dot(&c, &c).sqrt() > lim {
+                        return false;
+                    }
+                } else {
+                    let cxd = cross(&c, &d);
+                    let disc = dd * lim * lim - dot(&cxd, &cxd);
+                    if !(disc >= T::ZERO) {
+                        return false;
+                    }
+                    let mid = -dot(&c, &d) / dd;
+                    let half = disc.sqrt() / dd;
+                    lo = lo.max(mid - half);
+                    hi = hi.min(mid + half);
+                }
+            }
+            lo <= hi
+        });
+        (ok && lo <= hi).then_some((lo, hi))
+    }
+
     /// The largest admissible `u` (`∞` if nothing bounds it) at which the motion need not
     /// brake harder than `σ ≥ -brake u` (with `brake = 1 / 4h` for the cells `h` at the node:
     /// `u` may fall by at most half across a cell). Without that rule a limit `|a u + b σ| ≤ A`
@@ -487,23 +568,6 @@ impl<T: Real> Node<'_, T> {
             }
         }
         lo
-    }
-
-    /// The largest ratios of a velocity and of an acceleration of the retimed motion to
-    /// their limits at `(ṡ, σ)`.
-    fn ratio(&self, l: &Scaled<T>, rate: T, sigma: T) -> [T; 2] {
-        let u = rate * rate;
-        let mut r = [T::ZERO; 2];
-        let norm = |v: [T; 3]| dot(&v, &v).sqrt();
-        self.for_each_pair(|a, b, point| {
-            let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
-            let v = norm(*b) * rate;
-            let acc = norm([0, 1, 2].map(|k| a[k] * u + b[k] * sigma));
-            r[0] = r[0].max(v / vl);
-            r[1] = r[1].max(acc / al);
-            true
-        });
-        r
     }
 }
 
@@ -598,6 +662,19 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         })
     }
 
+    /// Cell `k` of the law `knots` for its certificate.
+    fn cell<'a>(&self, k: usize, knots: &'a [TimeKnot<T>]) -> CellData<'a, T> {
+        let (q, b, a, e) = self.cell_piece(k);
+        CellData {
+            k0: &knots[k],
+            k1: &knots[k + 1],
+            b,
+            a,
+            span: e - a,
+            segment: q / 2,
+        }
+    }
+
     /// The Bézier piece of cell `k`: its points and interval.
     fn cell_piece(&self, k: usize) -> (usize, [[T; 8]; 5], T, T) {
         let q = (k / self.g).min(self.pieces - 1);
@@ -606,33 +683,16 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     }
 }
 
-/// The data of the point `t` of a cell of piece `q` (Bézier points `b` over `[a, e]`): one
-/// side, the cell's piece.
-fn inside<'p, T: Real>(
-    piece: &(usize, [[T; 8]; 5], T, T),
-    t: T,
-    lim: &RetimeLimits<'p, T>,
-) -> Result<Node<'p, T>> {
-    let (q, b, a, e) = piece;
-    let j = jet_at(b, *e - *a, (t - *a) / (*e - *a))
-        .ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
-    Ok(Node {
-        sides: [Some(j), None],
-        points: lim.points,
-        use_points: lim.has_points(),
-    })
-}
-
 /// Retime `motion` under `limits` into the caller's storage (no allocation): `knots` must
 /// hold at least [`time_knot_count`] knots; the time law is written into its first that many
 /// and returned.
 ///
-/// See the [module documentation](self) for the method and what it verifies.
+/// See the [module documentation](self) for the method and what it certifies.
 ///
 /// # Errors
 /// [`Error::InvalidLimits`], [`Error::CapacityExceeded`], [`Error::RetimeInfeasible`] (an end
 /// at the motion's own speed the limits do not allow, limits that leave the speed unbounded,
-/// or no verified law within 48 rounds of repairs),
+/// or no certified law within 48 rounds of repairs),
 /// [`Error::CurveMeetsExceptionalSpace`].
 pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     motion: &M,
@@ -654,7 +714,7 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     let knots = &mut knots[..n];
     let grid = Grid {
         motion,
-        g: limits.cells_per_piece,
+        g: cells_per_piece(motion, limits),
         pieces,
         _t: PhantomData,
     };
@@ -678,13 +738,14 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             knots[k].old = [knots[k].rate, knots[k].accel, dtau];
         }
         profile(&grid, limits, knots)?;
-        // Verify every cell; where a cell fails, lower the velocity or the acceleration limits
+        // Certify every cell; where a cell fails, lower the velocity or the acceleration limits
         // (whichever it exceeds) used for the profile at its nodes.
         let mut failed = false;
         worst = (T::ZERO, 0);
         for kn in knots.iter_mut() {
             kn.proposal = [T::ONE; 2];
         }
+        let mut cache: Option<(usize, PieceCache<T>)> = None;
         for k in 0..n - 1 {
             // A cell that passed and whose law did not change passes again.
             let same =
@@ -696,7 +757,34 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             {
                 continue;
             }
-            let r = verify_cell(&grid, limits, &full, knots, k)?;
+            let cell = grid.cell(k, knots);
+            let q = (k / grid.g).min(grid.pieces - 1);
+            if cache.as_ref().is_none_or(|c| c.0 != q) {
+                cache = Some((q, PieceCache::new(&cell.b, cell.span, limits)));
+            }
+            let piece = &cache.as_ref().expect("just set").1;
+            let cert = certify_cell(&cell, piece, limits, &full, accept, true)?;
+            // A violation at a point is repaired by its size; a bound that did not settle
+            // within the budget by what was seen, with room for the next certificate.
+            let c = if cert.at_point {
+                cert.ratio
+            } else {
+                // (A slower law has smaller derivatives, and so smaller remainders.)
+                let room = T::ONE - T::from_f64(1.0 / 1024.0);
+                let least = accept * T::from_f64(1.02);
+                core::array::from_fn(|i| {
+                    if cert.ratio[i] > accept {
+                        (cert.seen[i] / room).max(least)
+                    } else {
+                        cert.ratio[i]
+                    }
+                })
+            };
+            let r = [c[0].max(c[2]), c[1].max(c[3])];
+            // A cell that failed before and whose law the repair did not change (the nodes'
+            // speeds were held by something else than the fraction lowered: a brake cap, a
+            // neighbour) is repaired more widely: both fractions, the neighbours too.
+            let stuck = !knots[k].passed && same(k) && same(k + 1);
             knots[k].passed = r[0] <= accept && r[1] <= accept;
             for (which, r) in r.into_iter().enumerate() {
                 if r > worst.0 {
@@ -710,7 +798,13 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
                 // with the acceleration fraction: lower it by a little more than the excess,
                 // and the neighbours' too where the excess is large (a switch of the profile
                 // the C² law cannot follow).
-                let f = if r.is_finite() { accept / r } else { T::HALF };
+                // (To the profile's own fraction of the limit, so that the next certificate
+                // has room and settles at a shallow depth.)
+                let f = if r.is_finite() {
+                    T::from_f64(PROFILE_FRACTION) / r
+                } else {
+                    T::HALF
+                };
                 let f = (f * f.sqrt()).min(T::from_f64(0.999)).max(T::HALF);
                 let mut propose = |i: usize, v: T| {
                     if let Some(kn) = knots.get_mut(i) {
@@ -726,6 +820,13 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
                     }
                     propose(k + 2, g);
                 }
+                if stuck {
+                    for i in k.saturating_sub(1)..k + 3 {
+                        if let Some(kn) = knots.get_mut(i) {
+                            kn.proposal = [kn.proposal[0].min(f), kn.proposal[1].min(f)];
+                        }
+                    }
+                }
             }
         }
         for kn in knots.iter_mut() {
@@ -736,7 +837,7 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         }
     }
     Err(Error::RetimeInfeasible {
-        reason: "no C2 time law within the limits was found (the limits are exceeded in this cell after every repair)",
+        reason: "no C2 time law certified within the limits was found (the limits are exceeded, or not provably met, in this cell after every repair)",
         parameter: knots[worst.1].t.to_f64(),
     })
 }
@@ -752,41 +853,6 @@ fn node_acceleration<T: Real>(a: T, b: T) -> T {
     } else {
         T::ZERO
     }
-}
-
-/// The largest (`largest`) or smallest `σ` in `[lo, hi]` where `ok` holds, for an `ok` that
-/// holds on an interval (a line through a convex admissible set): the end itself, or probes
-/// from that end, then bisection; `None` if no probe is admissible.
-fn extreme<T: Real>(lo: T, hi: T, largest: bool, ok: impl Fn(T) -> bool) -> Option<T> {
-    if !(lo <= hi) {
-        return None;
-    }
-    let (start, other) = if largest { (hi, lo) } else { (lo, hi) };
-    if ok(start) {
-        return Some(start);
-    }
-    const PROBES: usize = 16;
-    let mut bad = start;
-    for i in 1..=PROBES {
-        let x = start + (other - start) * (T::from_usize(i) / T::from_usize(PROBES));
-        if ok(x) {
-            let mut good = x;
-            for _ in 0..64 {
-                let mid = (good + bad) * T::HALF;
-                if mid == good || mid == bad {
-                    break;
-                }
-                if ok(mid) {
-                    good = mid;
-                } else {
-                    bad = mid;
-                }
-            }
-            return Some(good);
-        }
-        bad = x;
-    }
-    None
 }
 
 /// The time-optimal profile under the nodes' fractions of the limits, then the Hermite data.
@@ -812,7 +878,13 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             (Some(p), false) => knots[k].t - knots[p].t,
             (None, _) => knots[1].t - knots[0].t,
         };
-        let cap = node.cap(&l, T::ONE / (T::from_f64(4.0) * h));
+        let cap = if knots[k].cap[1] == knots[k].kappa[0] && knots[k].cap[2] == knots[k].kappa[1] {
+            knots[k].cap[0]
+        } else {
+            let c = node.cap(&l, T::ONE / (T::from_f64(4.0) * h));
+            knots[k].cap = [c, knots[k].kappa[0], knots[k].kappa[1]];
+            c
+        };
         let u = match &prev {
             None => {
                 let u0 = own(limits.start);
@@ -834,16 +906,12 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
                 if !(s_hi.is_finite() && s_lo.is_finite()) {
                     cap
                 } else {
-                    let admissible = |sg: T| {
-                        let u = u0 + two_h * sg;
-                        u >= T::ZERO
-                            && node
-                                .interval(&l, u)
-                                .is_some_and(|(a, b)| a <= sg && sg <= b)
-                    };
-                    match extreme(s_lo, s_hi, true, admissible) {
-                        Some(sg) => (u0 + two_h * sg).max(T::ZERO).min(cap),
-                        None => (u0 + two_h * hi0).max(T::ZERO).min(cap),
+                    // The largest σ of the window admissible at node k (closed form).
+                    match node.line_interval(&l, u0, two_h) {
+                        Some((a, b)) if s_lo.max(a) <= s_hi.min(b) => {
+                            (u0 + two_h * s_hi.min(b)).max(T::ZERO).min(cap)
+                        }
+                        _ => (u0 + two_h * hi0).max(T::ZERO).min(cap),
                     }
                 }
             }
@@ -876,16 +944,12 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         let s_hi = hi1.min(u1 / two_h);
         let explicit = uf.min((u1 - two_h * lo1).max(T::ZERO));
         knots[k].u = if s_lo.is_finite() && s_hi.is_finite() {
-            let admissible = |sg: T| {
-                let u = u1 - two_h * sg;
-                u >= T::ZERO
-                    && node
-                        .interval(&l, u)
-                        .is_some_and(|(a, b)| a <= sg && sg <= b)
-            };
-            match extreme(s_lo, s_hi, false, admissible) {
-                Some(sg) => (u1 - two_h * sg).max(T::ZERO).min(uf),
-                None => explicit,
+            // The smallest σ of the window admissible at node k (closed form).
+            match node.line_interval(&l, u1, -two_h) {
+                Some((a, b)) if s_lo.max(a) <= s_hi.min(b) => {
+                    (u1 - two_h * s_lo.max(a)).max(T::ZERO).min(uf)
+                }
+                _ => explicit,
             }
         } else {
             explicit
@@ -937,101 +1001,6 @@ fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         return Err(Error::Overflow);
     }
     Ok(())
-}
-
-/// The largest ratios of a velocity and of an acceleration to their limits on cell `k` among
-/// the points examined (`∞` where the law is not increasing).
-fn verify_cell<T: Real, M: MotionCurve<T> + ?Sized>(
-    grid: &Grid<'_, T, M>,
-    limits: &RetimeLimits<'_, T>,
-    full: &Scaled<T>,
-    knots: &[TimeKnot<T>],
-    k: usize,
-) -> Result<[T; 2]> {
-    let (k0, k1) = (&knots[k], &knots[k + 1]);
-    let m = limits.samples_per_cell;
-    let inf = T::from_f64(f64::INFINITY);
-    let mut top = [T::ZERO; 2];
-    let piece = grid.cell_piece(k);
-    let mut at = |theta: T| -> Result<T> {
-        let [t, sd, sdd] = hermite(k0, k1, theta);
-        let r = if !(sd >= T::ZERO && t >= k0.t && t <= k1.t) {
-            [inf, inf]
-        } else {
-            inside(&piece, t, limits)?.ratio(full, sd, sdd)
-        };
-        top = [top[0].max(r[0]), top[1].max(r[1])];
-        Ok(r[0].max(r[1]))
-    };
-    // Samples; a golden-section search around every local maximum among them that comes
-    // within `SEARCH_FROM` of a limit (the ratio may have several humps in a cell).
-    let step = T::ONE / T::from_usize(m);
-    let search = |i: usize, at: &mut dyn FnMut(T) -> Result<T>| -> Result<()> {
-        let mut a = (T::from_usize(i) * step - step).max(T::ZERO);
-        let mut b = (T::from_usize(i) * step + step).min(T::ONE);
-        let g = T::from_f64(0.618_033_988_749_894_9);
-        let mut x1 = b - g * (b - a);
-        let mut x2 = a + g * (b - a);
-        let (mut f1, mut f2) = (at(x1)?, at(x2)?);
-        for _ in 0..SEARCH_STEPS {
-            if f1 > f2 {
-                b = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = b - g * (b - a);
-                f1 = at(x1)?;
-            } else {
-                a = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = a + g * (b - a);
-                f2 = at(x2)?;
-            }
-        }
-        Ok(())
-    };
-    // The samples, then a search on every interval between samples where a quadratic through
-    // the neighbouring samples could rise above the accepted fraction (its rise above the
-    // chord is at most an eighth of the second difference; counted four times over), and
-    // around every local maximum that comes within `SEARCH_FROM` of a limit.
-    let mut f = [T::ZERO; MAX_SAMPLES_PER_CELL + 1];
-    for i in 0..=m {
-        f[i] = at(T::from_usize(i) * step)?;
-        if !f[i].is_finite() {
-            return Ok(top);
-        }
-    }
-    let from = T::from_f64(SEARCH_FROM);
-    let accept = T::from_f64(ACCEPT_FRACTION);
-    let second = |i: usize| {
-        if i == 0 || i >= m {
-            T::ZERO
-        } else {
-            (f[i - 1] - T::TWO * f[i] + f[i + 1]).abs()
-        }
-    };
-    let mut searched = [false; MAX_SAMPLES_PER_CELL + 1];
-    for i in 0..=m {
-        let local_max = (i == 0 || f[i] >= f[i - 1]) && (i == m || f[i] >= f[i + 1]);
-        let rise = if i < m {
-            f[i].max(f[i + 1]) + T::HALF * second(i).max(second(i + 1))
-        } else {
-            T::ZERO
-        };
-        // Around sample i (a hump), or on the interval after it (a rise between samples).
-        if local_max && f[i] > from && !searched[i] {
-            searched[i] = true;
-            search(i, &mut at)?;
-        }
-        if i < m && rise > accept && !(searched[i] && searched[i + 1]) {
-            let j = if f[i] >= f[i + 1] { i } else { i + 1 };
-            if !searched[j] {
-                searched[j] = true;
-                search(j, &mut at)?;
-            }
-        }
-    }
-    Ok(top)
 }
 
 #[cfg(test)]

@@ -1,0 +1,499 @@
+//! Rigorous (crude) upper bounds of the path's derivatives on an interval of a Bézier piece,
+//! and of the time law's derivatives on a part of a cell: the constants of the remainder term
+//! of the cell certificate ([`super::certify`]).
+//!
+//! # The path (eq. (7) as polynomials)
+//! With the piece's raw curve `c = p + ε d` (a quartic in the piece's parameter), eq. (7) gives
+//! the pose as `R = Q / D`, `P = 2 T / D`: `D = |p|²`, the nine entries of `Q` quadratic forms
+//! in `p`, the three of `T` bilinear in `p` and `d` (the vector part of the product of `d` and
+//! `p̄` that the kernel's `translation_part` forms; it is unchanged by the projection onto `M6`,
+//! ERRATA section 4, so the raw curve serves). On `[s0, s1]` all are polynomials of degree 8
+//! whose Bernstein coefficients are exact products of the restricted Bézier points; the `k`-th
+//! derivative of each lies in the convex hull of its `k`-th hodograph's coefficients
+//! (`8!/(8-k)! Δ^k`), so their largest norms bound `|D^(k)|`, `‖Q^(k)‖_F`, `|T^(k)|`, and the
+//! smallest coefficient of `D` bounds `D` from below. Leibniz's rule on `D R = Q` gives
+//! `R^(k) = (Q^(k) - Σ_{j≥1} C(k, j) D^(j) R^(k-j)) / D`, so
+//! `r_k = (q_k + Σ C(k, j) δ_j r_{k-j}) / D_min` bounds `‖R^(k)‖_F` (`r_0 = √3`: `R` is a
+//! rotation), and likewise `p_k` bounds `|P^(k)|`; a body point moves by
+//! `|X^(k)| ≤ r_k |x| + p_k`, and with `[ω] = R' Rᵀ` (`‖[ω]‖_F = √2 |ω|`),
+//! `|ω^(k)| ≤ Σ_j C(k, j) r_{j+1} r_{k-j} / √2`. These bounds are coarse (they multiply the
+//! square of a cell's duration in the certificate); what they must be is upper bounds.
+//!
+//! Rounding is paid for as in the quality gate's certificate: every Bernstein coefficient
+//! carries an absolute allowance of `ROUNDING ε` times the sizes of the products it is made of
+//! (of the piece's own Bézier points), doubled for every difference of a hodograph.
+
+use super::*;
+
+/// The rounding allowance in units of `ε` times the sizes of the products a coefficient is
+/// made of (as the certificate of the quality gate).
+const ROUNDING: f64 = 128.0;
+
+/// `C(4, i) C(4, j) / C(8, i + j)`: the weights of the product of two quartics.
+const W44: [[f64; 5]; 5] = {
+    let b4 = [1.0, 4.0, 6.0, 4.0, 1.0];
+    let b8 = [1.0, 8.0, 28.0, 56.0, 70.0, 56.0, 28.0, 8.0, 1.0];
+    let mut w = [[0.0; 5]; 5];
+    let mut i = 0;
+    while i < 5 {
+        let mut j = 0;
+        while j < 5 {
+            w[i][j] = b4[i] * b4[j] / b8[i + j];
+            j += 1;
+        }
+        i += 1;
+    }
+    w
+};
+
+/// `C(4, i) C(3, j) / C(7, i + j)`: the weights of the product of a quartic and a cubic.
+const W43: [[f64; 4]; 5] = {
+    let b4 = [1.0, 4.0, 6.0, 4.0, 1.0];
+    let b3 = [1.0, 3.0, 3.0, 1.0];
+    let b7 = [1.0, 7.0, 21.0, 35.0, 35.0, 21.0, 7.0, 1.0];
+    let mut w = [[0.0; 4]; 5];
+    let mut i = 0;
+    while i < 5 {
+        let mut j = 0;
+        while j < 4 {
+            w[i][j] = b4[i] * b3[j] / b7[i + j];
+            j += 1;
+        }
+        i += 1;
+    }
+    w
+};
+
+/// `8! / (8 - k)!`: the factor of the `k`-th hodograph of a polynomial of degree 8.
+const FALLING8: [f64; 5] = [1.0, 8.0, 56.0, 336.0, 1680.0];
+/// `C(k, j)` for `k ≤ 4`.
+const BINOM: [[f64; 5]; 5] = [
+    [1.0, 0.0, 0.0, 0.0, 0.0],
+    [1.0, 1.0, 0.0, 0.0, 0.0],
+    [1.0, 2.0, 1.0, 0.0, 0.0],
+    [1.0, 3.0, 3.0, 1.0, 0.0],
+    [1.0, 4.0, 6.0, 4.0, 1.0],
+];
+
+/// The Bernstein coefficients `c[..=n]` (degree `n`, over `[0, 1]`, `M` components)
+/// restricted to `[u0, u1]` in place: de Casteljau at `u1` (the left part), then at `u0 / u1`
+/// (the right part of that).
+pub(super) fn restrict<T: Real, const M: usize>(c: &mut [[T; M]], u0: T, u1: T) {
+    let n = c.len() - 1;
+    // Left part at u1: l_k = the first point of level k.
+    for level in 1..=n {
+        for i in (level..=n).rev() {
+            for m in 0..M {
+                c[i][m] = c[i - 1][m] + u1 * (c[i][m] - c[i - 1][m]);
+            }
+        }
+    }
+    let v = if u1 > T::ZERO { u0 / u1 } else { T::ZERO };
+    // Right part at v: r_k = the last point of level n - k.
+    for level in 1..=n {
+        for i in 0..=n - level {
+            for m in 0..M {
+                c[i][m] = c[i][m] + v * (c[i + 1][m] - c[i][m]);
+            }
+        }
+    }
+}
+
+/// The largest Euclidean norm of the coefficients, over the component ranges `parts`.
+fn max_norms<T: Real, const M: usize, const P: usize>(
+    c: &[[T; M]],
+    parts: [(usize, usize); P],
+) -> [T; P] {
+    let mut out = [T::ZERO; P];
+    for row in c {
+        for (o, (a, b)) in out.iter_mut().zip(parts) {
+            *o = o.max(row[a..b].iter().fold(T::ZERO, |s, v| s + *v * *v));
+        }
+    }
+    out.map(|v| v.sqrt())
+}
+
+/// The numerators of eq. (7) on one piece, `[D, Q00..Q22, T0..T2]`, and their derivatives
+/// in the piece's parameter: `hod[k]` holds the `9 - k` Bernstein coefficients of the `k`-th
+/// derivative (`8!/(8-k)! Δ^k`), `allow[k]` the absolute rounding allowances of one of them
+/// (for `D` and the entries of `Q`, and for those of `T`).
+pub(super) struct PiecePolys<T> {
+    hod: [[[T; 16]; 9]; 5],
+    allow: [[T; 2]; 5],
+    /// The largest norms of each order's coefficients (`D`, `Q`, `T`, `N`).
+    sizes: [[T; 4]; 5],
+}
+
+/// The numerator `N = 2 (p'_0 p_v - p_0 p'_v + p_v × p'_v)` of the spatial angular velocity
+/// `ω = N / |p|²` of eq. (7) in the kernel's order of the coordinates (the test below checks
+/// it against the jets), bilinear in `p` and `p'`.
+#[inline(always)]
+fn omega_numerator<T: Real>(p: &[T], dp: &[T]) -> [T; 3] {
+    let two = T::TWO;
+    [
+        two * ((dp[0] * p[1] - p[0] * dp[1]) + (p[2] * dp[3] - p[3] * dp[2])),
+        two * ((dp[0] * p[2] - p[0] * dp[2]) + (p[3] * dp[1] - p[1] * dp[3])),
+        two * ((dp[0] * p[3] - p[0] * dp[3]) + (p[1] * dp[2] - p[2] * dp[1])),
+    ]
+}
+
+/// [`PiecePolys`] of the piece with Bézier points `b`.
+pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
+    let mut c = [[T::ZERO; 16]; 9];
+    let two = T::TWO;
+    // N (degree 7: p of degree 4 times its hodograph of degree 3), elevated to degree 8.
+    let mut nw = [[T::ZERO; 3]; 8];
+    for i in 0..5 {
+        for j in 0..4 {
+            let h: [T; 4] = core::array::from_fn(|k| T::from_f64(4.0) * (b[j + 1][k] - b[j][k]));
+            let w = T::from_f64(W43[i][j]);
+            let v = omega_numerator(&b[i][..4], &h);
+            for k in 0..3 {
+                nw[i + j][k] += w * v[k];
+            }
+        }
+    }
+    for (i, ci) in c.iter_mut().enumerate() {
+        let f = T::from_f64(i as f64 / 8.0);
+        for k in 0..3 {
+            let lo = if i > 0 { nw[i - 1][k] } else { T::ZERO };
+            let hi = if i < 8 { nw[i][k] } else { T::ZERO };
+            ci[13 + k] = f * lo + (T::ONE - f) * hi;
+        }
+    }
+    for i in 0..5 {
+        for j in 0..5 {
+            let (x, y) = (&b[i], &b[j]);
+            let w = T::from_f64(W44[i][j]);
+            let v: [T; 13] = [
+                x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3],
+                x[0] * y[0] + x[1] * y[1] - x[2] * y[2] - x[3] * y[3],
+                two * (x[1] * y[2] + x[0] * y[3]),
+                two * (x[3] * y[1] - x[0] * y[2]),
+                two * (x[1] * y[2] - x[0] * y[3]),
+                x[0] * y[0] - x[1] * y[1] + x[2] * y[2] - x[3] * y[3],
+                two * (x[2] * y[3] + x[0] * y[1]),
+                two * (x[3] * y[1] + x[0] * y[2]),
+                two * (x[2] * y[3] - x[0] * y[1]),
+                x[0] * y[0] - x[1] * y[1] - x[2] * y[2] + x[3] * y[3],
+                (x[1] * y[4] - x[0] * y[5]) + (x[2] * y[7] - x[3] * y[6]),
+                (x[2] * y[4] - x[0] * y[6]) + (x[3] * y[5] - x[1] * y[7]),
+                (x[3] * y[4] - x[0] * y[7]) + (x[1] * y[6] - x[2] * y[5]),
+            ];
+            for (o, v) in c[i + j].iter_mut().zip(v) {
+                *o += w * v;
+            }
+        }
+    }
+    // Only the derivatives of P = 2 T / D matter: P - P_c for a constant P_c, that is T less
+    // P_c D / 2, has the same ones, and without P_c's size (the distance of the fixed frame)
+    // in the bounds of Leibniz's rule. P_c / 2 = T / D of the middle coefficients.
+    let half_pc: [T; 3] = if c[4][0] > T::ZERO {
+        core::array::from_fn(|k| c[4][10 + k] / c[4][0])
+    } else {
+        [T::ZERO; 3]
+    };
+    // Likewise R - R_c (R_c = Q / D of the middle coefficients), so that a body point's
+    // numerator D (X - X_c) = (Q - R_c D) x + 2 (T - P_c D / 2) is as small as its motion.
+    let r_c: [T; 9] = if c[4][0] > T::ZERO {
+        core::array::from_fn(|k| c[4][1 + k] / c[4][0])
+    } else {
+        [T::ZERO; 9]
+    };
+    for ci in c.iter_mut() {
+        for k in 0..3 {
+            ci[10 + k] -= half_pc[k] * ci[0];
+        }
+        for k in 0..9 {
+            ci[1 + k] -= r_c[k] * ci[0];
+        }
+    }
+    let (pp, dd) = piece_sizes(b);
+    let eps = T::EPSILON * T::from_f64(ROUNDING);
+    let shift = half_pc.iter().fold(T::ZERO, |m, v| m + v.abs());
+    // (The shifted entries of Q: their own rounding and that of R_c D, |R_c| ≤ 1 an entry.)
+    let (e_q, e_t) = (
+        eps * pp * pp * T::TWO,
+        eps * pp * (pp + dd) + T::TWO * shift * eps * pp * pp,
+    );
+    let mut hod = [[[T::ZERO; 16]; 9]; 5];
+    let mut allow = [[T::ZERO; 2]; 5];
+    hod[0] = c;
+    allow[0] = [e_q, e_t];
+    let mut diff = c;
+    for k in 1..5 {
+        for i in 0..=8 - k {
+            for m in 0..16 {
+                diff[i][m] = diff[i + 1][m] - diff[i][m];
+            }
+        }
+        let f = T::from_f64(FALLING8[k]);
+        for i in 0..=8 - k {
+            hod[k][i] = diff[i].map(|v| v * f);
+        }
+        let g = T::from_f64(FALLING8[k] * (1u32 << k) as f64);
+        allow[k] = [g * e_q, g * e_t];
+    }
+    let sizes = core::array::from_fn(|k| {
+        max_norms(&hod[k][..=8 - k], [(0, 1), (1, 10), (10, 13), (13, 16)])
+    });
+    PiecePolys { hod, allow, sizes }
+}
+
+/// Upper bounds over an interval of a piece of the derivatives in the motion's parameter `t`:
+/// `w[k] ≥ |ω^(k)|` (`k ≤ 3`) and `x[k] ≥ |X^(k)|` for every limited body point (`k ≤ 4`).
+/// Both are frame-invariant (norms of vectors that rotate with the fixed frame), so a change
+/// of frames changes the certificate's decisions only through rounding.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct PathBounds<T> {
+    pub(super) w: [T; 4],
+    pub(super) x: [T; 5],
+}
+
+/// The sizes of a piece's Bézier points (largest primal and dual norms), for the rounding
+/// allowances.
+pub(super) fn piece_sizes<T: Real>(b: &[[T; 8]; 5]) -> (T, T) {
+    let (mut pp, mut dd) = (T::ZERO, T::ZERO);
+    for bi in b {
+        pp = pp.max(bi[..4].iter().fold(T::ZERO, |s, v| s + *v * *v));
+        dd = dd.max(bi[4..].iter().fold(T::ZERO, |s, v| s + *v * *v));
+    }
+    (pp.sqrt(), dd.sqrt())
+}
+
+/// The bounds of [`PathBounds`] on `[s0, s1] ⊂ [0, 1]` of the piece with numerators `polys`
+/// (`t = a + span s`) for the body points `points` (with `origin`: the moving frame's origin
+/// too); `None` if `|p|²` cannot be bounded away from 0 there.
+pub(super) fn path_bounds<T: Real>(
+    polys: &PiecePolys<T>,
+    s0: T,
+    s1: T,
+    span: T,
+    points: &[[T; 3]],
+    origin: bool,
+) -> Option<PathBounds<T>> {
+    let unit = T::ONE / span;
+    // Restriction rounds too: a few ε of the coefficients' own size.
+    let tiny = T::EPSILON * T::from_f64(32.0);
+    let three = T::from_f64(3.0);
+    let mut delta = [T::ZERO; 5];
+    let mut qn = [T::ZERO; 5];
+    let mut nn = [T::ZERO; 5];
+    let mut allow_y = [[T::ZERO; 2]; 5];
+    let mut d_min = T::ZERO;
+    let mut scale = T::ONE;
+    let mut scales = [T::ONE; 5];
+    let restricted = s0 > T::ZERO || s1 < T::ONE;
+    // The coefficients on [s0, s1] (copied only when restricted).
+    let mut storage;
+    let cs: &[[[T; 16]; 9]; 5] = if restricted {
+        storage = polys.hod;
+        for (k, c) in storage.iter_mut().enumerate() {
+            restrict(&mut c[..=8 - k], s0, s1);
+        }
+        &storage
+    } else {
+        &polys.hod
+    };
+    for k in 0..5 {
+        let n = 8 - k;
+        let c = &cs[k];
+        let parts = [(0, 1), (1, 10), (10, 13), (13, 16)];
+        let full = polys.sizes[k];
+        let m = if restricted {
+            max_norms(&c[..=n], parts)
+        } else {
+            full
+        };
+        let [eq, et] = polys.allow[k];
+        let (ad, aq, at) = (
+            eq + tiny * full[0],
+            eq + tiny * full[1],
+            et + tiny * full[2],
+        );
+        if k == 0 {
+            d_min = c[..=n]
+                .iter()
+                .fold(T::from_f64(f64::INFINITY), |v, r| v.min(r[0]))
+                - ad;
+        }
+        delta[k] = (m[0] + ad) * scale;
+        qn[k] = (m[1] + three * aq) * scale;
+        // N's coefficients are sums of twice as many products as T's, of p and 4 Δp.
+        nn[k] = (m[3] + T::from_f64(16.0) * three.sqrt() * (eq + tiny * full[3])) * scale;
+        allow_y[k] = [three * aq, T::TWO * three.sqrt() * at];
+        scales[k] = scale;
+        scale *= unit;
+    }
+    if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > tiny * delta[0]) {
+        return None;
+    }
+    let grow = T::ONE + T::from_f64(64.0) * T::EPSILON;
+    // Leibniz on D (R - R_c) = Q - R_c D: the derivatives of R.
+    let mut r = [T::ZERO; 5];
+    r[0] = qn[0] / d_min;
+    for k in 1..5 {
+        let mut sr = qn[k];
+        for j in 1..=k {
+            sr += T::from_f64(BINOM[k][j]) * delta[j] * r[k - j];
+        }
+        r[k] = sr / d_min * grow;
+    }
+    // The body points: Leibniz on D (X - X_c) = Y = (Q - R_c D) x + 2 (T - P_c D / 2).
+    let mut x = [T::ZERO; 5];
+    let mut each = |p: &[T; 3]| {
+        let nx = dot(p, p).sqrt();
+        let mut xs = [T::ZERO; 5];
+        for k in 0..5 {
+            let mut top = T::ZERO;
+            for row in &cs[k][..=8 - k] {
+                let y: [T; 3] = core::array::from_fn(|i| {
+                    row[1 + 3 * i] * p[0]
+                        + row[2 + 3 * i] * p[1]
+                        + row[3 + 3 * i] * p[2]
+                        + T::TWO * row[10 + i]
+                });
+                top = top.max(dot(&y, &y));
+            }
+            let mut s = (top.sqrt() + allow_y[k][0] * nx + allow_y[k][1]) * scales[k];
+            for j in 1..=k {
+                s += T::from_f64(BINOM[k][j]) * delta[j] * xs[k - j];
+            }
+            xs[k] = s / d_min * grow;
+            x[k] = x[k].max(xs[k]);
+        }
+    };
+    if origin {
+        each(&[T::ZERO; 3]);
+    }
+    for p in points {
+        each(p);
+    }
+    // ω: from [ω] = R' Rᵀ (‖R‖_F = √3), and from Leibniz on D ω = N (N in t: one more
+    // 1 / span); the smaller of the two.
+    let r0 = three.sqrt();
+    let mut w = [T::ZERO; 4];
+    let mut wn = [T::ZERO; 4];
+    for k in 0..4 {
+        let mut s = T::ZERO;
+        for j in 0..=k {
+            let rk = if k == j { r0 } else { r[k - j] };
+            s += T::from_f64(BINOM[k][j]) * r[j + 1] * rk;
+        }
+        let mut sn = nn[k] * unit;
+        for j in 1..=k {
+            sn += T::from_f64(BINOM[k][j]) * delta[j] * wn[k - j];
+        }
+        wn[k] = sn / d_min;
+        w[k] = (s * T::HALF.sqrt()).min(wn[k]) * grow;
+    }
+    let ok = x.iter().chain(w.iter()).all(|v| v.is_finite());
+    ok.then_some(PathBounds { w, x })
+}
+
+/// The cell's quintic law in Bernstein form: its ordinates relative to `t_k` (in the cell's
+/// local time `θ ∈ [0, 1]`, as [`super::Retimed::cell_bezier`] writes them) and the
+/// coefficients of `ṡ` (degree 4) and `s̈` (degree 3) in `τ`, with the rounding allowances of
+/// the three.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Law<T> {
+    o: [[T; 1]; 6],
+    d1: [[T; 1]; 5],
+    d2: [[T; 1]; 4],
+    allow: [T; 3],
+}
+
+/// The [`Law`] of the cell between `k0` and `k1`.
+pub(super) fn cell_law<T: Real>(k0: &TimeKnot<T>, k1: &TimeKnot<T>) -> Law<T> {
+    let h = k1.tau - k0.tau;
+    let dt = k1.t - k0.t;
+    let (f5, f20) = (T::from_f64(0.2), T::from_f64(0.05));
+    let o = [
+        T::ZERO,
+        h * k0.rate * f5,
+        T::TWO * h * k0.rate * f5 + h * h * k0.accel * f20,
+        dt - T::TWO * h * k1.rate * f5 + h * h * k1.accel_left * f20,
+        dt - h * k1.rate * f5,
+        dt,
+    ];
+    // Each ordinate carries a few roundings of the sizes it is made of; a difference doubles
+    // the allowance, the factors 5 / h and 20 / h² scale it.
+    let size = o.iter().fold(T::ZERO, |m, v| m.max(v.abs())) + k0.t.abs() * T::EPSILON;
+    let e = T::EPSILON * T::from_f64(64.0) * (size + h * (k0.rate + k1.rate));
+    let d1: [[T; 1]; 5] = core::array::from_fn(|i| [T::from_f64(5.0) * (o[i + 1] - o[i]) / h]);
+    let d2: [[T; 1]; 4] = core::array::from_fn(|i| {
+        [T::from_f64(20.0) * ((o[i + 2] - o[i + 1]) - (o[i + 1] - o[i])) / (h * h)]
+    });
+    Law {
+        o: o.map(|v| [v]),
+        d1,
+        d2,
+        allow: [
+            e,
+            T::from_f64(10.0) * e / h,
+            T::from_f64(80.0) * e / (h * h),
+        ],
+    }
+}
+
+/// The law on a part `[θ0, θ1]` in Bernstein form in the part's own local time: `s - t_k`
+/// (degree 5), `ṡ` (degree 4) and `s̈` (degree 3), derivatives in `τ`.
+pub(super) fn law_part<T: Real>(law: &Law<T>, th0: T, th1: T) -> ([T; 6], [T; 5], [T; 4]) {
+    let mut o = law.o;
+    let mut d1 = law.d1;
+    let mut d2 = law.d2;
+    restrict(&mut o, th0, th1);
+    restrict(&mut d1, th0, th1);
+    restrict(&mut d2, th0, th1);
+    (o.map(|v| v[0]), d1.map(|v| v[0]), d2.map(|v| v[0]))
+}
+
+/// The absolute rounding allowances of the law's value and of its first two derivatives.
+pub(super) fn law_allowance<T: Real>(law: &Law<T>) -> [T; 3] {
+    let tiny = T::EPSILON * T::from_f64(32.0);
+    let m = |c: &[[T; 1]]| c.iter().fold(T::ZERO, |m, v| m.max(v[0].abs()));
+    [
+        law.allow[0] + tiny * m(&law.o),
+        law.allow[1] + tiny * m(&law.d1),
+        law.allow[2] + tiny * m(&law.d2),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `N / |p|²` is the angular velocity of the jets (the spatial one of eq. (7)), and the
+    /// bounds of the path's derivatives hold at points (first and second derivatives, against
+    /// the jets).
+    #[test]
+    fn omega_numerator_and_bounds_match_the_jets() {
+        let b: [[f64; 8]; 5] = [
+            [1.0, 0.1, -0.2, 0.05, 0.0, 0.3, -0.1, 0.2],
+            [0.9, 0.3, -0.1, 0.2, 0.1, 0.2, 0.4, -0.1],
+            [0.7, 0.5, 0.1, 0.3, -0.2, 0.1, 0.5, 0.3],
+            [0.5, 0.6, 0.3, 0.2, 0.3, -0.4, 0.2, 0.1],
+            [0.3, 0.7, 0.4, 0.1, 0.2, 0.1, -0.3, 0.4],
+        ];
+        let span = 0.7;
+        let polys = piece_polys(&b);
+        let x = [0.3, -0.2, 0.5];
+        let pb = path_bounds(&polys, 0.2, 0.6, span, &[x], true).unwrap();
+        for i in 0..=20 {
+            let s = 0.2 + 0.4 * i as f64 / 20.0;
+            let [c, dc, _] = jet::bezier_jet(&b, s);
+            let j = jet_at(&b, span, s).unwrap();
+            let n = omega_numerator(&c[..4], &dc[..4]);
+            let d = c[..4].iter().map(|v| v * v).sum::<f64>();
+            for k in 0..3 {
+                assert!((n[k] / d / span - j.w[k]).abs() < 1e-12, "{n:?} {:?}", j.w);
+            }
+            let nrm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            assert!(nrm(j.w) <= pb.w[0] && nrm(j.dw) <= pb.w[1]);
+            for x in [x, [0.0; 3]] {
+                let (d1, d2) = j.point(&x);
+                assert!(nrm(d1) <= pb.x[1] && nrm(d2) <= pb.x[2]);
+            }
+        }
+    }
+}
