@@ -173,6 +173,10 @@ fn constructions<'a, T: Real>() -> [(&'static str, MotionOptions<'a, T>); 2] {
 type DataSet = (String, Vec<Displacement<f64>>, Option<Vec<f64>>);
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "heavy in debug builds: runs in the optimised pass of scripts/test.sh (cargo test --release)"
+)]
 fn accepted_motions_stay_within_the_limit_and_rejected_ones_have_a_witness_f64() {
     let tally = std::sync::Arc::new(Tally::default());
     let mut jobs: Vec<Box<dyn Fn() + Send + Sync>> = Vec::new();
@@ -252,6 +256,10 @@ fn accepted_motions_stay_within_the_limit_and_rejected_ones_have_a_witness_f64()
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "heavy in debug builds: runs in the optimised pass of scripts/test.sh (cargo test --release)"
+)]
 fn accepted_motions_stay_within_the_limit_and_rejected_ones_have_a_witness_f32() {
     let tally = Tally::default();
     for (seed, (n, step)) in [(25, 0.3), (31, 0.5), (61, 0.2)].into_iter().enumerate() {

@@ -601,6 +601,10 @@ fn caller_storage_gives_the_same_law() {
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "heavy in debug builds: runs in the optimised pass of scripts/test.sh (cargo test --release)"
+)]
 fn f32_retiming_respects_the_limits() {
     let poses = pick_and_place::<f32>();
     let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();

@@ -532,6 +532,10 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(
+        debug_assertions,
+        ignore = "heavy in debug builds: runs in the optimised pass of scripts/test.sh (cargo test --release)"
+    )]
     fn the_certificate_bounds_every_sample() {
         for (pieces, checked, accepted) in [certificate_holds::<f64>(), certificate_holds::<f32>()]
         {
