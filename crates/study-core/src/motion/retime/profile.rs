@@ -1,0 +1,371 @@
+//! The time-optimal profile on the grid of the path parameter (the phase plane of the module
+//! documentation of [`super`]): the admissible `(u, σ)` at one path point, the grid's nodes,
+//! and the forward and backward passes under the nodes' fractions of the limits.
+
+use super::*;
+// ---------------------------------------------------------------------------------------
+// The admissible region at one path point.
+
+/// `σ` with `|a u + b σ| ≤ lim`: `Some((lo, hi))` (possibly infinite), `None` if empty.
+pub(super) fn accel_interval<T: Real>(a: &[T; 3], b: &[T; 3], lim: T, u: T) -> Option<(T, T)> {
+    let inf = T::from_f64(f64::INFINITY);
+    if !lim.is_finite() {
+        return Some((-inf, inf));
+    }
+    let bb = dot(b, b);
+    if bb == T::ZERO {
+        return (dot(a, a).sqrt() * u <= lim).then_some((-inf, inf));
+    }
+    let axb = cross(a, b);
+    // disc / |b|²... written as |b|² A² - u² |a × b|² (Lagrange's identity).
+    let disc = bb * lim * lim - u * u * dot(&axb, &axb);
+    if !(disc >= T::ZERO) {
+        return None;
+    }
+    let mid = -dot(a, b) * u / bb;
+    let half = disc.sqrt() / bb;
+    Some((mid - half, mid + half))
+}
+
+/// The single-limit bounds of `u` of one (velocity, acceleration) pair `(b, a)`.
+pub(super) fn pair_cap<T: Real>(a: &[T; 3], b: &[T; 3], vlim: T, alim: T) -> T {
+    let inf = T::from_f64(f64::INFINITY);
+    let nb = dot(b, b).sqrt();
+    let mut cap = inf;
+    if vlim.is_finite() && nb > T::ZERO {
+        let r = vlim / nb;
+        cap = cap.min(r * r);
+    }
+    if alim.is_finite() {
+        let n = dot(&cross(a, b), &cross(a, b)).sqrt();
+        if nb == T::ZERO {
+            let na = dot(a, a).sqrt();
+            if na > T::ZERO {
+                cap = cap.min(alim / na);
+            }
+        } else if n > T::ZERO {
+            cap = cap.min(alim * nb / n);
+        }
+    }
+    cap
+}
+
+/// The path data at a grid node or a sample: up to two one-sided jets (at a joint of pieces
+/// both sides must hold).
+pub(super) struct Node<'p, T> {
+    pub(super) sides: [Option<PathJet<T>>; 2],
+    pub(super) points: &'p [[T; 3]],
+    pub(super) use_points: bool,
+}
+
+pub(super) const ORIGIN: [[f64; 3]; 1] = [[0.0; 3]];
+
+impl<T: Real> Node<'_, T> {
+    fn for_each_pair(&self, mut f: impl FnMut(&[T; 3], &[T; 3], bool) -> bool) -> bool {
+        for j in self.sides.iter().flatten() {
+            if !f(&j.dw, &j.w, false) {
+                return false;
+            }
+            if self.use_points {
+                if self.points.is_empty() {
+                    let o = ORIGIN[0].map(T::from_f64);
+                    let (d1, d2) = j.point(&o);
+                    if !f(&d2, &d1, true) {
+                        return false;
+                    }
+                }
+                for x in self.points {
+                    let (d1, d2) = j.point(x);
+                    if !f(&d2, &d1, true) {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// The interval of admissible `σ` at `u` under the limits `l`, `None` if empty (or if `u`
+    /// exceeds a velocity limit).
+    fn interval(&self, l: &Scaled<T>, u: T) -> Option<(T, T)> {
+        let inf = T::from_f64(f64::INFINITY);
+        let (mut lo, mut hi) = (-inf, inf);
+        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
+        let ok = self.for_each_pair(|a, b, point| {
+            let (vl, lim) = if point { (l.v, l.a) } else { (l.w, l.aw) };
+            if dot(b, b) * u > vl * vl * slack {
+                return false;
+            }
+            match accel_interval(a, b, lim, u) {
+                Some((x, y)) => {
+                    lo = lo.max(x);
+                    hi = hi.min(y);
+                    lo <= hi
+                }
+                None => false,
+            }
+        });
+        (ok && lo <= hi).then_some((lo, hi))
+    }
+
+    /// The interval of `σ` for which `(u0 + slope σ, σ)` is admissible under the limits `l`
+    /// (`u ≥ 0` too), `None` if empty: in closed form, as every limit is a quadratic
+    /// inequality in `σ` along the line, `|a u0 + (b + slope a) σ| ≤ A` and
+    /// `|b|² (u0 + slope σ) ≤ V²` (the same slack as [`Node::interval`]).
+    fn line_interval(&self, l: &Scaled<T>, u0: T, slope: T) -> Option<(T, T)> {
+        let inf = T::from_f64(f64::INFINITY);
+        // u ≥ 0.
+        let (mut lo, mut hi) = if slope > T::ZERO {
+            (-u0 / slope, inf)
+        } else {
+            (-inf, -u0 / slope)
+        };
+        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
+        let ok = self.for_each_pair(|a, b, point| {
+            let (vl, lim) = if point { (l.v, l.a) } else { (l.w, l.aw) };
+            let bb = dot(b, b);
+            if vl.is_finite() && bb > T::ZERO {
+                // bb (u0 + slope σ) ≤ V² slack.
+                let edge = (vl * vl * slack / bb - u0) / slope;
+                if slope > T::ZERO {
+                    hi = hi.min(edge);
+                } else {
+                    lo = lo.max(edge);
+                }
+            }
+            if lim.is_finite() {
+                let c = a.map(|v| v * u0);
+                let d: [T; 3] = core::array::from_fn(|i| b[i] + slope * a[i]);
+                let dd = dot(&d, &d);
+                if dd == T::ZERO {
+                    if dot(&c, &c).sqrt() > lim {
+                        return false;
+                    }
+                } else {
+                    let cxd = cross(&c, &d);
+                    let disc = dd * lim * lim - dot(&cxd, &cxd);
+                    if !(disc >= T::ZERO) {
+                        return false;
+                    }
+                    let mid = -dot(&c, &d) / dd;
+                    let half = disc.sqrt() / dd;
+                    lo = lo.max(mid - half);
+                    hi = hi.min(mid + half);
+                }
+            }
+            lo <= hi
+        });
+        (ok && lo <= hi).then_some((lo, hi))
+    }
+
+    /// The largest admissible `u` (`∞` if nothing bounds it) at which the motion need not
+    /// brake harder than `σ ≥ -brake u` (with `brake = 1 / 4h` for the cells `h` at the node:
+    /// `u` may fall by at most half across a cell). Without that rule a limit `|a u + b σ| ≤ A`
+    /// with a short `b` (near a point where the body stops turning while `ω'` is large, or a
+    /// tool point reverses) admits a large `u` only with a braking `σ ≈ -(a·b) u / |b|²` that no
+    /// profile on the grid can follow; with it the profile slows down to where it can.
+    fn cap(&self, l: &Scaled<T>, brake: T) -> T {
+        let inf = T::from_f64(f64::INFINITY);
+        let ok = |u: T| self.interval(l, u).is_some_and(|(_, hi)| hi >= -u * brake);
+        let mut cap = inf;
+        self.for_each_pair(|a, b, point| {
+            let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
+            cap = cap.min(pair_cap(a, b, vl, al));
+            true
+        });
+        let mut hi = cap;
+        if !hi.is_finite() {
+            // Nothing bounds u alone; limits together still may (a joint's two sides).
+            let mut u = T::ONE;
+            let big = T::from_f64(if T::EPSILON.to_f64() > 1e-10 {
+                1e15
+            } else {
+                1e60
+            });
+            while ok(u) {
+                u *= T::from_f64(16.0);
+                if u > big {
+                    return inf;
+                }
+            }
+            hi = u;
+        }
+        if ok(hi) {
+            return hi;
+        }
+        let mut lo = T::ZERO;
+        for _ in 0..80 {
+            let mid = (lo + hi) * T::HALF;
+            if !(mid > lo && mid < hi) {
+                break;
+            }
+            if ok(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+}
+
+/// `s̈` at a node between cells with the accelerations `a` and `b`: their harmonic mean
+/// where they have the same sign (at most twice the smaller one, as in monotone Hermite
+/// interpolation: a cell's law then stays close to its own `σ`), 0 where they differ. Both
+/// are admissible at the node, and so is any value between them (the admissible `σ` form an
+/// interval), which this is.
+pub(super) fn node_acceleration<T: Real>(a: T, b: T) -> T {
+    if a > T::ZERO && b > T::ZERO || a < T::ZERO && b < T::ZERO {
+        T::TWO * a * b / (a + b)
+    } else {
+        T::ZERO
+    }
+}
+
+/// The time-optimal profile under the nodes' fractions of the limits, then the Hermite data.
+pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
+    grid: &Grid<'_, T, M>,
+    limits: &RetimeLimits<'_, T>,
+    knots: &mut [TimeKnot<T>],
+) -> Result<()> {
+    let n = knots.len();
+    let own = |b: Boundary| match b {
+        Boundary::Rest => T::ZERO,
+        Boundary::OwnSpeed => T::ONE,
+    };
+    // Forward: from node k - 1 at u_{k-1}, the largest u_k whose cell acceleration
+    // σ = (u_k - u_{k-1}) / 2h is admissible at both nodes.
+    let mut prev: Option<Node<'_, T>> = None;
+    for k in 0..n {
+        let l = limits.scaled(knots[k].kappa);
+        let node = grid.node(k, limits)?;
+        // The shorter of the cells at the node.
+        let h = match (k.checked_sub(1), k + 1 < n) {
+            (Some(p), true) => (knots[k].t - knots[p].t).min(knots[k + 1].t - knots[k].t),
+            (Some(p), false) => knots[k].t - knots[p].t,
+            (None, _) => knots[1].t - knots[0].t,
+        };
+        let cap = if knots[k].cap[1] == knots[k].kappa[0] && knots[k].cap[2] == knots[k].kappa[1] {
+            knots[k].cap[0]
+        } else {
+            let c = node.cap(&l, T::ONE / (T::from_f64(4.0) * h));
+            knots[k].cap = [c, knots[k].kappa[0], knots[k].kappa[1]];
+            c
+        };
+        let u = match &prev {
+            None => {
+                let u0 = own(limits.start);
+                if u0 > cap {
+                    return Err(Error::RetimeInfeasible {
+                        reason: "the motion's own speed at the start exceeds the limits",
+                        parameter: knots[0].t.to_f64(),
+                    });
+                }
+                u0
+            }
+            Some(p) => {
+                let u0 = knots[k - 1].u;
+                let two_h = T::TWO * (knots[k].t - knots[k - 1].t);
+                let lp = limits.scaled(knots[k - 1].kappa);
+                let (lo0, hi0) = p.interval(&lp, u0).unwrap_or((T::ZERO, T::ZERO));
+                let s_lo = lo0.max(-u0 / two_h);
+                let s_hi = hi0.min((cap - u0) / two_h);
+                if !(s_hi.is_finite() && s_lo.is_finite()) {
+                    cap
+                } else {
+                    // The largest σ of the window admissible at node k (closed form).
+                    match node.line_interval(&l, u0, two_h) {
+                        Some((a, b)) if s_lo.max(a) <= s_hi.min(b) => {
+                            (u0 + two_h * s_hi.min(b)).max(T::ZERO).min(cap)
+                        }
+                        _ => (u0 + two_h * hi0).max(T::ZERO).min(cap),
+                    }
+                }
+            }
+        };
+        knots[k].u = u;
+        prev = Some(node);
+    }
+    // Backward: from node k + 1 at u_{k+1}, the largest u_k (at most the forward value) whose
+    // cell acceleration is admissible at both nodes.
+    let end = own(limits.end);
+    if knots[n - 1].u < end {
+        return Err(Error::RetimeInfeasible {
+            reason: "the motion's own speed at the end cannot be reached within the limits",
+            parameter: knots[n - 1].t.to_f64(),
+        });
+    }
+    knots[n - 1].u = end;
+    let mut next = grid.node(n - 1, limits)?;
+    for k in (0..n - 1).rev() {
+        let node = grid.node(k, limits)?;
+        let (l, l1) = (
+            limits.scaled(knots[k].kappa),
+            limits.scaled(knots[k + 1].kappa),
+        );
+        let u1 = knots[k + 1].u;
+        let uf = knots[k].u;
+        let two_h = T::TWO * (knots[k + 1].t - knots[k].t);
+        let (lo1, hi1) = next.interval(&l1, u1).unwrap_or((T::ZERO, T::ZERO));
+        let s_lo = lo1.max((u1 - uf) / two_h);
+        let s_hi = hi1.min(u1 / two_h);
+        let explicit = uf.min((u1 - two_h * lo1).max(T::ZERO));
+        knots[k].u = if s_lo.is_finite() && s_hi.is_finite() {
+            // The smallest σ of the window admissible at node k (closed form).
+            match node.line_interval(&l, u1, -two_h) {
+                Some((a, b)) if s_lo.max(a) <= s_hi.min(b) => {
+                    (u1 - two_h * s_lo.max(a)).max(T::ZERO).min(uf)
+                }
+                _ => explicit,
+            }
+        } else {
+            explicit
+        };
+        next = node;
+    }
+    if limits.start == Boundary::OwnSpeed && knots[0].u < T::ONE {
+        return Err(Error::RetimeInfeasible {
+            reason: "the motion cannot start at its own speed: it could not slow down in time for the limits ahead",
+            parameter: knots[0].t.to_f64(),
+        });
+    }
+    if let Some(k) = knots.iter().position(|k| !k.u.is_finite()) {
+        return Err(Error::RetimeInfeasible {
+            reason: "the limits leave the speed unbounded here (the limited quantities do not change along this part of the motion): add a limit that binds, e.g. a speed limit of a body point",
+            parameter: knots[k].t.to_f64(),
+        });
+    }
+    // Times and Hermite data.
+    knots[0].tau = T::ZERO;
+    for k in 0..n {
+        knots[k].rate = knots[k].u.sqrt();
+    }
+    let mut sigma_prev = T::ZERO;
+    for k in 0..n - 1 {
+        let h = knots[k + 1].t - knots[k].t;
+        let vs = knots[k].rate + knots[k + 1].rate;
+        if !(vs > T::ZERO) {
+            return Err(Error::RetimeInfeasible {
+                reason: "the limits stop the motion here (no admissible speed)",
+                parameter: knots[k].t.to_f64(),
+            });
+        }
+        let dtau = T::TWO * h / vs;
+        knots[k + 1].tau = knots[k].tau + dtau;
+        let sigma = (knots[k + 1].u - knots[k].u) / (T::TWO * h);
+        knots[k].accel = if k == 0 {
+            sigma
+        } else {
+            node_acceleration(sigma_prev, sigma)
+        };
+        sigma_prev = sigma;
+    }
+    knots[n - 1].accel = sigma_prev;
+    for kn in knots.iter_mut() {
+        kn.accel_left = kn.accel;
+    }
+    if !knots[n - 1].tau.is_finite() {
+        return Err(Error::Overflow);
+    }
+    Ok(())
+}
