@@ -85,6 +85,26 @@ fn norm(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
+/// The body points a retiming limits: those given, or the moving frame's origin.
+fn limited_points<'a>(lim: &RetimeLimits<'a, f64>) -> &'a [[f64; 3]] {
+    if lim.points.is_empty() {
+        &[[0.0; 3]]
+    } else {
+        lim.points
+    }
+}
+
+/// The limits angular speed, angular acceleration, speed, acceleration (`∞` where not given).
+fn limit_values(lim: &RetimeLimits<'_, f64>) -> [f64; 4] {
+    [
+        lim.angular_speed,
+        lim.angular_acceleration,
+        lim.speed,
+        lim.acceleration,
+    ]
+    .map(|l| l.unwrap_or(f64::INFINITY))
+}
+
 /// The largest ratio of every quantity to its limit over `per_piece` samples of every Bézier
 /// piece of the motion, in the retimed time.
 fn dense_ratios<M: MotionCurve<f64>, K: AsRef<[TimeKnot<f64>]>>(
@@ -92,18 +112,8 @@ fn dense_ratios<M: MotionCurve<f64>, K: AsRef<[TimeKnot<f64>]>>(
     lim: &RetimeLimits<'_, f64>,
     per_piece: usize,
 ) -> [f64; 4] {
-    let points: &[[f64; 3]] = if lim.points.is_empty() {
-        &[[0.0; 3]]
-    } else {
-        lim.points
-    };
-    let inf = f64::INFINITY;
-    let (w, aw, v, a) = (
-        lim.angular_speed.unwrap_or(inf),
-        lim.angular_acceleration.unwrap_or(inf),
-        lim.speed.unwrap_or(inf),
-        lim.acceleration.unwrap_or(inf),
-    );
+    let points = limited_points(lim);
+    let [w, aw, v, a] = limit_values(lim);
     let mut worst = [0.0f64; 4];
     for seg in r.motion().segments() {
         for piece in seg.pieces() {
@@ -975,18 +985,8 @@ fn cell_samples<M: MotionCurve<f64>, K: AsRef<[TimeKnot<f64>]>>(
     cell: usize,
     per_cell: usize,
 ) -> [f64; 4] {
-    let points: &[[f64; 3]] = if lim.points.is_empty() {
-        &[[0.0; 3]]
-    } else {
-        lim.points
-    };
-    let inf = f64::INFINITY;
-    let l = [
-        lim.angular_speed.unwrap_or(inf),
-        lim.angular_acceleration.unwrap_or(inf),
-        lim.speed.unwrap_or(inf),
-        lim.acceleration.unwrap_or(inf),
-    ];
+    let points = limited_points(lim);
+    let l = limit_values(lim);
     let ks = r.knots();
     let (a, b) = (ks[cell].time(), ks[cell + 1].time());
     let mut worst = [0.0f64; 4];
