@@ -79,14 +79,28 @@ fn flat_segments_read_back_exactly() {
             .unwrap()
         })
         .collect();
-    let m = MotionSpline::new(&poses, None, &MotionOptions::algorithm1()).unwrap();
-    for s in m.segments() {
-        assert_eq!(Segment::from_flat(&s.to_flat()).unwrap(), *s);
+    let qb = MotionSpline::new(&poses, None, &MotionOptions::algorithm1()).unwrap();
+    let cubic = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+    for s in qb.segments().iter().chain(cubic.segments()) {
+        let back = Segment::from_flat(&s.to_flat()).unwrap();
+        assert_eq!(back, *s);
+        for t in [0.0, 0.1, 0.5, 0.77, 1.0] {
+            let [a, _, b] = s.knots();
+            let t = a + (b - a) * t;
+            assert_eq!(back.matrix(t).unwrap(), s.matrix(t).unwrap());
+        }
         let mut bad = s.to_flat();
         bad[1] = bad[0];
         assert!(Segment::from_flat(&bad).is_err());
         bad = s.to_flat();
         bad[60] = f32::NAN;
         assert!(Segment::from_flat(&bad).is_err());
+        // A changed piece coefficient of a cubic: no longer its control points' halves.
+        bad = s.to_flat();
+        bad[20] *= 1.0 + 1e-3;
+        assert_eq!(
+            Segment::from_flat(&bad).is_err(),
+            s.method() == study_core::Method::Cubic
+        );
     }
 }

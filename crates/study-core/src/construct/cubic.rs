@@ -31,11 +31,8 @@
 use crate::construct::algorithm1::check_parameters;
 use crate::construct::image::{Canonicalizer, study_frame_of_positions};
 use crate::construct::sink::SegmentSink;
-use crate::geometry::bezier::split_cubic;
-use crate::geometry::quartic::unit_scale;
 use crate::motion::certificate::{LengthScale, quick_bound_squared, quick_bound_squared_packed};
 use crate::motion::quality::{gate, rate_floors, settles_whole};
-use crate::motion::segment::Method;
 use crate::{Biquaternion, Displacement, Error, FrameChange, Real, Result, Segment, Twist};
 
 /// How one end of a cubic motion is held.
@@ -570,21 +567,10 @@ fn solve_periodic<T: Real>(params: &[T], nodes: &mut [CubicNode<T>], sign: T) {
 }
 
 /// Step 3: the segment over `[t_i, t_{i+1}]` of two nodes (in Study coordinates): the cubic
-/// Hermite piece as Bézier points `y_i, y_i + h k_i / 3, y_{i+1} - h k_{i+1} / 3, y_{i+1}`,
-/// split at the middle of the interval and stored as quartics (degree elevation, exact), so
-/// that every construction's segments are evaluated alike. Both pieces get one scale (the
-/// largest control coordinate of the cubic becomes 1; the halves' points are convex
-/// combinations of the cubic's, so none exceeds 1).
+/// Hermite piece as Bézier points `y_i, y_i + h k_i / 3, y_{i+1} - h k_{i+1} / 3, y_{i+1}`
+/// ([`hermite_bezier`]), stored by [`Segment::set_cubic`] (two halves at degree 3).
 fn fill_segment<T: Real>(out: &mut Segment<T>, b: &[[T; 8]; 4], t0: T, t1: T) {
-    let scale = unit_scale(b);
-    let mid = t0 + (t1 - t0) * T::HALF;
-    let [l, r] = split_cubic(b);
-    out.knots = [t0, mid, t1];
-    out.pieces[0].set_elevated_cubic(t0, mid, &l, scale);
-    out.pieces[1].set_elevated_cubic(mid, t1, &r, scale);
-    out.control_points[..4].copy_from_slice(b);
-    out.control_points[4] = [T::ZERO; 8];
-    out.method = Method::Cubic;
+    out.set_cubic(b, t0, t1);
 }
 
 /// The cubic Hermite piece over `[t0, t1]` of two nodes as Bézier points

@@ -108,11 +108,17 @@ impl<T: Real> TryFrom<SegmentForm<T>> for Segment<T> {
                 reason: "segment pieces must cover its knots with finite coefficients",
             });
         }
+        if f.method == crate::Method::Cubic {
+            // The pieces of a cubic are rebuilt from its control points, as constructed.
+            let c = [&f.pieces[0].coefficients, &f.pieces[1].coefficients];
+            return Segment::cubic(&f.control_points, k, c);
+        }
         let piece = |p: &PieceForm<T>| crate::Quartic {
             start: p.start,
             end: p.end,
             inv_span: T::ONE / (p.end - p.start),
             weighted: p.coefficients,
+            cubic: false,
         };
         Ok(Segment {
             knots: k,
@@ -125,10 +131,11 @@ impl<T: Real> TryFrom<SegmentForm<T>> for Segment<T> {
 
 impl<T: Real> From<&Segment<T>> for SegmentForm<T> {
     fn from(s: &Segment<T>) -> Self {
+        let coefficients = s.saved_coefficients();
         let piece = |k: usize| PieceForm {
             start: s.pieces[k].start,
             end: s.pieces[k].end,
-            coefficients: s.pieces[k].weighted,
+            coefficients: coefficients[k],
         };
         Self {
             knots: s.knots,

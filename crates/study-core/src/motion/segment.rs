@@ -3,8 +3,8 @@
 //! export.
 
 use crate::algebra::kernel::{matrix_of, project_onto_quadric, spatial_twist};
-use crate::geometry::bezier::{BezierCurve, binomial, multiply};
-use crate::geometry::quartic::Quartic;
+use crate::geometry::bezier::{BezierCurve, binomial, multiply, split_cubic};
+use crate::geometry::quartic::{Quartic, unit_scale};
 use crate::{Biquaternion, Real, Result, Twist};
 
 /// Which construction made a segment (and so what its control points are).
@@ -52,9 +52,10 @@ impl Method {
 ///   pose is the end point of a piece and is reproduced without cancellation); its control
 ///   points are the paper's `A_{i,0} … A_{i,4}`.
 /// - [`Method::Cubic`]: the cubic over `[t_i, t_{i+1}]`, split at the middle of the interval
-///   and stored as two quartics (degree elevation, exact) so that both constructions are
-///   evaluated by the same code; its control points are the cubic's Bézier points
-///   `b_0 … b_3`. The curve is off `M6`; eq. (7) gives the pose of its projection from `G^u`.
+///   into two pieces stored at degree 3 (so that both constructions are evaluated by the same
+///   code, the cubic with one Horner step fewer); its control points are the cubic's Bézier
+///   points `b_0 … b_3`. The curve is off `M6`; eq. (7) gives the pose of its projection from
+///   `G^u`.
 ///
 /// Memory: 129 scalars and a tag, 1040 bytes in f64, 520 in f32.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,10 +81,12 @@ impl<T: Real> Segment<T> {
     pub const FLAT_LEN: usize = 128;
 
     /// The segment as a flat, `const`-friendly array: the three knots, then per piece its
-    /// start, end and the 40 coefficients `C(4, i) b_i` (row by row), then the 40 control-point
-    /// coordinates, then the degree of the construction (4: [`Method::Qb`], 3:
-    /// [`Method::Cubic`]). Generate it on a desktop, include it as a `static` on a
-    /// microcontroller, and read it back with [`Segment::from_flat`] (exact).
+    /// start, end and the 40 coefficients `C(4, i) b_i` of the piece as a quartic (row by row;
+    /// a cubic piece degree-elevated), then the 40 control-point coordinates, then the degree
+    /// of the construction (4: [`Method::Qb`], 3: [`Method::Cubic`]). Generate it on a desktop,
+    /// include it as a `static` on a microcontroller, and read it back with
+    /// [`Segment::from_flat`] (exact: a cubic segment is rebuilt from its control points, as
+    /// the construction builds it).
     #[must_use]
     pub fn to_flat(&self) -> [T; 128] {
         let mut out = [T::ZERO; 128];
@@ -93,10 +96,10 @@ impl<T: Real> Segment<T> {
             k += 1;
         };
         self.knots.iter().for_each(|v| push(*v));
-        for p in &self.pieces {
+        for (p, w) in self.pieces.iter().zip(self.saved_coefficients()) {
             push(p.start);
             push(p.end);
-            p.weighted.iter().flatten().for_each(|v| push(*v));
+            w.iter().flatten().for_each(|v| push(*v));
         }
         self.control_points.iter().flatten().for_each(|v| push(*v));
         push(T::from_usize(self.method.degree()));
@@ -115,6 +118,7 @@ impl<T: Real> Segment<T> {
             end: a[o + 1],
             inv_span: T::ONE / (a[o + 1] - a[o]),
             weighted: core::array::from_fn(|i| core::array::from_fn(|j| a[o + 2 + 8 * i + j])),
+            cubic: false,
         };
         let pieces = [piece(3), piece(45)];
         let control_points = core::array::from_fn(|i| core::array::from_fn(|j| a[87 + 8 * i + j]));
@@ -132,21 +136,87 @@ impl<T: Real> Segment<T> {
                 reason: "segment pieces must cover its knots",
             });
         }
-        let method = match a[127].to_f64() {
-            3.0 => Method::Cubic,
-            4.0 => Method::Qb,
-            _ => {
-                return Err(crate::Error::InvalidData {
-                    reason: "the last value of a flat segment must be its degree, 3 or 4",
-                });
+        match a[127].to_f64() {
+            3.0 => Self::cubic(
+                &control_points,
+                knots,
+                [&pieces[0].weighted, &pieces[1].weighted],
+            ),
+            4.0 => Ok(Self {
+                knots,
+                pieces,
+                control_points,
+                method: Method::Qb,
+            }),
+            _ => Err(crate::Error::InvalidData {
+                reason: "the last value of a flat segment must be its degree, 3 or 4",
+            }),
+        }
+    }
+
+    /// The segment of the cubic construction with the Bézier points `control_points` over
+    /// `[knots[0], knots[2]]`, rebuilt exactly as the construction builds it (what
+    /// [`Segment::from_flat`] and the serde form read), and checked against the saved
+    /// coefficients of its pieces ([`Segment::saved_coefficients`]).
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidData`] if `knots[1]` is not the middle of the interval, the
+    /// fifth control point is not zero, or the coefficients are not the cubic's.
+    pub(crate) fn cubic(
+        control_points: &[[T; 8]; 5],
+        knots: [T; 3],
+        coefficients: [&[[T; 8]; 5]; 2],
+    ) -> crate::Result<Self> {
+        let mut s = Self::placeholder();
+        s.set_cubic(
+            &core::array::from_fn(|i| control_points[i]),
+            knots[0],
+            knots[2],
+        );
+        if s.knots != knots || control_points[4] != [T::ZERO; 8] {
+            return Err(crate::Error::InvalidData {
+                reason: "a cubic segment's middle knot must halve its interval, \
+                         and its fifth control point be zero",
+            });
+        }
+        let saved = s.saved_coefficients();
+        if *coefficients[0] != saved[0] || *coefficients[1] != saved[1] {
+            return Err(crate::Error::InvalidData {
+                reason: "a cubic segment's piece coefficients differ from its control points'",
+            });
+        }
+        Ok(s)
+    }
+
+    /// The coefficients `C(4, i) b_i` of both pieces as quartics, as [`Segment::to_flat`] and
+    /// saved motions hold them: the stored ones for [`Method::Qb`]; for [`Method::Cubic`] its
+    /// halves degree-elevated from the control points (computed as version 0.1.0 stored them,
+    /// so that saved files do not change; evaluation uses the halves at degree 3).
+    pub(crate) fn saved_coefficients(&self) -> [[[T; 8]; 5]; 2] {
+        match self.method {
+            Method::Qb => [self.pieces[0].weighted, self.pieces[1].weighted],
+            Method::Cubic => {
+                let b: [[T; 8]; 4] = core::array::from_fn(|i| self.control_points[i]);
+                let scale = unit_scale(&b);
+                split_cubic(&b).map(|h| Quartic::elevated_cubic_weights(&h, scale))
             }
-        };
-        Ok(Self {
-            knots,
-            pieces,
-            control_points,
-            method,
-        })
+        }
+    }
+
+    /// Set this segment to the cubic with Bézier points `b` over `[t0, t1]` (the cubic
+    /// construction's segment): its halves at degree 3, split at the middle of the interval,
+    /// both with one scale (the largest control coordinate of the cubic becomes 1; the
+    /// halves' points are convex combinations of the cubic's, so none exceeds 1).
+    pub(crate) fn set_cubic(&mut self, b: &[[T; 8]; 4], t0: T, t1: T) {
+        let scale = unit_scale(b);
+        let mid = t0 + (t1 - t0) * T::HALF;
+        let [l, r] = split_cubic(b);
+        self.knots = [t0, mid, t1];
+        self.pieces[0].set_cubic(t0, mid, &l, scale);
+        self.pieces[1].set_cubic(mid, t1, &r, scale);
+        self.control_points[..4].copy_from_slice(b);
+        self.control_points[4] = [T::ZERO; 8];
+        self.method = Method::Cubic;
     }
 
     /// The construction that made this segment.
@@ -387,6 +457,7 @@ impl<T: Real> Segment<T> {
                 end: T::ZERO,
                 inv_span: T::ZERO,
                 weighted: [[T::ZERO; 8]; 5],
+                cubic: false,
             }; 2],
             control_points: [[T::ZERO; 8]; 5],
             method: Method::Qb,

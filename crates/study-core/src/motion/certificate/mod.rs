@@ -127,9 +127,9 @@ impl<T: Real> Piece<T> {
     /// `G^u`.
     pub(crate) fn new(segment: &Segment<T>, k: usize, len: T) -> Option<Self> {
         let q = &segment.pieces[k];
-        let w = &q.weighted;
+        let (first, last) = q.end_points();
         // The conditions under which eq. (7) has a pose at both ends (those of `matrix_of`).
-        for c in [&w[0], &w[4]] {
+        for c in [first, last] {
             let pp = dot4(&c[..4], &c[..4]);
             if !(clear_of_gu(pp, dot4(&c[4..], &c[4..])) && pp > T::MIN_POSITIVE / T::EPSILON) {
                 return None;
@@ -143,7 +143,7 @@ impl<T: Real> Piece<T> {
             inv_len2: T::ONE / (len * len),
             chord: Cell::new(None),
             floor: T::ZERO,
-            chord_lo2: chord_squared_at_least(&w[0], &w[4], len)
+            chord_lo2: chord_squared_at_least(first, last, len)
                 .max(chord_floor::<T>() * chord_floor::<T>()),
         })
     }
