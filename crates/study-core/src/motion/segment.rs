@@ -57,7 +57,7 @@ impl Method {
 ///   points `b_0 … b_3`. The curve is off `M6`; eq. (7) gives the pose of its projection from
 ///   `G^u`.
 ///
-/// Memory: 129 scalars and a tag, 1040 bytes in f64, 520 in f32.
+/// Memory: 129 scalars, the degree of each piece and a tag: 1056 bytes in f64, 528 in f32.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
