@@ -192,7 +192,16 @@ fn summary(n: usize, rounds: usize) {
     };
     let cubic = cubic_motion::<f64>(POSES);
     let ts_cubic = motion_parameters(&cubic, n, true);
+    let ts_cubic_unsorted = motion_parameters(&cubic, n, false);
     let (ccoeffs, cstart, cinv) = cubic_floor_coefficients(&cubic);
+    let mut ours_cubic_unsorted = || {
+        cubic
+            .matrices_into(
+                black_box(&ts_cubic_unsorted),
+                black_box(&mut out_ptr.borrow_mut()[..]),
+            )
+            .expect("in range")
+    };
     let mut ours_cubic = || {
         cubic
             .matrices_into(
@@ -246,6 +255,7 @@ fn summary(n: usize, rounds: usize) {
             &mut sclerp,
             &mut lerp,
             &mut ours_threads,
+            &mut ours_cubic_unsorted,
         ],
     );
     let ns = |d: Duration| d.as_secs_f64() * 1e9 / n as f64;
@@ -260,6 +270,7 @@ fn summary(n: usize, rounds: usize) {
         "nalgebra UnitDualQuaternion::sclerp + to_homogeneous",
         "nalgebra Isometry3::lerp_slerp + to_homogeneous",
         "study-core matrices_into_threads f64, sorted (all cores)",
+        "study-core matrices_into f64, unsorted, cubic",
     ];
     let ours_ns = ns(t[0]);
     let (floor_ns, sclerp_ns, lerp_ns) = (ns(t[6]), ns(t[7]), ns(t[8]));
