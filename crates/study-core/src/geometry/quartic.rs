@@ -414,14 +414,17 @@ mod tests {
     use super::*;
     use crate::geometry::bezier::elevate_cubic;
 
+    /// Bézier points of a cubic in `R^3`, and a scale.
+    const B: [[f64; 3]; 4] = [
+        [0.1, -2.0, 3.5],
+        [1.0 / 3.0, 0.7, -0.2],
+        [2.2, 1e-3, 9.0],
+        [-1.0, 0.25, 4.0 / 7.0],
+    ];
+    const SCALE: f64 = 1.0 / 9.0;
+
     fn cubic_and_its_elevation() -> (Quartic<f64, 3>, Quartic<f64, 3>) {
-        let b: [[f64; 3]; 4] = [
-            [0.1, -2.0, 3.5],
-            [1.0 / 3.0, 0.7, -0.2],
-            [2.2, 1e-3, 9.0],
-            [-1.0, 0.25, 4.0 / 7.0],
-        ];
-        let scale = 1.0 / 9.0;
+        let (b, scale) = (B, SCALE);
         let elevated = Quartic::from_scaled_bezier(0.5, 1.25, elevate_cubic(&b), scale);
         let mut cubic = Quartic {
             start: 0.0,
@@ -489,13 +492,7 @@ mod tests {
     /// The saved elevation gives the very numbers of elevating and then weighting.
     #[test]
     fn saved_elevation_is_elevate_then_weight() {
-        let b: [[f64; 3]; 4] = [
-            [0.1, -2.0, 3.5],
-            [1.0 / 3.0, 0.7, -0.2],
-            [2.2, 1e-3, 9.0],
-            [-1.0, 0.25, 4.0 / 7.0],
-        ];
-        let scale = 1.0 / 9.0;
+        let (b, scale) = (B, SCALE);
         let want = Quartic::from_scaled_bezier(0.5, 1.25, elevate_cubic(&b), scale);
         assert_eq!(Quartic::elevated_cubic_weights(&b, scale), want.weighted);
     }
