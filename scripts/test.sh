@@ -3,7 +3,14 @@
 # Works on a fresh machine with rustup and python3: it installs what it needs itself.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-step() { printf '\n==> %s\n' "$*"; }
+# Each step prints how long the one before it took (and the end, the total), so that a slow
+# step shows in CI's log.
+START=$SECONDS
+LAST=$SECONDS
+step() {
+    printf '\n(%d s)\n==> %s\n' "$((SECONDS - LAST))" "$*"
+    LAST=$SECONDS
+}
 
 step "toolchain components and the bare-metal target"
 rustup component add rustfmt clippy >/dev/null 2>&1 || true
@@ -49,3 +56,4 @@ fi
 
 step "packages: the crate, the sdist and the wheel build and pass from their own archives"
 bash scripts/check-packages.sh
+printf '\n(%d s)\nall tests passed in %d s\n' "$((SECONDS - LAST))" "$((SECONDS - START))"
