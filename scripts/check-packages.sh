@@ -36,7 +36,11 @@ TOOLS="$CARGO_TARGET_DIR/package-check/tools"
 PY_TARGET="$CARGO_TARGET_DIR/package-check/cargo"
 CONTENTS=("$PYTHON" "$ROOT/scripts/package_contents.py")
 START=$SECONDS
-step() { printf '\n==> %s\n' "$*"; }
+LAST=$SECONDS
+step() {
+    printf '\n(%d s)\n==> %s\n' "$((SECONDS - LAST))" "$*"
+    LAST=$SECONDS
+}
 fail() { printf 'check-packages: %s\n' "$*" >&2; exit 1; }
 
 VERSION=$(cargo metadata --no-deps --format-version 1 --offline |
@@ -53,7 +57,9 @@ grep -q "^## \[$VERSION\]" CHANGELOG.md || fail "CHANGELOG.md has no entry '## [
 
 step "crate: cargo package and cargo publish --dry-run -p study-core (build the archive; no upload)"
 # --allow-dirty: check the working tree as it is (a release is published from a clean one).
-cargo package -p study-core --allow-dirty --quiet
+# The archive is built once: `cargo package` without its own verification build, which the
+# dry run makes.
+cargo package -p study-core --allow-dirty --no-verify --quiet
 if ! out=$(cargo publish --dry-run -p study-core --allow-dirty --quiet 2>&1); then
     printf '%s\n' "$out" >&2
     fail "cargo publish --dry-run -p study-core failed"
@@ -62,7 +68,7 @@ CRATE="$CARGO_TARGET_DIR/package/study-core-$VERSION.crate"
 [ -f "$CRATE" ] || fail "no $CRATE after cargo package"
 "${CONTENTS[@]}" crate "$CRATE"
 
-step "crate: the unpacked archive's tests, optimised (few proptest cases: the laws ran already)"
+step "crate: the unpacked archive's tests, optimised: the integration tests' optimised run (few proptest cases: the laws ran already)"
 # --touch: fresh modification times, so that cargo rebuilds the unpacked sources (the
 # archive's are fixed); the dependencies come from the shared target directory. --release:
 # the numeric tests run 20x faster optimised, which more than pays for the optimised build.

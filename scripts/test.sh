@@ -30,12 +30,6 @@ step "cargo test: unit tests, proptest laws, test vectors, doc-tests, benchmarks
 cargo test --workspace --exclude study-py --features study-core/serde
 cargo test -p study-benches --benches
 
-step "cargo test --release: the integration tests again as users build the core (optimised)"
-# Optimised code is what users run; an LLVM miscompile of the batch path in rustc 1.95
-# showed in release builds only (branch repro/slp-miscompile). The bit-for-bit batch and
-# pipeline tests catch that class of error.
-cargo test --release -p study-core --features serde --tests --quiet
-
 step "no_std: the core for thumbv7em-none-eabihf (no std; with and without alloc)"
 cargo build -p study-core --no-default-features --features libm --target thumbv7em-none-eabihf --quiet
 cargo build -p study-core --no-default-features --features libm,alloc --target thumbv7em-none-eabihf --quiet
@@ -54,6 +48,11 @@ if [ -f scripts/test-python.sh ]; then
     bash scripts/test-python.sh
 fi
 
-step "packages: the crate, the sdist and the wheel build and pass from their own archives"
+# The optimised run of the integration tests is the package check's: the crate's archive,
+# unpacked, runs them with --release (optimised code is what users run; an LLVM miscompile of
+# the batch path in rustc 1.95 showed in release builds only, branch repro/slp-miscompile, and
+# the bit-for-bit batch and pipeline tests catch that class of error; the heaviest tests run
+# in optimised builds only). One release build serves both purposes.
+step "packages: the crate, the sdist and the wheel build and pass from their own archives; the integration tests optimised"
 bash scripts/check-packages.sh
 printf '\n(%d s)\nall tests passed in %d s\n' "$((SECONDS - LAST))" "$((SECONDS - START))"
