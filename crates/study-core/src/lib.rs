@@ -98,8 +98,8 @@ pub use motion::curve::{Motion, MotionCurve};
 pub use motion::motion_spline::{MotionSpline, OwnedConstruction};
 pub use motion::quality::Quality;
 pub use motion::retime::{
-    Boundary, Kinematics, Reparametrization, RetimeLimits, Retimed, TimeKnot, cells_per_piece,
-    reparametrize_into, retime_into, time_knot_count,
+    Boundary, Kinematics, NodeJets, Reparametrization, RetimeLimits, Retimed, TimeKnot,
+    cells_per_piece, reparametrize_into, retime_into, retime_into_cached, time_knot_count,
 };
 #[cfg(feature = "alloc")]
 pub use motion::retime::{OwnedRetimed, RetimedSpline, reparametrize, retime};

@@ -4,8 +4,8 @@
 use allocation_counter::measure;
 use std::hint::black_box;
 use study_core::{
-    Motion, MotionCurve, MotionOptions, MotionSpline, Reparametrization, RetimeLimits, Retimed,
-    TimeKnot, reparametrize_into, retime_into, time_knot_count,
+    Motion, MotionCurve, MotionOptions, MotionSpline, NodeJets, Reparametrization, RetimeLimits,
+    Retimed, TimeKnot, reparametrize_into, retime_into, retime_into_cached, time_knot_count,
 };
 
 mod common;
@@ -50,6 +50,18 @@ fn retime_into_and_evaluation_do_not_allocate() {
         assert!(retime_into(&view, &bad, &mut []).is_err());
     });
     assert_eq!(info.count_total, 0, "{info:?}");
+    // With the nodes' jets in caller storage: no allocation, and the same law bit for bit.
+    let mut cached = [TimeKnot::<f64>::placeholder(); 256];
+    let mut jets = [NodeJets::<f64>::placeholder(); 256];
+    let info = measure(|| {
+        retime_into_cached(&view, &limits, &mut cached, &mut jets).unwrap();
+        // Too little storage for the jets is an error, not a silent fallback.
+        assert!(retime_into_cached(&view, &limits, &mut cached, &mut jets[..8]).is_err());
+    });
+    assert_eq!(info.count_total, 0, "{info:?}");
+    let n = time_knot_count(&view, &limits);
+    let plain = retime_into(&view, &limits, &mut storage).unwrap();
+    assert_eq!(plain, &cached[..n]);
     let mut storage = [TimeKnot::<f64>::placeholder(); 256];
     let info = measure(|| {
         let (knots, dev) = reparametrize_into(

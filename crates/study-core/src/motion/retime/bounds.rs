@@ -138,8 +138,29 @@ fn omega_numerator<T: Real>(p: &[T], dp: &[T]) -> [T; 3] {
 }
 
 /// [`PiecePolys`] of the piece with Bézier points `b`.
+#[cfg(test)]
 pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
-    let mut c = [[T::ZERO; 16]; 9];
+    let mut out = PiecePolys::empty();
+    fill_piece_polys(b, &mut out);
+    out
+}
+
+impl<T: Real> PiecePolys<T> {
+    /// Zeros, to be filled by [`fill_piece_polys`].
+    pub(super) fn empty() -> Self {
+        Self {
+            hod: [[[T::ZERO; 16]; 9]; 5],
+            allow: [[T::ZERO; 2]; 5],
+            sizes: [[T::ZERO; 4]; 5],
+        }
+    }
+}
+
+/// [`PiecePolys`] of the piece with Bézier points `b`, written into `out` (in place: they are
+/// a few kilobytes).
+pub(super) fn fill_piece_polys<T: Real>(b: &[[T; 8]; 5], out: &mut PiecePolys<T>) {
+    let c = &mut out.hod[0];
+    *c = [[T::ZERO; 16]; 9];
     let two = T::TWO;
     // N (degree 7: p of degree 4 times its hodograph of degree 3), elevated to degree 8.
     let mut nw = [[T::ZERO; 3]; 8];
@@ -216,11 +237,8 @@ pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
         eps * pp * pp * T::TWO,
         eps * pp * (pp + dd) + T::TWO * shift * eps * pp * pp,
     );
-    let mut hod = [[[T::ZERO; 16]; 9]; 5];
-    let mut allow = [[T::ZERO; 2]; 5];
-    hod[0] = c;
-    allow[0] = [e_q, e_t];
-    let mut diff = c;
+    out.allow[0] = [e_q, e_t];
+    let mut diff = out.hod[0];
     for k in 1..5 {
         for i in 0..=8 - k {
             for m in 0..16 {
@@ -229,15 +247,14 @@ pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
         }
         let f = T::from_f64(FALLING8[k]);
         for i in 0..=8 - k {
-            hod[k][i] = diff[i].map(|v| v * f);
+            out.hod[k][i] = diff[i].map(|v| v * f);
         }
         let g = T::from_f64(FALLING8[k] * (1u32 << k) as f64);
-        allow[k] = [g * e_q, g * e_t];
+        out.allow[k] = [g * e_q, g * e_t];
     }
-    let sizes = core::array::from_fn(|k| {
-        max_norms(&hod[k][..=8 - k], [(0, 1), (1, 10), (10, 13), (13, 16)])
-    });
-    PiecePolys { hod, allow, sizes }
+    for k in 0..5 {
+        out.sizes[k] = max_norms(&out.hod[k][..=8 - k], [(0, 1), (1, 10), (10, 13), (13, 16)]);
+    }
 }
 
 /// Upper bounds over an interval of a piece of the derivatives in the motion's parameter `t`:

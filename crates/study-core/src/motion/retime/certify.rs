@@ -155,13 +155,17 @@ fn at<T: Real>(
     limits: &RetimeLimits<'_, T>,
     inv: &Inv<T>,
     theta: T,
+    hint: Option<&(T, PathJet<T>)>,
 ) -> Result<Pt<T>> {
     let [t, sd, sdd] = hermite(cell.k0, cell.k1, theta);
-    let jet = jet_at(&cell.b, cell.span, (t - cell.a) / cell.span).ok_or(
-        Error::CurveMeetsExceptionalSpace {
+    let s = (t - cell.a) / cell.span;
+    let jet = match hint {
+        // The jet at that very parameter, computed before (a node's, [`NodeJets`]).
+        Some((hs, jet)) if *hs == s => *jet,
+        _ => jet_at(&cell.b, cell.span, s).ok_or(Error::CurveMeetsExceptionalSpace {
             segment: cell.segment,
-        },
-    )?;
+        })?,
+    };
     let u = sd * sd;
     let mut r = [T::ZERO; 4];
     r[0] = norm(jet.w) * sd * inv.l[0];
@@ -319,11 +323,26 @@ pub(super) struct PieceCache<T> {
 }
 
 impl<T: Real> PieceCache<T> {
+    /// An empty cache, to be filled by [`PieceCache::fill`].
+    pub(super) fn empty() -> Self {
+        Self {
+            polys: PiecePolys::empty(),
+            whole: None,
+        }
+    }
+
+    /// The cache of the piece with Bézier points `b` over an interval of length `span`.
     pub(super) fn new(b: &[[T; 8]; 5], span: T, limits: &RetimeLimits<'_, T>) -> Self {
-        let polys = piece_polys(b);
+        let mut out = Self::empty();
+        out.fill(b, span, limits);
+        out
+    }
+
+    /// The cache of the piece with Bézier points `b` (in place: it is a few kilobytes).
+    pub(super) fn fill(&mut self, b: &[[T; 8]; 5], span: T, limits: &RetimeLimits<'_, T>) {
+        fill_piece_polys(b, &mut self.polys);
         let (points, origin) = limited_points(limits);
-        let whole = path_bounds(&polys, T::ZERO, T::ONE, span, points, origin);
-        Self { polys, whole }
+        self.whole = path_bounds(&self.polys, T::ZERO, T::ONE, span, points, origin);
     }
 }
 
@@ -347,6 +366,8 @@ struct Part<T> {
 
 /// Certify the cell: halve its parts until every bound is within `accept` of its limit (or,
 /// with `stop_at_point`, until the ends of a part exceed it), the depth or the budget ends.
+/// `hints`: the path's jets at the cell's ends where known, with their local parameters (used
+/// where that is the parameter the law's end gives).
 pub(super) fn certify_cell<T: Real>(
     cell: &CellData<'_, T>,
     piece: &PieceCache<T>,
@@ -354,6 +375,7 @@ pub(super) fn certify_cell<T: Real>(
     full: &Scaled<T>,
     accept: T,
     stop_at_point: bool,
+    hints: [Option<&(T, PathJet<T>)>; 2],
 ) -> Result<CellCertificate<T>> {
     let inv = Inv::new(full, limits);
     let inf = T::from_f64(f64::INFINITY);
@@ -377,8 +399,8 @@ pub(super) fn certify_cell<T: Real>(
     stack[0] = Some(Part {
         th: [T::ZERO, T::ONE],
         ends: [
-            at(cell, limits, &inv, T::ZERO)?,
-            at(cell, limits, &inv, T::ONE)?,
+            at(cell, limits, &inv, T::ZERO, hints[0])?,
+            at(cell, limits, &inv, T::ONE, hints[1])?,
         ],
         depth: 0,
         parent: piece.whole,
@@ -434,7 +456,7 @@ pub(super) fn certify_cell<T: Real>(
         let split = !fits(&b) && part.depth < MAX_DEPTH && used + top < CELL_BUDGET;
         if split {
             let mid = (part.th[0] + part.th[1]) * T::HALF;
-            let pm = at(cell, limits, &inv, mid)?;
+            let pm = at(cell, limits, &inv, mid, None)?;
             let parent = own.or(part.parent);
             stack[top] = Some(Part {
                 th: [mid, part.th[1]],

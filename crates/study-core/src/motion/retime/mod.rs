@@ -99,15 +99,18 @@ use core::marker::PhantomData;
 
 mod bounds;
 mod certify;
+mod grid;
 mod jet;
 mod profile;
 mod reparametrize;
 mod retimed;
 
 use certify::*;
+use grid::*;
 use jet::*;
 use profile::*;
 
+pub use grid::NodeJets;
 #[cfg(feature = "alloc")]
 pub use reparametrize::reparametrize;
 pub use reparametrize::{Reparametrization, reparametrize_into};
@@ -413,72 +416,6 @@ fn hermite<T: Real>(k0: &TimeKnot<T>, k1: &TimeKnot<T>, theta: T) -> [T; 3] {
 // ---------------------------------------------------------------------------------------
 // The retiming.
 
-/// The grid: node `k = q G + j` lies in piece `q` at `s = j / G`.
-struct Grid<'m, T, M: ?Sized> {
-    motion: &'m M,
-    g: usize,
-    pieces: usize,
-    _t: PhantomData<T>,
-}
-
-impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
-    /// The parameter of node `k`.
-    fn t(&self, k: usize) -> T {
-        let (q, j) = (k / self.g, k % self.g);
-        if q == self.pieces {
-            let (_, _, end) = piece_of(self.motion, q - 1);
-            return end;
-        }
-        let (_, a, b) = piece_of(self.motion, q);
-        if j == 0 {
-            a
-        } else {
-            a + (b - a) * (T::from_usize(j) / T::from_usize(self.g))
-        }
-    }
-
-    /// The node's path data (both sides at a joint of pieces).
-    fn node<'p>(&self, k: usize, lim: &RetimeLimits<'p, T>) -> Result<Node<'p, T>> {
-        let (q, j) = (k / self.g, k % self.g);
-        let side = |q: usize, s: T| -> Result<PathJet<T>> {
-            let (b, a, e) = piece_of(self.motion, q);
-            jet_at(&b, e - a, s).ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })
-        };
-        let mut sides = [None, None];
-        if q < self.pieces {
-            sides[0] = Some(side(q, T::from_usize(j) / T::from_usize(self.g))?);
-        }
-        if j == 0 && q > 0 {
-            sides[1] = Some(side(q - 1, T::ONE)?);
-        }
-        Ok(Node {
-            sides,
-            points: lim.points,
-            use_points: lim.has_points(),
-        })
-    }
-
-    /// Cell `k` of the law `knots` for its certificate.
-    fn cell<'a>(&self, k: usize, knots: &'a [TimeKnot<T>]) -> CellData<'a, T> {
-        let (q, b, a, e) = self.cell_piece(k);
-        CellData {
-            k0: &knots[k],
-            k1: &knots[k + 1],
-            b,
-            a,
-            span: e - a,
-            segment: q / 2,
-        }
-    }
-
-    /// The Bézier piece of cell `k`: its points and interval.
-    fn cell_piece(&self, k: usize) -> (usize, [[T; 8]; 5], T, T) {
-        let q = (k / self.g).min(self.pieces - 1);
-        let (b, a, e) = piece_of(self.motion, q);
-        (q, b, a, e)
-    }
-}
-
 /// Retime `motion` under `limits` into the caller's storage (no allocation): `knots` must
 /// hold at least [`time_knot_count`] knots; the time law is written into its first that many
 /// and returned.
@@ -495,17 +432,45 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     limits: &RetimeLimits<'_, T>,
     knots: &'k mut [TimeKnot<T>],
 ) -> Result<&'k [TimeKnot<T>]> {
+    retime_into_cached(motion, limits, knots, &mut [])
+}
+
+/// [`retime_into`] with storage for the path's jets at the grid's nodes: `jets` must hold at
+/// least [`time_knot_count`] entries ([`NodeJets::placeholder`]), or none (then the jets are
+/// computed at every pass, as [`retime_into`] does). The same law, bit for bit, in less time:
+/// the jets are computed once a node instead of twice a round, and the certificate of a cell
+/// takes those of its ends. [`retime`] uses it.
+///
+/// # Errors
+/// As [`retime_into`]; [`Error::CapacityExceeded`] also for a `jets` neither empty nor large
+/// enough.
+pub fn retime_into_cached<'k, T: Real, M: MotionCurve<T> + ?Sized>(
+    motion: &M,
+    limits: &RetimeLimits<'_, T>,
+    knots: &'k mut [TimeKnot<T>],
+    jets: &mut [NodeJets<T>],
+) -> Result<&'k [TimeKnot<T>]> {
     limits.validate()?;
     let pieces = 2 * motion.segments().len();
     if pieces == 0 {
         return Err(Error::TooFewPoses { got: 0, need: 2 });
     }
     let n = time_knot_count(motion, limits);
-    if knots.len() < n {
-        return Err(Error::CapacityExceeded {
-            needed: n,
-            capacity: knots.len(),
-        });
+    for capacity in [knots.len(), if jets.is_empty() { n } else { jets.len() }] {
+        if capacity < n {
+            return Err(Error::CapacityExceeded {
+                needed: n,
+                capacity,
+            });
+        }
+    }
+    let jets = if jets.is_empty() {
+        jets
+    } else {
+        &mut jets[..n]
+    };
+    for c in jets.iter_mut() {
+        *c = NodeJets::placeholder();
     }
     let knots = &mut knots[..n];
     let grid = Grid {
@@ -533,7 +498,7 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             };
             knots[k].old = [knots[k].rate, knots[k].accel, dtau];
         }
-        profile(&grid, limits, knots)?;
+        profile(&grid, limits, knots, jets)?;
         // Certify every cell; where a cell fails, lower the velocity or the acceleration limits
         // (whichever it exceeds) used for the profile at its nodes.
         let mut failed = false;
@@ -541,7 +506,8 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         for kn in knots.iter_mut() {
             kn.proposal = [T::ONE; 2];
         }
-        let mut cache: Option<(usize, PieceCache<T>)> = None;
+        let mut piece = PieceCache::empty();
+        let mut piece_q = usize::MAX;
         for k in 0..n - 1 {
             // A cell that passed and whose law did not change passes again.
             let same =
@@ -555,11 +521,16 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             }
             let cell = grid.cell(k, knots);
             let q = (k / grid.g).min(grid.pieces - 1);
-            if cache.as_ref().is_none_or(|c| c.0 != q) {
-                cache = Some((q, PieceCache::new(&cell.b, cell.span, limits)));
+            if piece_q != q {
+                piece.fill(&cell.b, cell.span, limits);
+                piece_q = q;
             }
-            let piece = &cache.as_ref().expect("just set").1;
-            let cert = certify_cell(&cell, piece, limits, &full, accept, true)?;
+            let end_side = usize::from((k + 1) % grid.g == 0);
+            let hints = [
+                jets.get(k).and_then(|c| c.side(0)),
+                jets.get(k + 1).and_then(|c| c.side(end_side)),
+            ];
+            let cert = certify_cell(&cell, &piece, limits, &full, accept, true, hints)?;
             // A violation at a point is repaired by its size; a bound that did not settle
             // within the budget by what was seen, with room for the next certificate.
             let c = if cert.at_point {

@@ -52,15 +52,15 @@ pub(super) fn pair_cap<T: Real>(a: &[T; 3], b: &[T; 3], vlim: T, alim: T) -> T {
 
 /// The path data at a grid node or a sample: up to two one-sided jets (at a joint of pieces
 /// both sides must hold).
-pub(super) struct Node<'p, T> {
-    pub(super) sides: [Option<PathJet<T>>; 2],
+pub(super) struct Node<'a, 'p, T> {
+    pub(super) sides: [Option<&'a PathJet<T>>; 2],
     pub(super) points: &'p [[T; 3]],
     pub(super) use_points: bool,
 }
 
 pub(super) const ORIGIN: [[f64; 3]; 1] = [[0.0; 3]];
 
-impl<T: Real> Node<'_, T> {
+impl<T: Real> Node<'_, '_, T> {
     fn for_each_pair(&self, mut f: impl FnMut(&[T; 3], &[T; 3], bool) -> bool) -> bool {
         for j in self.sides.iter().flatten() {
             if !f(&j.dw, &j.w, false) {
@@ -227,6 +227,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     grid: &Grid<'_, T, M>,
     limits: &RetimeLimits<'_, T>,
     knots: &mut [TimeKnot<T>],
+    jets: &mut [NodeJets<T>],
 ) -> Result<()> {
     let n = knots.len();
     let own = |b: Boundary| match b {
@@ -235,10 +236,19 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     };
     // Forward: from node k - 1 at u_{k-1}, the largest u_k whose cell acceleration
     // σ = (u_k - u_{k-1}) / 2h is admissible at both nodes.
-    let mut prev: Option<Node<'_, T>> = None;
+    let mut nodes = Nodes::new(jets, limits);
     for k in 0..n {
         let l = limits.scaled(knots[k].kappa);
-        let node = grid.node(k, limits)?;
+        // The admissible σ at node k - 1 (at its u).
+        let window = match k.checked_sub(1) {
+            Some(p) => {
+                let lp = limits.scaled(knots[p].kappa);
+                let w = nodes.get(grid, p)?.interval(&lp, knots[p].u);
+                Some(w.unwrap_or((T::ZERO, T::ZERO)))
+            }
+            None => None,
+        };
+        let node = nodes.get(grid, k)?;
         // The shorter of the cells at the node.
         let h = match (k.checked_sub(1), k + 1 < n) {
             (Some(p), true) => (knots[k].t - knots[p].t).min(knots[k + 1].t - knots[k].t),
@@ -252,7 +262,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             knots[k].cap = [c, knots[k].kappa[0], knots[k].kappa[1]];
             c
         };
-        let u = match &prev {
+        let u = match window {
             None => {
                 let u0 = own(limits.start);
                 if u0 > cap {
@@ -263,11 +273,9 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
                 }
                 u0
             }
-            Some(p) => {
+            Some((lo0, hi0)) => {
                 let u0 = knots[k - 1].u;
                 let two_h = T::TWO * (knots[k].t - knots[k - 1].t);
-                let lp = limits.scaled(knots[k - 1].kappa);
-                let (lo0, hi0) = p.interval(&lp, u0).unwrap_or((T::ZERO, T::ZERO));
                 let s_lo = lo0.max(-u0 / two_h);
                 let s_hi = hi0.min((cap - u0) / two_h);
                 if !(s_hi.is_finite() && s_lo.is_finite()) {
@@ -284,7 +292,6 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             }
         };
         knots[k].u = u;
-        prev = Some(node);
     }
     // Backward: from node k + 1 at u_{k+1}, the largest u_k (at most the forward value) whose
     // cell acceleration is admissible at both nodes.
@@ -296,9 +303,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         });
     }
     knots[n - 1].u = end;
-    let mut next = grid.node(n - 1, limits)?;
     for k in (0..n - 1).rev() {
-        let node = grid.node(k, limits)?;
         let (l, l1) = (
             limits.scaled(knots[k].kappa),
             limits.scaled(knots[k + 1].kappa),
@@ -306,7 +311,11 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         let u1 = knots[k + 1].u;
         let uf = knots[k].u;
         let two_h = T::TWO * (knots[k + 1].t - knots[k].t);
-        let (lo1, hi1) = next.interval(&l1, u1).unwrap_or((T::ZERO, T::ZERO));
+        let (lo1, hi1) = nodes
+            .get(grid, k + 1)?
+            .interval(&l1, u1)
+            .unwrap_or((T::ZERO, T::ZERO));
+        let node = nodes.get(grid, k)?;
         let s_lo = lo1.max((u1 - uf) / two_h);
         let s_hi = hi1.min(u1 / two_h);
         let explicit = uf.min((u1 - two_h * lo1).max(T::ZERO));
@@ -321,7 +330,6 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         } else {
             explicit
         };
-        next = node;
     }
     if limits.start == Boundary::OwnSpeed && knots[0].u < T::ONE {
         return Err(Error::RetimeInfeasible {

@@ -294,7 +294,7 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
         let full = limits.scaled([T::ONE; 2]);
         let accept = T::from_f64(ACCEPT_FRACTION);
         let piece = PieceCache::new(&data.b, data.span, limits);
-        Ok(certify_cell(&data, &piece, limits, &full, accept, false)?.ratio)
+        Ok(certify_cell(&data, &piece, limits, &full, accept, false, [None; 2])?.ratio)
     }
 
     /// The poses at the times `taus` into `out`.
@@ -474,8 +474,14 @@ pub fn retime<T: Real, M: MotionCurve<T>>(
 ) -> Result<OwnedRetimed<T, M>> {
     limits.validate()?;
     let g = cells_per_piece(&motion, limits);
-    let mut knots = knot_storage(time_knot_count(&motion, limits))?;
-    retime_into(&motion, limits, &mut knots)?;
+    let n = time_knot_count(&motion, limits);
+    let mut knots = knot_storage(n)?;
+    // The nodes' jets, if they can be allocated (else computed at every pass: the same law).
+    let mut jets = alloc::vec::Vec::new();
+    if jets.try_reserve_exact(n).is_ok() {
+        jets.resize(n, NodeJets::placeholder());
+    }
+    retime_into_cached(&motion, limits, &mut knots, &mut jets)?;
     Ok(Retimed {
         motion,
         knots,

@@ -1,0 +1,173 @@
+//! The grid of the path parameter a retiming works on (its nodes and cells), and the cache of
+//! the path's jets at its nodes ([`NodeJets`]): the same at every pass and every round of
+//! repairs, so computed once a node where the caller gives storage for them.
+
+use super::*;
+
+/// The path's second-order jets at one node of a retiming's grid (both one-sided jets at a
+/// joint of Bézier pieces), cached across the profile's passes and the rounds of repairs, and
+/// given to the certificate of the cells that end there. Storage for
+/// [`retime_into_cached`](super::retime_into_cached): fill a slice with
+/// [`NodeJets::placeholder`]; its content is working data of one retiming.
+#[derive(Clone, Copy, Debug)]
+pub struct NodeJets<T> {
+    /// Each side's local parameter in its piece and its jet there.
+    sides: [Option<(T, PathJet<T>)>; 2],
+    filled: bool,
+}
+
+impl<T: Real> NodeJets<T> {
+    /// An empty entry to fill storage for [`retime_into_cached`](super::retime_into_cached).
+    #[must_use]
+    pub fn placeholder() -> Self {
+        Self {
+            sides: [None, None],
+            filled: false,
+        }
+    }
+
+    /// The jet of side `side` (0: the piece the node starts or lies in, 1: the piece that ends
+    /// at the node) with its local parameter, if computed.
+    pub(super) fn side(&self, side: usize) -> Option<&(T, PathJet<T>)> {
+        if self.filled {
+            self.sides[side].as_ref()
+        } else {
+            None
+        }
+    }
+}
+
+impl<T: Real> Default for NodeJets<T> {
+    fn default() -> Self {
+        Self::placeholder()
+    }
+}
+
+/// The grid: node `k = q G + j` lies in piece `q` at `s = j / G`.
+pub(super) struct Grid<'m, T, M: ?Sized> {
+    pub(super) motion: &'m M,
+    pub(super) g: usize,
+    pub(super) pieces: usize,
+    pub(super) _t: PhantomData<T>,
+}
+
+impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
+    /// The parameter of node `k`.
+    pub(super) fn t(&self, k: usize) -> T {
+        let (q, j) = (k / self.g, k % self.g);
+        if q == self.pieces {
+            let (_, _, end) = piece_of(self.motion, q - 1);
+            return end;
+        }
+        let (_, a, b) = piece_of(self.motion, q);
+        if j == 0 {
+            a
+        } else {
+            a + (b - a) * (T::from_usize(j) / T::from_usize(self.g))
+        }
+    }
+
+    /// The path's jets at node `k` (both sides at a joint of pieces), each with the local
+    /// parameter the certificate computes for the node's time.
+    pub(super) fn sides(&self, k: usize) -> Result<[Option<(T, PathJet<T>)>; 2]> {
+        let (q, j) = (k / self.g, k % self.g);
+        let tk = self.t(k);
+        let side = |q: usize, s: T| -> Result<(T, PathJet<T>)> {
+            let (b, a, e) = piece_of(self.motion, q);
+            let jet =
+                jet_at(&b, e - a, s).ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
+            Ok(((tk - a) / (e - a), jet))
+        };
+        let mut sides = [None, None];
+        if q < self.pieces {
+            sides[0] = Some(side(q, T::from_usize(j) / T::from_usize(self.g))?);
+        }
+        if j == 0 && q > 0 {
+            sides[1] = Some(side(q - 1, T::ONE)?);
+        }
+        Ok(sides)
+    }
+
+    /// Cell `k` of the law `knots` for its certificate.
+    pub(super) fn cell<'a>(&self, k: usize, knots: &'a [TimeKnot<T>]) -> CellData<'a, T> {
+        let (q, b, a, e) = self.cell_piece(k);
+        CellData {
+            k0: &knots[k],
+            k1: &knots[k + 1],
+            b,
+            a,
+            span: e - a,
+            segment: q / 2,
+        }
+    }
+
+    /// The Bézier piece of cell `k`: its points and interval.
+    pub(super) fn cell_piece(&self, k: usize) -> (usize, [[T; 8]; 5], T, T) {
+        let q = (k / self.g).min(self.pieces - 1);
+        let (b, a, e) = piece_of(self.motion, q);
+        (q, b, a, e)
+    }
+}
+
+/// The path data of the nodes a pass of the profile visits: from the cache of the nodes' jets
+/// (filled on first use), or, without one, computed into two slots (a pass looks at a node
+/// and its neighbour only).
+pub(super) struct Nodes<'c, 'p, T> {
+    cache: &'c mut [NodeJets<T>],
+    slots: [(usize, NodeJets<T>); 2],
+    points: &'p [[T; 3]],
+    use_points: bool,
+}
+
+impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
+    /// The nodes of `lim`'s retiming with the cache `cache` (empty: none).
+    pub(super) fn new(cache: &'c mut [NodeJets<T>], lim: &RetimeLimits<'p, T>) -> Self {
+        Self {
+            cache,
+            slots: [(usize::MAX, NodeJets::placeholder()); 2],
+            points: lim.points,
+            use_points: lim.has_points(),
+        }
+    }
+
+    /// Node `k` of `grid`.
+    pub(super) fn get<M: MotionCurve<T> + ?Sized>(
+        &mut self,
+        grid: &Grid<'_, T, M>,
+        k: usize,
+    ) -> Result<Node<'_, 'p, T>> {
+        let entry = if k < self.cache.len() {
+            let c = &mut self.cache[k];
+            if !c.filled {
+                *c = NodeJets {
+                    sides: grid.sides(k)?,
+                    filled: true,
+                };
+            }
+            &*c
+        } else {
+            let i = if self.slots[0].0 == k {
+                0
+            } else if self.slots[1].0 == k {
+                1
+            } else {
+                // The slot that does not hold the neighbour just visited.
+                let i = usize::from(self.slots[0].0.abs_diff(k) == 1);
+                self.slots[i] = (
+                    k,
+                    NodeJets {
+                        sides: grid.sides(k)?,
+                        filled: true,
+                    },
+                );
+                i
+            };
+            &self.slots[i].1
+        };
+        Ok(Node {
+            sides: [0, 1].map(|i| entry.sides[i].as_ref().map(|(_, j)| j)),
+            points: self.points,
+            use_points: self.use_points,
+        })
+    }
+}
