@@ -257,18 +257,18 @@ fn hull_acceleration<T: Real>(pl: &PartLaw<T>, a: (&[T; 3], &[T; 3]), b: (&[T; 3
     sq.sqrt()
 }
 
-/// The bounds of the four ratios on a part with ends `p0`, `p1`, law `pl` and path bounds
-/// `pb`.
-fn part_bound<T: Real>(
+/// The bounds of the four ratios on a part with ends `p0`, `p1` and law `pl`, less the chord's
+/// error (which [`chord_bound`] adds for given path bounds): the hulls of the polynomials `P`
+/// with their rounding allowances. A part whose hull part alone exceeds a limit cannot be
+/// accepted with any path bounds: it is halved without computing its own.
+fn hull_bound<T: Real>(
     p0: &Pt<T>,
     p1: &Pt<T>,
     pl: &PartLaw<T>,
-    pb: &PathBounds<T>,
     inv: &Inv<T>,
     limits: &RetimeLimits<'_, T>,
     law_allow: &[T; 3],
 ) -> [T; 4] {
-    let c = pl.ds * pl.ds / T::from_f64(8.0);
     let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
     let (j0, j1) = (&p0.jet, &p1.jet);
     // The law's rounding: ṡ and σ off by their allowances, u by 2 sup ṡ that of ṡ.
@@ -278,30 +278,24 @@ fn part_bound<T: Real>(
     let mut out = [T::ZERO; 4];
     if inv.l[0] > T::ZERO {
         let h = hull_velocity(pl, &j0.w, &j1.w) * grow;
-        let e = c * pb.w[2] * pl.sup_v + big(&j0.w, &j1.w) * av;
-        out[0] = (h + e) * inv.l[0];
+        out[0] = (h + big(&j0.w, &j1.w) * av) * inv.l[0];
     }
     if inv.l[1] > T::ZERO {
         let h = hull_acceleration(pl, (&j0.dw, &j1.dw), (&j0.w, &j1.w)) * grow;
-        let e = c * (pb.w[3] * pl.sup_u + pb.w[2] * pl.sup_s)
-            + big(&j0.dw, &j1.dw) * au
-            + big(&j0.w, &j1.w) * as_;
+        let e = big(&j0.dw, &j1.dw) * au + big(&j0.w, &j1.w) * as_;
         out[1] = (h + e) * inv.l[1];
     }
     if limits.has_points() && (inv.l[2] > T::ZERO || inv.l[3] > T::ZERO) {
-        let (x3, x4) = (pb.x[3], pb.x[4]);
         let mut each = |x: &[T; 3]| {
             let (b0, a0) = j0.point(x);
             let (b1, a1) = j1.point(x);
             if inv.l[2] > T::ZERO {
                 let h = hull_velocity(pl, &b0, &b1) * grow;
-                let e = c * x3 * pl.sup_v + big(&b0, &b1) * av;
-                out[2] = out[2].max((h + e) * inv.l[2]);
+                out[2] = out[2].max((h + big(&b0, &b1) * av) * inv.l[2]);
             }
             if inv.l[3] > T::ZERO {
                 let h = hull_acceleration(pl, (&a0, &a1), (&b0, &b1)) * grow;
-                let e =
-                    c * (x4 * pl.sup_u + x3 * pl.sup_s) + big(&a0, &a1) * au + big(&b0, &b1) * as_;
+                let e = big(&a0, &a1) * au + big(&b0, &b1) * as_;
                 out[3] = out[3].max((h + e) * inv.l[3]);
             }
         };
@@ -313,6 +307,32 @@ fn part_bound<T: Real>(
         }
     }
     out
+}
+
+/// The bounds of the four ratios on a part with law `pl`: its [`hull_bound`] `hull` plus the
+/// chord's error under the path bounds `pb` (`Δs²/8` times the sups of the second derivatives
+/// in `s` of the limited vectors; the same for every limited point: `pb` bounds them all).
+fn chord_bound<T: Real>(
+    hull: &[T; 4],
+    pl: &PartLaw<T>,
+    pb: &PathBounds<T>,
+    inv: &Inv<T>,
+) -> [T; 4] {
+    let c = pl.ds * pl.ds / T::from_f64(8.0);
+    let (x3, x4) = (pb.x[3], pb.x[4]);
+    let e = [
+        c * pb.w[2] * pl.sup_v,
+        c * (pb.w[3] * pl.sup_u + pb.w[2] * pl.sup_s),
+        c * x3 * pl.sup_v,
+        c * (x4 * pl.sup_u + x3 * pl.sup_s),
+    ];
+    core::array::from_fn(|i| {
+        if inv.l[i] > T::ZERO {
+            hull[i] + e[i] * inv.l[i]
+        } else {
+            hull[i]
+        }
+    })
 }
 
 /// What the certificate of a piece's cells shares: the piece's numerators and the bounds of
@@ -426,14 +446,16 @@ pub(super) fn certify_cell<T: Real>(
             }
         }
         let pl = part_law(&law, &allow, part.th[0], part.th[1]);
-        let bound_with = |pb: &PathBounds<T>| {
-            part_bound(&part.ends[0], &part.ends[1], &pl, pb, &inv, limits, &allow)
-        };
+        let hull = hull_bound(&part.ends[0], &part.ends[1], &pl, &inv, limits, &allow);
+        let bound_with = |pb: &PathBounds<T>| chord_bound(&hull, &pl, pb, &inv);
         let fits = |b: &[T; 4]| pl.increasing && b.iter().all(|v| *v <= accept);
-        // The parent's path bounds hold on this part's range too; the part's own are tighter.
+        // The parent's path bounds hold on this part's range too; the part's own are tighter,
+        // and worth computing only if the hull leaves room for them.
         let mut bound = part.parent.as_ref().map(bound_with);
         let mut own = None;
-        if !bound.as_ref().is_some_and(fits) {
+        // (At a leaf they still tighten the bound reported.)
+        let can_split = part.depth < MAX_DEPTH && used + top < CELL_BUDGET;
+        if !bound.as_ref().is_some_and(fits) && (fits(&hull) || !can_split) {
             let s0 = cell.k0.t + pl.s0;
             let (points, origin) = limited_points(limits);
             own = path_bounds(
@@ -453,7 +475,7 @@ pub(super) fn certify_cell<T: Real>(
             }
         }
         let b = bound.unwrap_or([inf; 4]);
-        let split = !fits(&b) && part.depth < MAX_DEPTH && used + top < CELL_BUDGET;
+        let split = !fits(&b) && can_split;
         if split {
             let mid = (part.th[0] + part.th[1]) * T::HALF;
             let pm = at(cell, limits, &inv, mid, None)?;
