@@ -209,6 +209,34 @@ def test_cell_bezier_is_the_retimed_curve() -> None:
 
 
 @needs_corpus
+def test_certified_ratios_bound_every_cell() -> None:
+    poses, times = load("coarse_8")
+    r = sk.MotionSpline(poses, times).retime(speed=0.3, angular_speed=1.0, acceleration=1.0)
+    nodes = r.nodes
+    accept = 1.0 - 2.0**-12
+    for cell in [0, 3, len(nodes) // 2, len(nodes) - 2]:
+        ratios = r.certified_ratios(cell)
+        assert ratios.shape == (4,)
+        # The limits it was retimed to: no angular acceleration limit given, so 0 there.
+        assert ratios[1] == 0.0 and np.all(ratios <= accept) and ratios[0] > 0.0
+        # The same limits given explicitly; halved limits are exceeded (ratios scale).
+        same = r.certified_ratios(cell, speed=0.3, angular_speed=1.0, acceleration=1.0)
+        np.testing.assert_array_equal(same, ratios)
+    # The certificate's bounds are above the sampled ratios (dense samples of one cell).
+    cell = len(nodes) // 2
+    tau = np.linspace(nodes[cell, 0], nodes[cell + 1, 0], 257)
+    kin = r.kinematics(tau)
+    speed = np.linalg.norm(kin["velocity"], axis=-1).max() / 0.3
+    assert speed <= r.certified_ratios(cell)[2]
+    with pytest.raises(sk.ParameterError):
+        r.certified_ratios(len(nodes) - 1)
+    back = sk.RetimedMotion.from_json(r.to_json())
+    with pytest.raises(sk.ParameterError):
+        back.certified_ratios(0)  # a loaded motion keeps no limits: give them
+    np.testing.assert_array_equal(back.certified_ratios(cell, speed=0.3, angular_speed=1.0, acceleration=1.0), r.certified_ratios(cell))
+
+
+@needs_corpus
 def test_retimed_motion_saves_and_loads() -> None:
     poses, times = load("coarse_8")
     r = sk.MotionSpline(poses, times).retime(speed=0.3, angular_speed=1.0, acceleration=1.0)

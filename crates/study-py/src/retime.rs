@@ -240,6 +240,45 @@ impl PyRetimed {
         to_numpy(py, vec![21, 8], flat(b.to_vec()))
     }
 
+    /// Certified upper bounds, over the whole of cell ``cell`` (between the time law's nodes
+    /// ``cell`` and ``cell + 1``), of the ratios to their limits of the angular speed, the
+    /// angular acceleration, and the speed and acceleration of the limited points: shape
+    /// ``(4,)``, 0 for a limit not given, ``inf`` where none could be proved. The certificate
+    /// ``retime`` accepts every cell by (at most ``1 - 2**-12`` there). The limits (and
+    /// ``points``, as in ``retime``) default to those the motion was retimed to; give them for
+    /// a reparametrized or loaded motion, or to audit against other limits.
+    #[pyo3(signature = (cell, *, angular_speed = None, angular_acceleration = None, speed = None, acceleration = None, points = None))]
+    fn certified_ratios<'py>(
+        &self,
+        py: Python<'py>,
+        cell: usize,
+        angular_speed: Option<f64>,
+        angular_acceleration: Option<f64>,
+        speed: Option<f64>,
+        acceleration: Option<f64>,
+        points: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let given = [angular_speed, angular_acceleration, speed, acceleration];
+        let (given, pts) =
+            if given.iter().all(Option::is_none) && points.is_none_or(|p| p.is_none()) {
+                (self.limits, self.points.clone())
+            } else {
+                (given, read_points(points)?)
+            };
+        let limits = RetimeLimits {
+            angular_speed: positive("angular_speed", given[0])?,
+            angular_acceleration: positive("angular_acceleration", given[1])?,
+            speed: positive("speed", given[2])?,
+            acceleration: positive("acceleration", given[3])?,
+            points: &pts,
+            ..RetimeLimits::default()
+        };
+        let r = py
+            .detach(|| self.inner.certified_ratios(&limits, cell))
+            .map_err(|e| to_py(py, &e, "", None))?;
+        to_numpy(py, vec![4], r.to_vec())
+    }
+
     /// The retimed motion as JSON: the motion's saved form (``MotionSpline.to_json``) and the
     /// time law's nodes. The limits are not saved.
     #[pyo3(signature = (indent = None))]
@@ -285,6 +324,28 @@ impl PyRetimed {
     }
 }
 
+/// The limited body points: ``(3,)`` or ``(K, 3)``, none for the moving frame's origin.
+fn read_points(points: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<[f64; 3]>> {
+    match points {
+        Some(p) if !p.is_none() => {
+            let input = read(p, "points")?;
+            let ok = matches!(input.shape.as_slice(), [3] | [_, 3]);
+            if !ok {
+                return Err(PyValueError::new_err(format!(
+                    "points must have shape (3,) or (K, 3), got {:?}",
+                    input.shape
+                )));
+            }
+            Ok(input
+                .data
+                .chunks_exact(3)
+                .map(|c| [c[0], c[1], c[2]])
+                .collect())
+        }
+        _ => Ok(Vec::new()),
+    }
+}
+
 fn positive(name: &str, v: Option<f64>) -> PyResult<Option<f64>> {
     match v {
         Some(x) if !(x.is_finite() && x > 0.0) => Err(PyValueError::new_err(format!(
@@ -318,24 +379,7 @@ pub fn retime(
     end: &str,
     cells_per_piece: usize,
 ) -> PyResult<PyRetimed> {
-    let pts: Vec<[f64; 3]> = match points {
-        Some(p) if !p.is_none() => {
-            let input = read(p, "points")?;
-            let ok = matches!(input.shape.as_slice(), [3] | [_, 3]);
-            if !ok {
-                return Err(PyValueError::new_err(format!(
-                    "points must have shape (3,) or (K, 3), got {:?}",
-                    input.shape
-                )));
-            }
-            input
-                .data
-                .chunks_exact(3)
-                .map(|c| [c[0], c[1], c[2]])
-                .collect()
-        }
-        _ => Vec::new(),
-    };
+    let pts = read_points(points)?;
     let limits = RetimeLimits {
         angular_speed: positive("angular_speed", angular_speed)?,
         angular_acceleration: positive("angular_acceleration", angular_acceleration)?,
