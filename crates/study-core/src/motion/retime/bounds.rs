@@ -99,16 +99,23 @@ pub(super) fn restrict<T: Real, const M: usize>(c: &mut [[T; M]], u0: T, u1: T) 
     }
 }
 
-/// The largest Euclidean norm of the coefficients, over the component ranges `parts`.
-fn max_norms<T: Real, const M: usize, const P: usize>(
-    c: &[[T; M]],
-    parts: [(usize, usize); P],
-) -> [T; P] {
-    let mut out = [T::ZERO; P];
+/// The largest Euclidean norms of the coefficients of the numerators of eq. (7), `[D, Q, T,
+/// N]` (components `0`, `1..10`, `10..13`, `13..16`).
+#[inline]
+fn max_norms<T: Real>(c: &[[T; 16]]) -> [T; 4] {
+    let mut out = [T::ZERO; 4];
     for row in c {
-        for (o, (a, b)) in out.iter_mut().zip(parts) {
-            *o = o.max(row[a..b].iter().fold(T::ZERO, |s, v| s + *v * *v));
-        }
+        let sq = |a: usize, b: usize| {
+            let mut s = T::ZERO;
+            for v in &row[a..b] {
+                s += *v * *v;
+            }
+            s
+        };
+        out[0] = out[0].max(sq(0, 1));
+        out[1] = out[1].max(sq(1, 10));
+        out[2] = out[2].max(sq(10, 13));
+        out[3] = out[3].max(sq(13, 16));
     }
     out.map(|v| v.sqrt())
 }
@@ -253,7 +260,7 @@ pub(super) fn fill_piece_polys<T: Real>(b: &[[T; 8]; 5], out: &mut PiecePolys<T>
         out.allow[k] = [g * e_q, g * e_t];
     }
     for k in 0..5 {
-        out.sizes[k] = max_norms(&out.hod[k][..=8 - k], [(0, 1), (1, 10), (10, 13), (13, 16)]);
+        out.sizes[k] = max_norms(&out.hod[k][..=8 - k]);
     }
 }
 
@@ -315,10 +322,9 @@ pub(super) fn path_bounds<T: Real>(
     for k in 0..5 {
         let n = 8 - k;
         let c = &cs[k];
-        let parts = [(0, 1), (1, 10), (10, 13), (13, 16)];
         let full = polys.sizes[k];
         let m = if restricted {
-            max_norms(&c[..=n], parts)
+            max_norms(&c[..=n])
         } else {
             full
         };

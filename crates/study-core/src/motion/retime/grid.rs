@@ -26,6 +26,11 @@ impl<T: Real> NodeJets<T> {
         }
     }
 
+    /// Mark the entry empty (the start of a retiming: its content belongs to another).
+    pub(super) fn forget(&mut self) {
+        self.filled = false;
+    }
+
     /// The jet of side `side` (0: the piece the node starts or lies in, 1: the piece that ends
     /// at the node) with its local parameter, if computed.
     pub(super) fn side(&self, side: usize) -> Option<&(T, PathJet<T>)> {

@@ -271,6 +271,13 @@ pub struct TimeKnot<T> {
     /// used at the node.
     #[cfg_attr(feature = "serde", serde(skip))]
     u: T,
+    /// The forward pass's `u` (kept for the next round's, which starts where a fraction
+    /// changed).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    uf: T,
+    /// Whether the forward pass's `u` is the same as in the round before.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    uf_same: bool,
     /// The fractions of the velocity and acceleration limits used at the node.
     #[cfg_attr(feature = "serde", serde(skip))]
     kappa: [T; 2],
@@ -470,7 +477,7 @@ pub fn retime_into_cached<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         &mut jets[..n]
     };
     for c in jets.iter_mut() {
-        *c = NodeJets::placeholder();
+        c.forget();
     }
     let knots = &mut knots[..n];
     let grid = Grid {
@@ -489,7 +496,7 @@ pub fn retime_into_cached<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     let full = limits.scaled([T::ONE; 2]);
     let accept = T::from_f64(ACCEPT_FRACTION);
     let mut worst = (T::ZERO, 0usize);
-    for _ in 0..MAX_ROUNDS {
+    for round in 0..MAX_ROUNDS {
         for k in 0..n {
             let dtau = if k + 1 < n {
                 knots[k + 1].tau - knots[k].tau
@@ -498,7 +505,7 @@ pub fn retime_into_cached<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             };
             knots[k].old = [knots[k].rate, knots[k].accel, dtau];
         }
-        profile(&grid, limits, knots, jets)?;
+        profile(&grid, limits, knots, jets, round == 0)?;
         // Certify every cell; where a cell fails, lower the velocity or the acceleration limits
         // (whichever it exceeds) used for the profile at its nodes.
         let mut failed = false;

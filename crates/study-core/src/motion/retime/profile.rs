@@ -223,13 +223,21 @@ pub(super) fn node_acceleration<T: Real>(a: T, b: T) -> T {
 }
 
 /// The time-optimal profile under the nodes' fractions of the limits, then the Hermite data.
+///
+/// After the `first` round only what the changed fractions (the nodes whose `proposal` of the
+/// round before is not 1) can change is computed again: a step of a pass is a function of its
+/// two nodes' fractions, of the value it starts from and (backward) of the forward value, so a
+/// step whose inputs are all as in the round before is skipped (its old value stands). The
+/// profile is the same, bit for bit, as one computed afresh.
 pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     grid: &Grid<'_, T, M>,
     limits: &RetimeLimits<'_, T>,
     knots: &mut [TimeKnot<T>],
     jets: &mut [NodeJets<T>],
+    first: bool,
 ) -> Result<()> {
     let n = knots.len();
+    let changed = |k: &TimeKnot<T>| first || k.proposal != [T::ONE; 2];
     let own = |b: Boundary| match b {
         Boundary::Rest => T::ZERO,
         Boundary::OwnSpeed => T::ONE,
@@ -237,13 +245,19 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     // Forward: from node k - 1 at u_{k-1}, the largest u_k whose cell acceleration
     // σ = (u_k - u_{k-1}) / 2h is admissible at both nodes.
     let mut nodes = Nodes::new(jets, limits);
+    // Whether the step's start is as in the round before.
+    let mut same_prev = false;
     for k in 0..n {
+        if same_prev && !changed(&knots[k]) && !changed(&knots[k - 1]) {
+            knots[k].uf_same = true;
+            continue;
+        }
         let l = limits.scaled(knots[k].kappa);
         // The admissible σ at node k - 1 (at its u).
         let window = match k.checked_sub(1) {
             Some(p) => {
                 let lp = limits.scaled(knots[p].kappa);
-                let w = nodes.get(grid, p)?.interval(&lp, knots[p].u);
+                let w = nodes.get(grid, p)?.interval(&lp, knots[p].uf);
                 Some(w.unwrap_or((T::ZERO, T::ZERO)))
             }
             None => None,
@@ -274,7 +288,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
                 u0
             }
             Some((lo0, hi0)) => {
-                let u0 = knots[k - 1].u;
+                let u0 = knots[k - 1].uf;
                 let two_h = T::TWO * (knots[k].t - knots[k - 1].t);
                 let s_lo = lo0.max(-u0 / two_h);
                 let s_hi = hi0.min((cap - u0) / two_h);
@@ -291,25 +305,31 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
                 }
             }
         };
-        knots[k].u = u;
+        same_prev = !first && knots[k].uf == u;
+        knots[k].uf_same = same_prev;
+        knots[k].uf = u;
     }
     // Backward: from node k + 1 at u_{k+1}, the largest u_k (at most the forward value) whose
     // cell acceleration is admissible at both nodes.
     let end = own(limits.end);
-    if knots[n - 1].u < end {
+    if knots[n - 1].uf < end {
         return Err(Error::RetimeInfeasible {
             reason: "the motion's own speed at the end cannot be reached within the limits",
             parameter: knots[n - 1].t.to_f64(),
         });
     }
     knots[n - 1].u = end;
+    let mut same_next = !first;
     for k in (0..n - 1).rev() {
+        if same_next && knots[k].uf_same && !changed(&knots[k]) && !changed(&knots[k + 1]) {
+            continue;
+        }
         let (l, l1) = (
             limits.scaled(knots[k].kappa),
             limits.scaled(knots[k + 1].kappa),
         );
         let u1 = knots[k + 1].u;
-        let uf = knots[k].u;
+        let uf = knots[k].uf;
         let two_h = T::TWO * (knots[k + 1].t - knots[k].t);
         let (lo1, hi1) = nodes
             .get(grid, k + 1)?
@@ -319,7 +339,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         let s_lo = lo1.max((u1 - uf) / two_h);
         let s_hi = hi1.min(u1 / two_h);
         let explicit = uf.min((u1 - two_h * lo1).max(T::ZERO));
-        knots[k].u = if s_lo.is_finite() && s_hi.is_finite() {
+        let u = if s_lo.is_finite() && s_hi.is_finite() {
             // The smallest σ of the window admissible at node k (closed form).
             match node.line_interval(&l, u1, -two_h) {
                 Some((a, b)) if s_lo.max(a) <= s_hi.min(b) => {
@@ -330,6 +350,8 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         } else {
             explicit
         };
+        same_next = !first && knots[k].u == u;
+        knots[k].u = u;
     }
     if limits.start == Boundary::OwnSpeed && knots[0].u < T::ONE {
         return Err(Error::RetimeInfeasible {
