@@ -64,6 +64,10 @@ const W43: [[f64; 4]; 5] = {
     w
 };
 
+/// The body points whose bounds [`path_bounds`] computes together (more are taken in turns,
+/// each restricting the coefficients again).
+const POINT_CHUNK: usize = 4;
+
 /// `8! / (8 - k)!`: the factor of the `k`-th hodograph of a polynomial of degree 8.
 const FALLING8: [f64; 5] = [1.0, 8.0, 56.0, 336.0, 1680.0];
 /// `C(k, j)` for `k ≤ 4`.
@@ -300,58 +304,90 @@ pub(super) fn path_bounds<T: Real>(
     // Restriction rounds too: a few ε of the coefficients' own size.
     let tiny = T::EPSILON * T::from_f64(32.0);
     let three = T::from_f64(3.0);
+    let grow = T::ONE + T::from_f64(64.0) * T::EPSILON;
     let mut delta = [T::ZERO; 5];
     let mut qn = [T::ZERO; 5];
     let mut nn = [T::ZERO; 5];
-    let mut allow_y = [[T::ZERO; 2]; 5];
     let mut d_min = T::ZERO;
-    let mut scale = T::ONE;
-    let mut scales = [T::ONE; 5];
     let restricted = s0 > T::ZERO || s1 < T::ONE;
-    // The coefficients on [s0, s1] (copied only when restricted).
-    let mut storage;
-    let cs: &[[[T; 16]; 9]; 5] = if restricted {
-        storage = polys.hod;
-        for (k, c) in storage.iter_mut().enumerate() {
-            restrict(&mut c[..=8 - k], s0, s1);
+    // The body points (the origin first), taken `POINT_CHUNK` at a time: each order's
+    // coefficients are restricted into one buffer (not all five at once: a smaller stack),
+    // and a body point's bounds need all five orders, so a chunk of points keeps its own.
+    let count = usize::from(origin) + points.len();
+    let point = |i: usize| -> [T; 3] {
+        match (origin, i) {
+            (true, 0) => [T::ZERO; 3],
+            (true, _) => points[i - 1],
+            (false, _) => points[i],
         }
-        &storage
-    } else {
-        &polys.hod
     };
-    for k in 0..5 {
-        let n = 8 - k;
-        let c = &cs[k];
-        let full = polys.sizes[k];
-        let m = if restricted {
-            max_norms(&c[..=n])
-        } else {
-            full
-        };
-        let [eq, et] = polys.allow[k];
-        let (ad, aq, at) = (
-            eq + tiny * full[0],
-            eq + tiny * full[1],
-            et + tiny * full[2],
-        );
-        if k == 0 {
-            d_min = c[..=n]
-                .iter()
-                .fold(T::from_f64(f64::INFINITY), |v, r| v.min(r[0]))
-                - ad;
+    let mut x = [T::ZERO; 5];
+    let mut buf = [[T::ZERO; 16]; 9];
+    let mut start = 0;
+    loop {
+        let end = (start + POINT_CHUNK).min(count);
+        let mut xs = [[T::ZERO; 5]; POINT_CHUNK];
+        let mut scale = T::ONE;
+        for k in 0..5 {
+            let n = 8 - k;
+            // The coefficients on [s0, s1] (copied only when restricted).
+            let c: &[[T; 16]] = if restricted {
+                buf[..=n].copy_from_slice(&polys.hod[k][..=n]);
+                restrict(&mut buf[..=n], s0, s1);
+                &buf[..=n]
+            } else {
+                &polys.hod[k][..=n]
+            };
+            let full = polys.sizes[k];
+            let m = if restricted { max_norms(c) } else { full };
+            let [eq, et] = polys.allow[k];
+            let (ad, aq, at) = (
+                eq + tiny * full[0],
+                eq + tiny * full[1],
+                et + tiny * full[2],
+            );
+            delta[k] = (m[0] + ad) * scale;
+            qn[k] = (m[1] + three * aq) * scale;
+            // N's coefficients are sums of twice as many products as T's, of p and 4 Δp.
+            nn[k] = (m[3] + T::from_f64(16.0) * three.sqrt() * (eq + tiny * full[3])) * scale;
+            let allow_y = [three * aq, T::TWO * three.sqrt() * at];
+            if k == 0 {
+                d_min = c
+                    .iter()
+                    .fold(T::from_f64(f64::INFINITY), |v, r| v.min(r[0]))
+                    - ad;
+                if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > tiny * delta[0]) {
+                    return None;
+                }
+            }
+            // The body points: Leibniz on D (X - X_c) = Y = (Q - R_c D) x + 2 (T - P_c D / 2).
+            for (xs, i) in xs.iter_mut().zip(start..end) {
+                let p = point(i);
+                let nx = dot(&p, &p).sqrt();
+                let mut top = T::ZERO;
+                for row in c {
+                    let y: [T; 3] = core::array::from_fn(|i| {
+                        row[1 + 3 * i] * p[0]
+                            + row[2 + 3 * i] * p[1]
+                            + row[3 + 3 * i] * p[2]
+                            + T::TWO * row[10 + i]
+                    });
+                    top = top.max(dot(&y, &y));
+                }
+                let mut s = (top.sqrt() + allow_y[0] * nx + allow_y[1]) * scale;
+                for j in 1..=k {
+                    s += T::from_f64(BINOM[k][j]) * delta[j] * xs[k - j];
+                }
+                xs[k] = s / d_min * grow;
+                x[k] = x[k].max(xs[k]);
+            }
+            scale *= unit;
         }
-        delta[k] = (m[0] + ad) * scale;
-        qn[k] = (m[1] + three * aq) * scale;
-        // N's coefficients are sums of twice as many products as T's, of p and 4 Δp.
-        nn[k] = (m[3] + T::from_f64(16.0) * three.sqrt() * (eq + tiny * full[3])) * scale;
-        allow_y[k] = [three * aq, T::TWO * three.sqrt() * at];
-        scales[k] = scale;
-        scale *= unit;
+        start = end;
+        if start >= count {
+            break;
+        }
     }
-    if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > tiny * delta[0]) {
-        return None;
-    }
-    let grow = T::ONE + T::from_f64(64.0) * T::EPSILON;
     // Leibniz on D (R - R_c) = Q - R_c D: the derivatives of R.
     let mut r = [T::ZERO; 5];
     r[0] = qn[0] / d_min;
@@ -361,36 +397,6 @@ pub(super) fn path_bounds<T: Real>(
             sr += T::from_f64(BINOM[k][j]) * delta[j] * r[k - j];
         }
         r[k] = sr / d_min * grow;
-    }
-    // The body points: Leibniz on D (X - X_c) = Y = (Q - R_c D) x + 2 (T - P_c D / 2).
-    let mut x = [T::ZERO; 5];
-    let mut each = |p: &[T; 3]| {
-        let nx = dot(p, p).sqrt();
-        let mut xs = [T::ZERO; 5];
-        for k in 0..5 {
-            let mut top = T::ZERO;
-            for row in &cs[k][..=8 - k] {
-                let y: [T; 3] = core::array::from_fn(|i| {
-                    row[1 + 3 * i] * p[0]
-                        + row[2 + 3 * i] * p[1]
-                        + row[3 + 3 * i] * p[2]
-                        + T::TWO * row[10 + i]
-                });
-                top = top.max(dot(&y, &y));
-            }
-            let mut s = (top.sqrt() + allow_y[k][0] * nx + allow_y[k][1]) * scales[k];
-            for j in 1..=k {
-                s += T::from_f64(BINOM[k][j]) * delta[j] * xs[k - j];
-            }
-            xs[k] = s / d_min * grow;
-            x[k] = x[k].max(xs[k]);
-        }
-    };
-    if origin {
-        each(&[T::ZERO; 3]);
-    }
-    for p in points {
-        each(p);
     }
     // ω: from [ω] = R' Rᵀ (‖R‖_F = √3), and from Leibniz on D ω = N (N in t: one more
     // 1 / span); the smaller of the two.

@@ -379,7 +379,6 @@ fn limited_points<'p, T: Real>(limits: &RetimeLimits<'p, T>) -> (&'p [[T; 3]], b
 #[derive(Clone, Copy)]
 struct Part<T> {
     th: [T; 2],
-    ends: [Pt<T>; 2],
     depth: usize,
     parent: Option<PathBounds<T>>,
 }
@@ -416,12 +415,13 @@ pub(super) fn certify_cell<T: Real>(
     let mut at_point = false;
     // (Options: only the discriminants are written, not the parts.)
     let mut stack: [Option<Part<T>>; MAX_DEPTH + 2] = [None; MAX_DEPTH + 2];
+    // The ends of the parts waiting: they tile the rest of the cell, so part `i` of the stack
+    // runs from `ends[i + 1]` to `ends[i]` (each point kept once: a point is a path jet).
+    let mut ends: [Option<Pt<T>>; MAX_DEPTH + 3] = [None; MAX_DEPTH + 3];
+    ends[0] = Some(at(cell, limits, &inv, T::ONE, hints[1])?);
+    ends[1] = Some(at(cell, limits, &inv, T::ZERO, hints[0])?);
     stack[0] = Some(Part {
         th: [T::ZERO, T::ONE],
-        ends: [
-            at(cell, limits, &inv, T::ZERO, hints[0])?,
-            at(cell, limits, &inv, T::ONE, hints[1])?,
-        ],
         depth: 0,
         parent: piece.whole,
     });
@@ -430,23 +430,23 @@ pub(super) fn certify_cell<T: Real>(
     let to_local = |t: T| ((t - cell.a) / cell.span).max(T::ZERO).min(T::ONE);
     while top > 0 {
         top -= 1;
-        let Some(part) = stack[top].take() else {
+        let (Some(part), Some(p0), Some(p1)) = (stack[top].take(), &ends[top + 1], &ends[top])
+        else {
             break;
         };
         used += 1;
-        let ends: [T; 4] =
-            core::array::from_fn(|i| part.ends[0].r[i].max(part.ends[1].r[i]) * grow);
-        seen = core::array::from_fn(|i| seen[i].max(ends[i]));
-        if ends.iter().any(|e| !(*e <= accept)) {
+        let at_ends: [T; 4] = core::array::from_fn(|i| p0.r[i].max(p1.r[i]) * grow);
+        seen = core::array::from_fn(|i| seen[i].max(at_ends[i]));
+        if at_ends.iter().any(|e| !(*e <= accept)) {
             at_point = true;
             if stop_at_point {
                 // A violation at a point: its size is what the repair needs.
-                best = core::array::from_fn(|i| best[i].max(ends[i]));
+                best = core::array::from_fn(|i| best[i].max(at_ends[i]));
                 break;
             }
         }
         let pl = part_law(&law, &allow, part.th[0], part.th[1]);
-        let hull = hull_bound(&part.ends[0], &part.ends[1], &pl, &inv, limits, &allow);
+        let hull = hull_bound(p0, p1, &pl, &inv, limits, &allow);
         let bound_with = |pb: &PathBounds<T>| chord_bound(&hull, &pl, pb, &inv);
         let fits = |b: &[T; 4]| pl.increasing && b.iter().all(|v| *v <= accept);
         // The parent's path bounds hold on this part's range too; the part's own are tighter,
@@ -480,15 +480,16 @@ pub(super) fn certify_cell<T: Real>(
             let mid = (part.th[0] + part.th[1]) * T::HALF;
             let pm = at(cell, limits, &inv, mid, None)?;
             let parent = own.or(part.parent);
+            // The right half on top of the left end's slot, the left half above it.
+            ends[top + 2] = ends[top + 1].take();
+            ends[top + 1] = Some(pm);
             stack[top] = Some(Part {
                 th: [mid, part.th[1]],
-                ends: [pm, part.ends[1]],
                 depth: part.depth + 1,
                 parent,
             });
             stack[top + 1] = Some(Part {
                 th: [part.th[0], mid],
-                ends: [part.ends[0], pm],
                 depth: part.depth + 1,
                 parent,
             });
