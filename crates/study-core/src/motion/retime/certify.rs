@@ -160,7 +160,8 @@ fn at<T: Real>(
     let [t, sd, sdd] = hermite(cell.k0, cell.k1, theta);
     let s = (t - cell.a) / cell.span;
     let jet = match hint {
-        // The jet at that very parameter, computed before (a node's, [`NodeJets`]).
+        // A jet computed before at that very parameter (a node's, [`NodeJets`]); else (the
+        // node's parameter and the law's end round differently) computed here.
         Some((hs, jet)) if *hs == s => *jet,
         _ => jet_at(&cell.b, cell.span, s).ok_or(Error::CurveMeetsExceptionalSpace {
             segment: cell.segment,
@@ -340,26 +341,29 @@ fn chord_bound<T: Real>(
 pub(super) struct PieceCache<T> {
     polys: PiecePolys<T>,
     whole: Option<PathBounds<T>>,
+    /// Whether it holds the piece of the cells certified (else filled on first use:
+    /// [`certify_cell`] needs it only for a cell that does not fail at its ends).
+    ready: bool,
 }
 
 impl<T: Real> PieceCache<T> {
-    /// An empty cache, to be filled by [`PieceCache::fill`].
+    /// An empty cache, filled on first use.
     pub(super) fn empty() -> Self {
         Self {
             polys: PiecePolys::empty(),
             whole: None,
+            ready: false,
         }
     }
 
-    /// The cache of the piece with Bézier points `b` over an interval of length `span`.
-    pub(super) fn new(b: &[[T; 8]; 5], span: T, limits: &RetimeLimits<'_, T>) -> Self {
-        let mut out = Self::empty();
-        out.fill(b, span, limits);
-        out
+    /// Mark the cache empty: the next cell is on another piece.
+    pub(super) fn forget(&mut self) {
+        self.ready = false;
     }
 
     /// The cache of the piece with Bézier points `b` (in place: it is a few kilobytes).
     pub(super) fn fill(&mut self, b: &[[T; 8]; 5], span: T, limits: &RetimeLimits<'_, T>) {
+        self.ready = true;
         fill_piece_polys(b, &mut self.polys);
         let (points, origin) = limited_points(limits);
         self.whole = path_bounds(&self.polys, T::ZERO, T::ONE, span, points, origin);
@@ -389,7 +393,7 @@ struct Part<T> {
 /// where that is the parameter the law's end gives).
 pub(super) fn certify_cell<T: Real>(
     cell: &CellData<'_, T>,
-    piece: &PieceCache<T>,
+    piece: &mut PieceCache<T>,
     limits: &RetimeLimits<'_, T>,
     full: &Scaled<T>,
     accept: T,
@@ -408,18 +412,35 @@ pub(super) fn certify_cell<T: Real>(
     }
     let law = cell_law(cell.k0, cell.k1);
     let allow = law_allowance(&law);
-    let polys = &piece.polys;
     let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
     let mut best = [T::ZERO; 4];
     let mut seen = [T::ZERO; 4];
     let mut at_point = false;
+    let p0 = at(cell, limits, &inv, T::ZERO, hints[0])?;
+    let p1 = at(cell, limits, &inv, T::ONE, hints[1])?;
+    if stop_at_point {
+        // The first step of the loop below where it stops there (without the piece's cache).
+        let at_ends: [T; 4] = core::array::from_fn(|i| p0.r[i].max(p1.r[i]) * grow);
+        if at_ends.iter().any(|e| !(*e <= accept)) {
+            let first = core::array::from_fn(|i| T::ZERO.max(at_ends[i]));
+            return Ok(CellCertificate {
+                ratio: first,
+                at_point: true,
+                seen: first,
+            });
+        }
+    }
+    if !piece.ready {
+        piece.fill(&cell.b, cell.span, limits);
+    }
+    let polys = &piece.polys;
     // (Options: only the discriminants are written, not the parts.)
     let mut stack: [Option<Part<T>>; MAX_DEPTH + 2] = [None; MAX_DEPTH + 2];
     // The ends of the parts waiting: they tile the rest of the cell, so part `i` of the stack
     // runs from `ends[i + 1]` to `ends[i]` (each point kept once: a point is a path jet).
     let mut ends: [Option<Pt<T>>; MAX_DEPTH + 3] = [None; MAX_DEPTH + 3];
-    ends[0] = Some(at(cell, limits, &inv, T::ONE, hints[1])?);
-    ends[1] = Some(at(cell, limits, &inv, T::ZERO, hints[0])?);
+    ends[0] = Some(p1);
+    ends[1] = Some(p0);
     stack[0] = Some(Part {
         th: [T::ZERO, T::ONE],
         depth: 0,

@@ -73,22 +73,24 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     }
 
     /// The path's jets at node `k` (both sides at a joint of pieces), each with the local
-    /// parameter the certificate computes for the node's time.
+    /// parameter in its piece it was computed at: that of the node's time `t_k`, as the
+    /// certificate of a cell ending there computes it (so that it can take these jets).
     pub(super) fn sides(&self, k: usize) -> Result<[Option<(T, PathJet<T>)>; 2]> {
         let (q, j) = (k / self.g, k % self.g);
         let tk = self.t(k);
-        let side = |q: usize, s: T| -> Result<(T, PathJet<T>)> {
+        let side = |q: usize| -> Result<(T, PathJet<T>)> {
             let (b, a, e) = piece_of(self.motion, q);
+            let s = (tk - a) / (e - a);
             let jet =
                 jet_at(&b, e - a, s).ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
-            Ok(((tk - a) / (e - a), jet))
+            Ok((s, jet))
         };
         let mut sides = [None, None];
         if q < self.pieces {
-            sides[0] = Some(side(q, T::from_usize(j) / T::from_usize(self.g))?);
+            sides[0] = Some(side(q)?);
         }
         if j == 0 && q > 0 {
-            sides[1] = Some(side(q - 1, T::ONE)?);
+            sides[1] = Some(side(q - 1)?);
         }
         Ok(sides)
     }

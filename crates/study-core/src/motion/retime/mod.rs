@@ -529,7 +529,7 @@ pub fn retime_into_cached<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             let cell = grid.cell(k, knots);
             let q = (k / grid.g).min(grid.pieces - 1);
             if piece_q != q {
-                piece.fill(&cell.b, cell.span, limits);
+                piece.forget();
                 piece_q = q;
             }
             let end_side = usize::from((k + 1) % grid.g == 0);
@@ -537,7 +537,7 @@ pub fn retime_into_cached<'k, T: Real, M: MotionCurve<T> + ?Sized>(
                 jets.get(k).and_then(|c| c.side(0)),
                 jets.get(k + 1).and_then(|c| c.side(end_side)),
             ];
-            let cert = certify_cell(&cell, &piece, limits, &full, accept, true, hints)?;
+            let cert = certify_cell(&cell, &mut piece, limits, &full, accept, true, hints)?;
             // A violation at a point is repaired by its size; a bound that did not settle
             // within the budget by what was seen, with room for the next certificate.
             let c = if cert.at_point {

@@ -293,8 +293,8 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
         };
         let full = limits.scaled([T::ONE; 2]);
         let accept = T::from_f64(ACCEPT_FRACTION);
-        let piece = PieceCache::new(&data.b, data.span, limits);
-        Ok(certify_cell(&data, &piece, limits, &full, accept, false, [None; 2])?.ratio)
+        let mut piece = PieceCache::empty();
+        Ok(certify_cell(&data, &mut piece, limits, &full, accept, false, [None; 2])?.ratio)
     }
 
     /// The poses at the times `taus` into `out`.
