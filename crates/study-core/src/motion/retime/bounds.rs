@@ -84,8 +84,9 @@ const BINOM: [[f64; 5]; 5] = [
 /// (the right part of that).
 pub(super) fn restrict<T: Real, const M: usize>(c: &mut [[T; M]], u0: T, u1: T) {
     let n = c.len() - 1;
-    // Left part at u1: l_k = the first point of level k.
-    for level in 1..=n {
+    // Left part at u1: l_k = the first point of level k (nothing to do at u1 = 1, nor for the
+    // right part at u0 = 0: the identities, without their roundings).
+    for level in (1..=n).filter(|_| u1 != T::ONE) {
         for i in (level..=n).rev() {
             for m in 0..M {
                 c[i][m] = c[i - 1][m] + u1 * (c[i][m] - c[i - 1][m]);
@@ -94,7 +95,7 @@ pub(super) fn restrict<T: Real, const M: usize>(c: &mut [[T; M]], u0: T, u1: T) 
     }
     let v = if u1 > T::ZERO { u0 / u1 } else { T::ZERO };
     // Right part at v: r_k = the last point of level n - k.
-    for level in 1..=n {
+    for level in (1..=n).filter(|_| v != T::ZERO) {
         for i in 0..=n - level {
             for m in 0..M {
                 c[i][m] = c[i][m] + v * (c[i + 1][m] - c[i][m]);
