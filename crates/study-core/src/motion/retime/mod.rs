@@ -77,13 +77,23 @@
 //! all, up to [`AUTO_MAX_CELLS_PER_PIECE`] (32) a piece: long motions get 2 cells a piece
 //! (their pieces are short against the variation of their quantities), short ones enough
 //! cells to stay within a few per cent of time-optimal (the corpus tests: at most +3.9 %,
-//! against +2.2 % with 32 cells a piece everywhere). Every round evaluates the path's
-//! second-order jets at every node twice; the certificate costs a few polynomial products a
-//! part and one jet a halving, most cells settling at their first part. Retiming the
-//! benchmark's 1,001-pose motion takes about 25–45 times its construction for the cubic
-//! construction and about 105–130 times for Algorithm 1 (whose C¹ joints and fast-turning
-//! pieces make the profile overshoot at the nodes of 2-cell pieces, so it takes several
-//! rounds of repairs); BENCHMARKS.md, "Retiming".
+//! against +2.2 % with 32 cells a piece everywhere). The path's second-order jets at the
+//! grid's nodes are the same in every pass and every round: [`retime_into_cached`] (and
+//! [`retime`]) computes them once a node into caller storage ([`NodeJets`], about 0.5 KB a
+//! node in f64) and the certificate of a cell takes those of its ends; [`retime_into`] (no
+//! such storage) computes them at every pass, to the same law. After the first round a pass
+//! of the profile computes again only the steps whose inputs a repair changed. The
+//! certificate costs a few polynomial products a part; a piece's numerators of eq. (7) are
+//! computed once, for the first cell of the piece that does not fail at its ends, and a part
+//! computes its own path bounds only where the law's hull leaves room for them. Most cells of
+//! the cubic construction settle at their first part; Algorithm 1's fast-turning pieces need
+//! about eight parts a cell after their first repair. Retiming the benchmark's 1,001-pose
+//! motion took about 20 ms for the cubic construction (about 20–25 times its construction on
+//! this machine) and about 105 ms for Algorithm 1 (about 65 times; it takes several rounds of
+//! repairs: its C¹ joints and fast-turning pieces make the profile overshoot at the nodes of
+//! 2-cell pieces); BENCHMARKS.md, "Retiming". The certificate of a cell uses about 12 KB of
+//! stack in f64 (a fixed stack of 18 parts, their ends kept once, and one order of the path's
+//! coefficients restricted at a time).
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
