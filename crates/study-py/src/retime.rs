@@ -247,6 +247,7 @@ impl PyRetimed {
     /// ``retime`` accepts every cell by (at most ``1 - 2**-12`` there). The limits (and
     /// ``points``, as in ``retime``) default to those the motion was retimed to; give them for
     /// a reparametrized or loaded motion, or to audit against other limits.
+    #[allow(clippy::too_many_arguments)]
     #[pyo3(signature = (cell, *, angular_speed = None, angular_acceleration = None, speed = None, acceleration = None, points = None))]
     fn certified_ratios<'py>(
         &self,

@@ -4,6 +4,9 @@
 
 use super::*;
 
+/// One side of a node: the local parameter in its piece and the path's jet there.
+pub(super) type Side<T> = Option<(T, PathJet<T>)>;
+
 /// The path's second-order jets at one node of a retiming's grid (both one-sided jets at a
 /// joint of Bézier pieces), cached across the profile's passes and the rounds of repairs, and
 /// given to the certificate of the cells that end there. Storage for
@@ -12,7 +15,7 @@ use super::*;
 #[derive(Clone, Copy, Debug)]
 pub struct NodeJets<T> {
     /// Each side's local parameter in its piece and its jet there.
-    sides: [Option<(T, PathJet<T>)>; 2],
+    sides: [Side<T>; 2],
     filled: bool,
 }
 
@@ -75,7 +78,7 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     /// The path's jets at node `k` (both sides at a joint of pieces), each with the local
     /// parameter in its piece it was computed at: that of the node's time `t_k`, as the
     /// certificate of a cell ending there computes it (so that it can take these jets).
-    pub(super) fn sides(&self, k: usize) -> Result<[Option<(T, PathJet<T>)>; 2]> {
+    pub(super) fn sides(&self, k: usize) -> Result<[Side<T>; 2]> {
         let (q, j) = (k / self.g, k % self.g);
         let tk = self.t(k);
         let side = |q: usize| -> Result<(T, PathJet<T>)> {
