@@ -55,6 +55,10 @@ impl<T: Real> PathJet<T> {
     /// `X'`, `X''` of the body point `x`.
     #[inline]
     pub(super) fn point(&self, x: &[T; 3]) -> ([T; 3], [T; 3]) {
+        // The origin (the default point): `p'`, `p''` (what the products below give there).
+        if x.iter().all(|v| *v == T::ZERO) {
+            return (self.dp, self.ddp);
+        }
         let f = |m: &[[T; 3]; 3], o: &[T; 3]| {
             [0, 1, 2].map(|i| m[i][0] * x[0] + m[i][1] * x[1] + m[i][2] * x[2] + o[i])
         };
