@@ -88,8 +88,8 @@
 //! computes its own path bounds only where the law's hull leaves room for them. Most cells of
 //! the cubic construction settle at their first part; Algorithm 1's fast-turning pieces need
 //! about eight parts a cell after their first repair. Retiming the benchmark's 1,001-pose
-//! motion took about 19 ms for the cubic construction (38 times its construction) and about
-//! 110 ms for Algorithm 1 (67 times; it takes several rounds of repairs: its C¹ joints and
+//! motion took about 16 ms for the cubic construction (35 times its construction) and about
+//! 96 ms for Algorithm 1 (63 times; it takes several rounds of repairs: its C¹ joints and
 //! fast-turning pieces make the profile overshoot at the nodes of 2-cell pieces);
 //! BENCHMARKS.md, "Retiming". The certificate of a cell uses about 12 KB of
 //! stack in f64 (a fixed stack of 18 parts, their ends kept once, and one order of the path's
