@@ -64,6 +64,10 @@ const W43: [[f64; 4]; 5] = {
     w
 };
 
+/// The body points whose bounds [`path_bounds`] computes together (more are taken in turns,
+/// each restricting the coefficients again).
+const POINT_CHUNK: usize = 4;
+
 /// `8! / (8 - k)!`: the factor of the `k`-th hodograph of a polynomial of degree 8.
 const FALLING8: [f64; 5] = [1.0, 8.0, 56.0, 336.0, 1680.0];
 /// `C(k, j)` for `k ≤ 4`.
@@ -80,8 +84,9 @@ const BINOM: [[f64; 5]; 5] = [
 /// (the right part of that).
 pub(super) fn restrict<T: Real, const M: usize>(c: &mut [[T; M]], u0: T, u1: T) {
     let n = c.len() - 1;
-    // Left part at u1: l_k = the first point of level k.
-    for level in 1..=n {
+    // Left part at u1: l_k = the first point of level k (nothing to do at u1 = 1, nor for the
+    // right part at u0 = 0: the identities, without their roundings).
+    for level in (1..=n).filter(|_| u1 != T::ONE) {
         for i in (level..=n).rev() {
             for m in 0..M {
                 c[i][m] = c[i - 1][m] + u1 * (c[i][m] - c[i - 1][m]);
@@ -90,7 +95,7 @@ pub(super) fn restrict<T: Real, const M: usize>(c: &mut [[T; M]], u0: T, u1: T) 
     }
     let v = if u1 > T::ZERO { u0 / u1 } else { T::ZERO };
     // Right part at v: r_k = the last point of level n - k.
-    for level in 1..=n {
+    for level in (1..=n).filter(|_| v != T::ZERO) {
         for i in 0..=n - level {
             for m in 0..M {
                 c[i][m] = c[i][m] + v * (c[i + 1][m] - c[i][m]);
@@ -99,16 +104,23 @@ pub(super) fn restrict<T: Real, const M: usize>(c: &mut [[T; M]], u0: T, u1: T) 
     }
 }
 
-/// The largest Euclidean norm of the coefficients, over the component ranges `parts`.
-fn max_norms<T: Real, const M: usize, const P: usize>(
-    c: &[[T; M]],
-    parts: [(usize, usize); P],
-) -> [T; P] {
-    let mut out = [T::ZERO; P];
+/// The largest Euclidean norms of the coefficients of the numerators of eq. (7), `[D, Q, T,
+/// N]` (components `0`, `1..10`, `10..13`, `13..16`).
+#[inline]
+fn max_norms<T: Real>(c: &[[T; 16]]) -> [T; 4] {
+    let mut out = [T::ZERO; 4];
     for row in c {
-        for (o, (a, b)) in out.iter_mut().zip(parts) {
-            *o = o.max(row[a..b].iter().fold(T::ZERO, |s, v| s + *v * *v));
-        }
+        let sq = |a: usize, b: usize| {
+            let mut s = T::ZERO;
+            for v in &row[a..b] {
+                s += *v * *v;
+            }
+            s
+        };
+        out[0] = out[0].max(sq(0, 1));
+        out[1] = out[1].max(sq(1, 10));
+        out[2] = out[2].max(sq(10, 13));
+        out[3] = out[3].max(sq(13, 16));
     }
     out.map(|v| v.sqrt())
 }
@@ -138,8 +150,29 @@ fn omega_numerator<T: Real>(p: &[T], dp: &[T]) -> [T; 3] {
 }
 
 /// [`PiecePolys`] of the piece with Bézier points `b`.
+#[cfg(test)]
 pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
-    let mut c = [[T::ZERO; 16]; 9];
+    let mut out = PiecePolys::empty();
+    fill_piece_polys(b, &mut out);
+    out
+}
+
+impl<T: Real> PiecePolys<T> {
+    /// Zeros, to be filled by [`fill_piece_polys`].
+    pub(super) fn empty() -> Self {
+        Self {
+            hod: [[[T::ZERO; 16]; 9]; 5],
+            allow: [[T::ZERO; 2]; 5],
+            sizes: [[T::ZERO; 4]; 5],
+        }
+    }
+}
+
+/// [`PiecePolys`] of the piece with Bézier points `b`, written into `out` (in place: they are
+/// a few kilobytes).
+pub(super) fn fill_piece_polys<T: Real>(b: &[[T; 8]; 5], out: &mut PiecePolys<T>) {
+    let c = &mut out.hod[0];
+    *c = [[T::ZERO; 16]; 9];
     let two = T::TWO;
     // N (degree 7: p of degree 4 times its hodograph of degree 3), elevated to degree 8.
     let mut nw = [[T::ZERO; 3]; 8];
@@ -216,11 +249,8 @@ pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
         eps * pp * pp * T::TWO,
         eps * pp * (pp + dd) + T::TWO * shift * eps * pp * pp,
     );
-    let mut hod = [[[T::ZERO; 16]; 9]; 5];
-    let mut allow = [[T::ZERO; 2]; 5];
-    hod[0] = c;
-    allow[0] = [e_q, e_t];
-    let mut diff = c;
+    out.allow[0] = [e_q, e_t];
+    let mut diff = out.hod[0];
     for k in 1..5 {
         for i in 0..=8 - k {
             for m in 0..16 {
@@ -229,15 +259,14 @@ pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
         }
         let f = T::from_f64(FALLING8[k]);
         for i in 0..=8 - k {
-            hod[k][i] = diff[i].map(|v| v * f);
+            out.hod[k][i] = diff[i].map(|v| v * f);
         }
         let g = T::from_f64(FALLING8[k] * (1u32 << k) as f64);
-        allow[k] = [g * e_q, g * e_t];
+        out.allow[k] = [g * e_q, g * e_t];
     }
-    let sizes = core::array::from_fn(|k| {
-        max_norms(&hod[k][..=8 - k], [(0, 1), (1, 10), (10, 13), (13, 16)])
-    });
-    PiecePolys { hod, allow, sizes }
+    for k in 0..5 {
+        out.sizes[k] = max_norms(&out.hod[k][..=8 - k]);
+    }
 }
 
 /// Upper bounds over an interval of a piece of the derivatives in the motion's parameter `t`:
@@ -276,59 +305,90 @@ pub(super) fn path_bounds<T: Real>(
     // Restriction rounds too: a few ε of the coefficients' own size.
     let tiny = T::EPSILON * T::from_f64(32.0);
     let three = T::from_f64(3.0);
+    let grow = T::ONE + T::from_f64(64.0) * T::EPSILON;
     let mut delta = [T::ZERO; 5];
     let mut qn = [T::ZERO; 5];
     let mut nn = [T::ZERO; 5];
-    let mut allow_y = [[T::ZERO; 2]; 5];
     let mut d_min = T::ZERO;
-    let mut scale = T::ONE;
-    let mut scales = [T::ONE; 5];
     let restricted = s0 > T::ZERO || s1 < T::ONE;
-    // The coefficients on [s0, s1] (copied only when restricted).
-    let mut storage;
-    let cs: &[[[T; 16]; 9]; 5] = if restricted {
-        storage = polys.hod;
-        for (k, c) in storage.iter_mut().enumerate() {
-            restrict(&mut c[..=8 - k], s0, s1);
+    // The body points (the origin first), taken `POINT_CHUNK` at a time: each order's
+    // coefficients are restricted into one buffer (not all five at once: a smaller stack),
+    // and a body point's bounds need all five orders, so a chunk of points keeps its own.
+    let count = usize::from(origin) + points.len();
+    let point = |i: usize| -> [T; 3] {
+        match (origin, i) {
+            (true, 0) => [T::ZERO; 3],
+            (true, _) => points[i - 1],
+            (false, _) => points[i],
         }
-        &storage
-    } else {
-        &polys.hod
     };
-    for k in 0..5 {
-        let n = 8 - k;
-        let c = &cs[k];
-        let parts = [(0, 1), (1, 10), (10, 13), (13, 16)];
-        let full = polys.sizes[k];
-        let m = if restricted {
-            max_norms(&c[..=n], parts)
-        } else {
-            full
-        };
-        let [eq, et] = polys.allow[k];
-        let (ad, aq, at) = (
-            eq + tiny * full[0],
-            eq + tiny * full[1],
-            et + tiny * full[2],
-        );
-        if k == 0 {
-            d_min = c[..=n]
-                .iter()
-                .fold(T::from_f64(f64::INFINITY), |v, r| v.min(r[0]))
-                - ad;
+    let mut x = [T::ZERO; 5];
+    let mut buf = [[T::ZERO; 16]; 9];
+    let mut start = 0;
+    loop {
+        let end = (start + POINT_CHUNK).min(count);
+        let mut xs = [[T::ZERO; 5]; POINT_CHUNK];
+        let mut scale = T::ONE;
+        for k in 0..5 {
+            let n = 8 - k;
+            // The coefficients on [s0, s1] (copied only when restricted).
+            let c: &[[T; 16]] = if restricted {
+                buf[..=n].copy_from_slice(&polys.hod[k][..=n]);
+                restrict(&mut buf[..=n], s0, s1);
+                &buf[..=n]
+            } else {
+                &polys.hod[k][..=n]
+            };
+            let full = polys.sizes[k];
+            let m = if restricted { max_norms(c) } else { full };
+            let [eq, et] = polys.allow[k];
+            let (ad, aq, at) = (
+                eq + tiny * full[0],
+                eq + tiny * full[1],
+                et + tiny * full[2],
+            );
+            delta[k] = (m[0] + ad) * scale;
+            qn[k] = (m[1] + three * aq) * scale;
+            // N's coefficients are sums of twice as many products as T's, of p and 4 Δp.
+            nn[k] = (m[3] + T::from_f64(16.0) * three.sqrt() * (eq + tiny * full[3])) * scale;
+            let allow_y = [three * aq, T::TWO * three.sqrt() * at];
+            if k == 0 {
+                d_min = c
+                    .iter()
+                    .fold(T::from_f64(f64::INFINITY), |v, r| v.min(r[0]))
+                    - ad;
+                if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > tiny * delta[0]) {
+                    return None;
+                }
+            }
+            // The body points: Leibniz on D (X - X_c) = Y = (Q - R_c D) x + 2 (T - P_c D / 2).
+            for (xs, i) in xs.iter_mut().zip(start..end) {
+                let p = point(i);
+                let nx = dot(&p, &p).sqrt();
+                let mut top = T::ZERO;
+                for row in c {
+                    let y: [T; 3] = core::array::from_fn(|i| {
+                        row[1 + 3 * i] * p[0]
+                            + row[2 + 3 * i] * p[1]
+                            + row[3 + 3 * i] * p[2]
+                            + T::TWO * row[10 + i]
+                    });
+                    top = top.max(dot(&y, &y));
+                }
+                let mut s = (top.sqrt() + allow_y[0] * nx + allow_y[1]) * scale;
+                for j in 1..=k {
+                    s += T::from_f64(BINOM[k][j]) * delta[j] * xs[k - j];
+                }
+                xs[k] = s / d_min * grow;
+                x[k] = x[k].max(xs[k]);
+            }
+            scale *= unit;
         }
-        delta[k] = (m[0] + ad) * scale;
-        qn[k] = (m[1] + three * aq) * scale;
-        // N's coefficients are sums of twice as many products as T's, of p and 4 Δp.
-        nn[k] = (m[3] + T::from_f64(16.0) * three.sqrt() * (eq + tiny * full[3])) * scale;
-        allow_y[k] = [three * aq, T::TWO * three.sqrt() * at];
-        scales[k] = scale;
-        scale *= unit;
+        start = end;
+        if start >= count {
+            break;
+        }
     }
-    if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > tiny * delta[0]) {
-        return None;
-    }
-    let grow = T::ONE + T::from_f64(64.0) * T::EPSILON;
     // Leibniz on D (R - R_c) = Q - R_c D: the derivatives of R.
     let mut r = [T::ZERO; 5];
     r[0] = qn[0] / d_min;
@@ -338,36 +398,6 @@ pub(super) fn path_bounds<T: Real>(
             sr += T::from_f64(BINOM[k][j]) * delta[j] * r[k - j];
         }
         r[k] = sr / d_min * grow;
-    }
-    // The body points: Leibniz on D (X - X_c) = Y = (Q - R_c D) x + 2 (T - P_c D / 2).
-    let mut x = [T::ZERO; 5];
-    let mut each = |p: &[T; 3]| {
-        let nx = dot(p, p).sqrt();
-        let mut xs = [T::ZERO; 5];
-        for k in 0..5 {
-            let mut top = T::ZERO;
-            for row in &cs[k][..=8 - k] {
-                let y: [T; 3] = core::array::from_fn(|i| {
-                    row[1 + 3 * i] * p[0]
-                        + row[2 + 3 * i] * p[1]
-                        + row[3 + 3 * i] * p[2]
-                        + T::TWO * row[10 + i]
-                });
-                top = top.max(dot(&y, &y));
-            }
-            let mut s = (top.sqrt() + allow_y[k][0] * nx + allow_y[k][1]) * scales[k];
-            for j in 1..=k {
-                s += T::from_f64(BINOM[k][j]) * delta[j] * xs[k - j];
-            }
-            xs[k] = s / d_min * grow;
-            x[k] = x[k].max(xs[k]);
-        }
-    };
-    if origin {
-        each(&[T::ZERO; 3]);
-    }
-    for p in points {
-        each(p);
     }
     // ω: from [ω] = R' Rᵀ (‖R‖_F = √3), and from Leibniz on D ω = N (N in t: one more
     // 1 / span); the smaller of the two.

@@ -155,13 +155,18 @@ fn at<T: Real>(
     limits: &RetimeLimits<'_, T>,
     inv: &Inv<T>,
     theta: T,
+    hint: Option<&(T, PathJet<T>)>,
 ) -> Result<Pt<T>> {
     let [t, sd, sdd] = hermite(cell.k0, cell.k1, theta);
-    let jet = jet_at(&cell.b, cell.span, (t - cell.a) / cell.span).ok_or(
-        Error::CurveMeetsExceptionalSpace {
+    let s = (t - cell.a) / cell.span;
+    let jet = match hint {
+        // A jet computed before at that very parameter (a node's, [`NodeJets`]); else (the
+        // node's parameter and the law's end round differently) computed here.
+        Some((hs, jet)) if *hs == s => *jet,
+        _ => jet_at(&cell.b, cell.span, s).ok_or(Error::CurveMeetsExceptionalSpace {
             segment: cell.segment,
-        },
-    )?;
+        })?,
+    };
     let u = sd * sd;
     let mut r = [T::ZERO; 4];
     r[0] = norm(jet.w) * sd * inv.l[0];
@@ -253,18 +258,18 @@ fn hull_acceleration<T: Real>(pl: &PartLaw<T>, a: (&[T; 3], &[T; 3]), b: (&[T; 3
     sq.sqrt()
 }
 
-/// The bounds of the four ratios on a part with ends `p0`, `p1`, law `pl` and path bounds
-/// `pb`.
-fn part_bound<T: Real>(
+/// The bounds of the four ratios on a part with ends `p0`, `p1` and law `pl`, less the chord's
+/// error (which [`chord_bound`] adds for given path bounds): the hulls of the polynomials `P`
+/// with their rounding allowances. A part whose hull part alone exceeds a limit cannot be
+/// accepted with any path bounds: it is halved without computing its own.
+fn hull_bound<T: Real>(
     p0: &Pt<T>,
     p1: &Pt<T>,
     pl: &PartLaw<T>,
-    pb: &PathBounds<T>,
     inv: &Inv<T>,
     limits: &RetimeLimits<'_, T>,
     law_allow: &[T; 3],
 ) -> [T; 4] {
-    let c = pl.ds * pl.ds / T::from_f64(8.0);
     let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
     let (j0, j1) = (&p0.jet, &p1.jet);
     // The law's rounding: ṡ and σ off by their allowances, u by 2 sup ṡ that of ṡ.
@@ -274,30 +279,24 @@ fn part_bound<T: Real>(
     let mut out = [T::ZERO; 4];
     if inv.l[0] > T::ZERO {
         let h = hull_velocity(pl, &j0.w, &j1.w) * grow;
-        let e = c * pb.w[2] * pl.sup_v + big(&j0.w, &j1.w) * av;
-        out[0] = (h + e) * inv.l[0];
+        out[0] = (h + big(&j0.w, &j1.w) * av) * inv.l[0];
     }
     if inv.l[1] > T::ZERO {
         let h = hull_acceleration(pl, (&j0.dw, &j1.dw), (&j0.w, &j1.w)) * grow;
-        let e = c * (pb.w[3] * pl.sup_u + pb.w[2] * pl.sup_s)
-            + big(&j0.dw, &j1.dw) * au
-            + big(&j0.w, &j1.w) * as_;
+        let e = big(&j0.dw, &j1.dw) * au + big(&j0.w, &j1.w) * as_;
         out[1] = (h + e) * inv.l[1];
     }
     if limits.has_points() && (inv.l[2] > T::ZERO || inv.l[3] > T::ZERO) {
-        let (x3, x4) = (pb.x[3], pb.x[4]);
         let mut each = |x: &[T; 3]| {
             let (b0, a0) = j0.point(x);
             let (b1, a1) = j1.point(x);
             if inv.l[2] > T::ZERO {
                 let h = hull_velocity(pl, &b0, &b1) * grow;
-                let e = c * x3 * pl.sup_v + big(&b0, &b1) * av;
-                out[2] = out[2].max((h + e) * inv.l[2]);
+                out[2] = out[2].max((h + big(&b0, &b1) * av) * inv.l[2]);
             }
             if inv.l[3] > T::ZERO {
                 let h = hull_acceleration(pl, (&a0, &a1), (&b0, &b1)) * grow;
-                let e =
-                    c * (x4 * pl.sup_u + x3 * pl.sup_s) + big(&a0, &a1) * au + big(&b0, &b1) * as_;
+                let e = big(&a0, &a1) * au + big(&b0, &b1) * as_;
                 out[3] = out[3].max((h + e) * inv.l[3]);
             }
         };
@@ -311,19 +310,63 @@ fn part_bound<T: Real>(
     out
 }
 
+/// The bounds of the four ratios on a part with law `pl`: its [`hull_bound`] `hull` plus the
+/// chord's error under the path bounds `pb` (`Δs²/8` times the sups of the second derivatives
+/// in `s` of the limited vectors; the same for every limited point: `pb` bounds them all).
+fn chord_bound<T: Real>(
+    hull: &[T; 4],
+    pl: &PartLaw<T>,
+    pb: &PathBounds<T>,
+    inv: &Inv<T>,
+) -> [T; 4] {
+    let c = pl.ds * pl.ds / T::from_f64(8.0);
+    let (x3, x4) = (pb.x[3], pb.x[4]);
+    let e = [
+        c * pb.w[2] * pl.sup_v,
+        c * (pb.w[3] * pl.sup_u + pb.w[2] * pl.sup_s),
+        c * x3 * pl.sup_v,
+        c * (x4 * pl.sup_u + x3 * pl.sup_s),
+    ];
+    core::array::from_fn(|i| {
+        if inv.l[i] > T::ZERO {
+            hull[i] + e[i] * inv.l[i]
+        } else {
+            hull[i]
+        }
+    })
+}
+
 /// What the certificate of a piece's cells shares: the piece's numerators and the bounds of
 /// its path over the whole piece.
 pub(super) struct PieceCache<T> {
     polys: PiecePolys<T>,
     whole: Option<PathBounds<T>>,
+    /// Whether it holds the piece of the cells certified (else filled on first use:
+    /// [`certify_cell`] needs it only for a cell that does not fail at its ends).
+    ready: bool,
 }
 
 impl<T: Real> PieceCache<T> {
-    pub(super) fn new(b: &[[T; 8]; 5], span: T, limits: &RetimeLimits<'_, T>) -> Self {
-        let polys = piece_polys(b);
+    /// An empty cache, filled on first use.
+    pub(super) fn empty() -> Self {
+        Self {
+            polys: PiecePolys::empty(),
+            whole: None,
+            ready: false,
+        }
+    }
+
+    /// Mark the cache empty: the next cell is on another piece.
+    pub(super) fn forget(&mut self) {
+        self.ready = false;
+    }
+
+    /// The cache of the piece with Bézier points `b` (in place: it is a few kilobytes).
+    pub(super) fn fill(&mut self, b: &[[T; 8]; 5], span: T, limits: &RetimeLimits<'_, T>) {
+        self.ready = true;
+        fill_piece_polys(b, &mut self.polys);
         let (points, origin) = limited_points(limits);
-        let whole = path_bounds(&polys, T::ZERO, T::ONE, span, points, origin);
-        Self { polys, whole }
+        self.whole = path_bounds(&self.polys, T::ZERO, T::ONE, span, points, origin);
     }
 }
 
@@ -340,20 +383,22 @@ fn limited_points<'p, T: Real>(limits: &RetimeLimits<'p, T>) -> (&'p [[T; 3]], b
 #[derive(Clone, Copy)]
 struct Part<T> {
     th: [T; 2],
-    ends: [Pt<T>; 2],
     depth: usize,
     parent: Option<PathBounds<T>>,
 }
 
 /// Certify the cell: halve its parts until every bound is within `accept` of its limit (or,
 /// with `stop_at_point`, until the ends of a part exceed it), the depth or the budget ends.
+/// `hints`: the path's jets at the cell's ends where known, with their local parameters (used
+/// where that is the parameter the law's end gives).
 pub(super) fn certify_cell<T: Real>(
     cell: &CellData<'_, T>,
-    piece: &PieceCache<T>,
+    piece: &mut PieceCache<T>,
     limits: &RetimeLimits<'_, T>,
     full: &Scaled<T>,
     accept: T,
     stop_at_point: bool,
+    hints: [Option<&(T, PathJet<T>)>; 2],
 ) -> Result<CellCertificate<T>> {
     let inv = Inv::new(full, limits);
     let inf = T::from_f64(f64::INFINITY);
@@ -367,19 +412,37 @@ pub(super) fn certify_cell<T: Real>(
     }
     let law = cell_law(cell.k0, cell.k1);
     let allow = law_allowance(&law);
-    let polys = &piece.polys;
     let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
     let mut best = [T::ZERO; 4];
     let mut seen = [T::ZERO; 4];
     let mut at_point = false;
+    let p0 = at(cell, limits, &inv, T::ZERO, hints[0])?;
+    let p1 = at(cell, limits, &inv, T::ONE, hints[1])?;
+    if stop_at_point {
+        // The first step of the loop below where it stops there (without the piece's cache).
+        let at_ends: [T; 4] = core::array::from_fn(|i| p0.r[i].max(p1.r[i]) * grow);
+        if at_ends.iter().any(|e| !(*e <= accept)) {
+            let first = core::array::from_fn(|i| T::ZERO.max(at_ends[i]));
+            return Ok(CellCertificate {
+                ratio: first,
+                at_point: true,
+                seen: first,
+            });
+        }
+    }
+    if !piece.ready {
+        piece.fill(&cell.b, cell.span, limits);
+    }
+    let polys = &piece.polys;
     // (Options: only the discriminants are written, not the parts.)
     let mut stack: [Option<Part<T>>; MAX_DEPTH + 2] = [None; MAX_DEPTH + 2];
+    // The ends of the parts waiting: they tile the rest of the cell, so part `i` of the stack
+    // runs from `ends[i + 1]` to `ends[i]` (each point kept once: a point is a path jet).
+    let mut ends: [Option<Pt<T>>; MAX_DEPTH + 3] = [None; MAX_DEPTH + 3];
+    ends[0] = Some(p1);
+    ends[1] = Some(p0);
     stack[0] = Some(Part {
         th: [T::ZERO, T::ONE],
-        ends: [
-            at(cell, limits, &inv, T::ZERO)?,
-            at(cell, limits, &inv, T::ONE)?,
-        ],
         depth: 0,
         parent: piece.whole,
     });
@@ -388,30 +451,32 @@ pub(super) fn certify_cell<T: Real>(
     let to_local = |t: T| ((t - cell.a) / cell.span).max(T::ZERO).min(T::ONE);
     while top > 0 {
         top -= 1;
-        let Some(part) = stack[top].take() else {
+        let (Some(part), Some(p0), Some(p1)) = (stack[top].take(), &ends[top + 1], &ends[top])
+        else {
             break;
         };
         used += 1;
-        let ends: [T; 4] =
-            core::array::from_fn(|i| part.ends[0].r[i].max(part.ends[1].r[i]) * grow);
-        seen = core::array::from_fn(|i| seen[i].max(ends[i]));
-        if ends.iter().any(|e| !(*e <= accept)) {
+        let at_ends: [T; 4] = core::array::from_fn(|i| p0.r[i].max(p1.r[i]) * grow);
+        seen = core::array::from_fn(|i| seen[i].max(at_ends[i]));
+        if at_ends.iter().any(|e| !(*e <= accept)) {
             at_point = true;
             if stop_at_point {
                 // A violation at a point: its size is what the repair needs.
-                best = core::array::from_fn(|i| best[i].max(ends[i]));
+                best = core::array::from_fn(|i| best[i].max(at_ends[i]));
                 break;
             }
         }
         let pl = part_law(&law, &allow, part.th[0], part.th[1]);
-        let bound_with = |pb: &PathBounds<T>| {
-            part_bound(&part.ends[0], &part.ends[1], &pl, pb, &inv, limits, &allow)
-        };
+        let hull = hull_bound(p0, p1, &pl, &inv, limits, &allow);
+        let bound_with = |pb: &PathBounds<T>| chord_bound(&hull, &pl, pb, &inv);
         let fits = |b: &[T; 4]| pl.increasing && b.iter().all(|v| *v <= accept);
-        // The parent's path bounds hold on this part's range too; the part's own are tighter.
+        // The parent's path bounds hold on this part's range too; the part's own are tighter,
+        // and worth computing only if the hull leaves room for them.
         let mut bound = part.parent.as_ref().map(bound_with);
         let mut own = None;
-        if !bound.as_ref().is_some_and(fits) {
+        // (At a leaf they still tighten the bound reported.)
+        let can_split = part.depth < MAX_DEPTH && used + top < CELL_BUDGET;
+        if !bound.as_ref().is_some_and(fits) && (fits(&hull) || !can_split) {
             let s0 = cell.k0.t + pl.s0;
             let (points, origin) = limited_points(limits);
             own = path_bounds(
@@ -431,20 +496,21 @@ pub(super) fn certify_cell<T: Real>(
             }
         }
         let b = bound.unwrap_or([inf; 4]);
-        let split = !fits(&b) && part.depth < MAX_DEPTH && used + top < CELL_BUDGET;
+        let split = !fits(&b) && can_split;
         if split {
             let mid = (part.th[0] + part.th[1]) * T::HALF;
-            let pm = at(cell, limits, &inv, mid)?;
+            let pm = at(cell, limits, &inv, mid, None)?;
             let parent = own.or(part.parent);
+            // The right half on top of the left end's slot, the left half above it.
+            ends[top + 2] = ends[top + 1].take();
+            ends[top + 1] = Some(pm);
             stack[top] = Some(Part {
                 th: [mid, part.th[1]],
-                ends: [pm, part.ends[1]],
                 depth: part.depth + 1,
                 parent,
             });
             stack[top + 1] = Some(Part {
                 th: [part.th[0], mid],
-                ends: [part.ends[0], pm],
                 depth: part.depth + 1,
                 parent,
             });

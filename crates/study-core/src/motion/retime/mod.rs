@@ -77,13 +77,23 @@
 //! all, up to [`AUTO_MAX_CELLS_PER_PIECE`] (32) a piece: long motions get 2 cells a piece
 //! (their pieces are short against the variation of their quantities), short ones enough
 //! cells to stay within a few per cent of time-optimal (the corpus tests: at most +3.9 %,
-//! against +2.2 % with 32 cells a piece everywhere). Every round evaluates the path's
-//! second-order jets at every node twice; the certificate costs a few polynomial products a
-//! part and one jet a halving, most cells settling at their first part. Retiming the
-//! benchmark's 1,001-pose motion takes about 25–45 times its construction for the cubic
-//! construction and about 105–130 times for Algorithm 1 (whose C¹ joints and fast-turning
-//! pieces make the profile overshoot at the nodes of 2-cell pieces, so it takes several
-//! rounds of repairs); BENCHMARKS.md, "Retiming".
+//! against +2.2 % with 32 cells a piece everywhere). The path's second-order jets at the
+//! grid's nodes are the same in every pass and every round: [`retime_into_cached`] (and
+//! [`retime`]) computes them once a node into caller storage ([`NodeJets`], about 0.5 KB a
+//! node in f64) and the certificate of a cell takes those of its ends; [`retime_into`] (no
+//! such storage) computes them at every pass, to the same law. After the first round a pass
+//! of the profile computes again only the steps whose inputs a repair changed. The
+//! certificate costs a few polynomial products a part; a piece's numerators of eq. (7) are
+//! computed once, for the first cell of the piece that does not fail at its ends, and a part
+//! computes its own path bounds only where the law's hull leaves room for them. Most cells of
+//! the cubic construction settle at their first part; Algorithm 1's fast-turning pieces need
+//! about eight parts a cell after their first repair. Retiming the benchmark's 1,001-pose
+//! motion took about 16 ms for the cubic construction (35 times its construction) and about
+//! 96 ms for Algorithm 1 (63 times; it takes several rounds of repairs: its C¹ joints and
+//! fast-turning pieces make the profile overshoot at the nodes of 2-cell pieces);
+//! BENCHMARKS.md, "Retiming". The certificate of a cell uses about 12 KB of
+//! stack in f64 (a fixed stack of 18 parts, their ends kept once, and one order of the path's
+//! coefficients restricted at a time).
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
@@ -99,15 +109,18 @@ use core::marker::PhantomData;
 
 mod bounds;
 mod certify;
+mod grid;
 mod jet;
 mod profile;
 mod reparametrize;
 mod retimed;
 
 use certify::*;
+use grid::*;
 use jet::*;
 use profile::*;
 
+pub use grid::NodeJets;
 #[cfg(feature = "alloc")]
 pub use reparametrize::reparametrize;
 pub use reparametrize::{Reparametrization, reparametrize_into};
@@ -268,6 +281,13 @@ pub struct TimeKnot<T> {
     /// used at the node.
     #[cfg_attr(feature = "serde", serde(skip))]
     u: T,
+    /// The forward pass's `u` (kept for the next round's, which starts where a fraction
+    /// changed).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    uf: T,
+    /// Whether the forward pass's `u` is the same as in the round before.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    uf_same: bool,
     /// The fractions of the velocity and acceleration limits used at the node.
     #[cfg_attr(feature = "serde", serde(skip))]
     kappa: [T; 2],
@@ -413,72 +433,6 @@ fn hermite<T: Real>(k0: &TimeKnot<T>, k1: &TimeKnot<T>, theta: T) -> [T; 3] {
 // ---------------------------------------------------------------------------------------
 // The retiming.
 
-/// The grid: node `k = q G + j` lies in piece `q` at `s = j / G`.
-struct Grid<'m, T, M: ?Sized> {
-    motion: &'m M,
-    g: usize,
-    pieces: usize,
-    _t: PhantomData<T>,
-}
-
-impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
-    /// The parameter of node `k`.
-    fn t(&self, k: usize) -> T {
-        let (q, j) = (k / self.g, k % self.g);
-        if q == self.pieces {
-            let (_, _, end) = piece_of(self.motion, q - 1);
-            return end;
-        }
-        let (_, a, b) = piece_of(self.motion, q);
-        if j == 0 {
-            a
-        } else {
-            a + (b - a) * (T::from_usize(j) / T::from_usize(self.g))
-        }
-    }
-
-    /// The node's path data (both sides at a joint of pieces).
-    fn node<'p>(&self, k: usize, lim: &RetimeLimits<'p, T>) -> Result<Node<'p, T>> {
-        let (q, j) = (k / self.g, k % self.g);
-        let side = |q: usize, s: T| -> Result<PathJet<T>> {
-            let (b, a, e) = piece_of(self.motion, q);
-            jet_at(&b, e - a, s).ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })
-        };
-        let mut sides = [None, None];
-        if q < self.pieces {
-            sides[0] = Some(side(q, T::from_usize(j) / T::from_usize(self.g))?);
-        }
-        if j == 0 && q > 0 {
-            sides[1] = Some(side(q - 1, T::ONE)?);
-        }
-        Ok(Node {
-            sides,
-            points: lim.points,
-            use_points: lim.has_points(),
-        })
-    }
-
-    /// Cell `k` of the law `knots` for its certificate.
-    fn cell<'a>(&self, k: usize, knots: &'a [TimeKnot<T>]) -> CellData<'a, T> {
-        let (q, b, a, e) = self.cell_piece(k);
-        CellData {
-            k0: &knots[k],
-            k1: &knots[k + 1],
-            b,
-            a,
-            span: e - a,
-            segment: q / 2,
-        }
-    }
-
-    /// The Bézier piece of cell `k`: its points and interval.
-    fn cell_piece(&self, k: usize) -> (usize, [[T; 8]; 5], T, T) {
-        let q = (k / self.g).min(self.pieces - 1);
-        let (b, a, e) = piece_of(self.motion, q);
-        (q, b, a, e)
-    }
-}
-
 /// Retime `motion` under `limits` into the caller's storage (no allocation): `knots` must
 /// hold at least [`time_knot_count`] knots; the time law is written into its first that many
 /// and returned.
@@ -495,17 +449,45 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     limits: &RetimeLimits<'_, T>,
     knots: &'k mut [TimeKnot<T>],
 ) -> Result<&'k [TimeKnot<T>]> {
+    retime_into_cached(motion, limits, knots, &mut [])
+}
+
+/// [`retime_into`] with storage for the path's jets at the grid's nodes: `jets` must hold at
+/// least [`time_knot_count`] entries ([`NodeJets::placeholder`]), or none (then the jets are
+/// computed at every pass, as [`retime_into`] does). The same law, bit for bit, in less time:
+/// the jets are computed once a node instead of twice a round, and the certificate of a cell
+/// takes those of its ends. [`retime`] uses it.
+///
+/// # Errors
+/// As [`retime_into`]; [`Error::CapacityExceeded`] also for a `jets` neither empty nor large
+/// enough.
+pub fn retime_into_cached<'k, T: Real, M: MotionCurve<T> + ?Sized>(
+    motion: &M,
+    limits: &RetimeLimits<'_, T>,
+    knots: &'k mut [TimeKnot<T>],
+    jets: &mut [NodeJets<T>],
+) -> Result<&'k [TimeKnot<T>]> {
     limits.validate()?;
     let pieces = 2 * motion.segments().len();
     if pieces == 0 {
         return Err(Error::TooFewPoses { got: 0, need: 2 });
     }
     let n = time_knot_count(motion, limits);
-    if knots.len() < n {
-        return Err(Error::CapacityExceeded {
-            needed: n,
-            capacity: knots.len(),
-        });
+    for capacity in [knots.len(), if jets.is_empty() { n } else { jets.len() }] {
+        if capacity < n {
+            return Err(Error::CapacityExceeded {
+                needed: n,
+                capacity,
+            });
+        }
+    }
+    let jets = if jets.is_empty() {
+        jets
+    } else {
+        &mut jets[..n]
+    };
+    for c in jets.iter_mut() {
+        c.forget();
     }
     let knots = &mut knots[..n];
     let grid = Grid {
@@ -524,7 +506,7 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     let full = limits.scaled([T::ONE; 2]);
     let accept = T::from_f64(ACCEPT_FRACTION);
     let mut worst = (T::ZERO, 0usize);
-    for _ in 0..MAX_ROUNDS {
+    for round in 0..MAX_ROUNDS {
         for k in 0..n {
             let dtau = if k + 1 < n {
                 knots[k + 1].tau - knots[k].tau
@@ -533,7 +515,7 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             };
             knots[k].old = [knots[k].rate, knots[k].accel, dtau];
         }
-        profile(&grid, limits, knots)?;
+        profile(&grid, limits, knots, jets, round == 0)?;
         // Certify every cell; where a cell fails, lower the velocity or the acceleration limits
         // (whichever it exceeds) used for the profile at its nodes.
         let mut failed = false;
@@ -541,7 +523,8 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         for kn in knots.iter_mut() {
             kn.proposal = [T::ONE; 2];
         }
-        let mut cache: Option<(usize, PieceCache<T>)> = None;
+        let mut piece = PieceCache::empty();
+        let mut piece_q = usize::MAX;
         for k in 0..n - 1 {
             // A cell that passed and whose law did not change passes again.
             let same =
@@ -555,11 +538,16 @@ pub fn retime_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             }
             let cell = grid.cell(k, knots);
             let q = (k / grid.g).min(grid.pieces - 1);
-            if cache.as_ref().is_none_or(|c| c.0 != q) {
-                cache = Some((q, PieceCache::new(&cell.b, cell.span, limits)));
+            if piece_q != q {
+                piece.forget();
+                piece_q = q;
             }
-            let piece = &cache.as_ref().expect("just set").1;
-            let cert = certify_cell(&cell, piece, limits, &full, accept, true)?;
+            let end_side = usize::from((k + 1) % grid.g == 0);
+            let hints = [
+                jets.get(k).and_then(|c| c.side(0)),
+                jets.get(k + 1).and_then(|c| c.side(end_side)),
+            ];
+            let cert = certify_cell(&cell, &mut piece, limits, &full, accept, true, hints)?;
             // A violation at a point is repaired by its size; a bound that did not settle
             // within the budget by what was seen, with room for the next certificate.
             let c = if cert.at_point {
