@@ -6,7 +6,7 @@ use study_core::{
     Error, ImageKind, Motion, MotionCurve, MotionOptions, MotionSpline, Real, Segment, Twist,
 };
 
-mod common;
+use crate::common;
 use common::rifled_poses as poses;
 
 /// Parameters over the range, every knot, the ends with and without slack, scrambled or not.

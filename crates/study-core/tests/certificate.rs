@@ -8,7 +8,7 @@
 //! Then proptest laws of `quality()`: its upper bound is at least every sampled value, its
 //! value found at a point is a value of the motion (so at most the true maximum).
 
-mod certificate_common;
+use crate::certificate_common;
 
 use certificate_common::*;
 use proptest::prelude::*;

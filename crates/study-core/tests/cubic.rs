@@ -2,8 +2,8 @@
 //! motion, end conditions, exact frame invariance, spherical and planar data, the exact
 //! rational forms, and its laws on random data in f64 and f32 (proptest).
 //!
-//! Case counts are modest by default; `PROPTEST_CASES=2000 cargo test --release --test cubic`
-//! runs the long version.
+//! Case counts are modest by default;
+//! `PROPTEST_CASES=2000 cargo test --release --test integration cubic::` runs the long version.
 
 use proptest::prelude::*;
 use study_core::algebra::study::bilinear;

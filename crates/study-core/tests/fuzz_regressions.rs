@@ -4,7 +4,7 @@
 //! the cargo-fuzz target `<target>` (shared source: `tests/fuzz_common/mod.rs`); a panic of the
 //! library or any finding fails the test. Run the targets with `scripts/fuzz.sh`.
 
-mod fuzz_common;
+use crate::fuzz_common;
 
 use fuzz_common::{Findings, check_pose_validation, check_spline, check_study_mapping};
 use std::panic::{AssertUnwindSafe, catch_unwind};

@@ -1,5 +1,6 @@
 //! Numerical limits, measured (issue: hardening). Each test prints what it measured
-//! (`cargo test -p study-core --test limits -- --nocapture`) and asserts the documented bound.
+//! (`cargo test -p study-core --test integration limits:: -- --nocapture`) and asserts the
+//! documented bound.
 
 use study_core::{Displacement, MotionCurve, MotionOptions, MotionSpline, Real};
 

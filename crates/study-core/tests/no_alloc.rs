@@ -12,7 +12,7 @@ use study_core::{
     CubicNode, MotionCurve, MotionOptions, MotionSpline, Real, Segment, Twist, build_motion_into,
 };
 
-mod common;
+use crate::common;
 use common::rifled_poses as poses;
 
 /// Every evaluation entry point of `m` at the parameters `ts`, into the given buffers.

@@ -3,7 +3,7 @@
 //! it must, does not depend on the frames, and is within 5 % of an independently computed
 //! time-optimal duration.
 
-mod common;
+use crate::common;
 
 use study_core::{
     Boundary, Displacement, Error, Motion, MotionCurve, MotionOptions, MotionSpline, Real,

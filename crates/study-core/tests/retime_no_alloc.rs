@@ -8,7 +8,7 @@ use study_core::{
     Retimed, TimeKnot, reparametrize_into, retime_into, retime_into_cached, time_knot_count,
 };
 
-mod common;
+use crate::common;
 
 #[test]
 fn retime_into_and_evaluation_do_not_allocate() {
