@@ -15,7 +15,8 @@
 //! dropped factor is a positive scalar: it changes neither the pose nor the twist (both are
 //! invariant under `c ↦ k(t) c`), so [`Quartic::eval_projective`] returns the point up to that
 //! factor. A cubic (the cubic construction's pieces) is stored at degree 3 and summed in the
-//! Bernstein basis directly: 32 operations, no division and no branch, exact at both ends.
+//! Bernstein basis directly: 32 multiplications and 24 additions for a point of `P^7`, no
+//! division and no branch, exact at both ends.
 
 use crate::Real;
 use core::hint::select_unpredictable;
@@ -131,31 +132,31 @@ fn horner_with_derivative<T: Real, const D: usize, const N: usize>(
     (acc, d)
 }
 
-/// `Σ_k v_k s^k (1 - s)^(3-k)`: a cubic with the weighted coefficients `v_k = C(3, k) c_k`
-/// in Bernstein form, summed directly (no division, no branch; exact at `s = 0` and `s = 1`).
+/// `Σ_k v_k basis_k`: the first four weighted coefficients of a cubic against four basis
+/// values.
 #[inline(always)]
-fn bernstein3<T: Real, const D: usize>(v: &[[T; D]; 5], s: T) -> [T; D] {
-    let u = T::ONE - s;
-    let (s2, u2) = (s * s, u * u);
-    let basis = [u2 * u, u2 * s, u * s2, s2 * s];
+fn combine4<T: Real, const D: usize>(v: &[[T; D]; 5], basis: &[T; 4]) -> [T; D] {
     core::array::from_fn(|i| {
         v[0][i] * basis[0] + v[1][i] * basis[1] + v[2][i] * basis[2] + v[3][i] * basis[3]
     })
 }
 
-/// [`bernstein3`] and its derivative in `s`.
+/// `s^k (1 - s)^(3-k)`, `k = 0 … 3`: with the weighted coefficients `v_k = C(3, k) c_k`, the
+/// cubic's Bernstein sum directly (no division, no branch; exact at `s = 0` and `s = 1`).
 #[inline(always)]
-fn bernstein3_with_derivative<T: Real, const D: usize>(v: &[[T; D]; 5], s: T) -> ([T; D], [T; D]) {
+fn cubic_basis<T: Real>(s: T) -> [T; 4] {
     let u = T::ONE - s;
-    let (s2, u2, su) = (s * s, u * u, s * u);
+    let (s2, u2) = (s * s, u * u);
+    [u2 * u, u2 * s, u * s2, s2 * s]
+}
+
+/// The derivatives in `s` of [`cubic_basis`].
+#[inline(always)]
+fn cubic_basis_slope<T: Real>(s: T) -> [T; 4] {
+    let u = T::ONE - s;
+    let (s2, u2, two_su) = (s * s, u * u, T::TWO * s * u);
     let three = T::from_f64(3.0);
-    let two_su = su + su;
-    let basis = [u2 * u, u2 * s, u * s2, s2 * s];
-    let slope = [-three * u2, u2 - two_su, two_su - s2, three * s2];
-    let sum = |b: &[T; 4]| -> [T; D] {
-        core::array::from_fn(|i| v[0][i] * b[0] + v[1][i] * b[1] + v[2][i] * b[2] + v[3][i] * b[3])
-    };
-    (sum(&basis), sum(&slope))
+    [-three * u2, u2 - two_su, two_su - s2, three * s2]
 }
 
 impl<T: Real, const D: usize> Quartic<T, D> {
@@ -282,7 +283,7 @@ impl<T: Real, const D: usize> Quartic<T, D> {
     pub fn eval_projective(&self, t: T) -> [T; D] {
         let s = (t - self.start) * self.inv_span;
         if self.cubic {
-            return bernstein3(&self.weighted, s);
+            return combine4(&self.weighted, &cubic_basis(s));
         }
         let [b0, b1, b2, b3, b4] = &self.weighted;
         if s <= T::HALF {
@@ -302,7 +303,7 @@ impl<T: Real, const D: usize> Quartic<T, D> {
     pub(crate) fn eval_projective_unpredictable(&self, t: T) -> [T; D] {
         let s = (t - self.start) * self.inv_span;
         if self.cubic {
-            return bernstein3(&self.weighted, s);
+            return combine4(&self.weighted, &cubic_basis(s));
         }
         let u = T::ONE - s;
         // `s ≤ ½` exactly when `s ≤ 1 - s` in floating point, so this is s/(1 - s) or
@@ -319,11 +320,11 @@ impl<T: Real, const D: usize> Quartic<T, D> {
     /// `c(t)` itself (the Bernstein sum with its factor).
     #[must_use]
     pub fn eval(&self, t: T) -> [T; D] {
-        let s = (t - self.start) * self.inv_span;
         let mut p = self.eval_projective(t);
         if self.cubic {
             return p;
         }
+        let s = (t - self.start) * self.inv_span;
         let w = if s <= T::HALF { T::ONE - s } else { s };
         let w2 = w * w;
         for v in p.iter_mut() {
@@ -339,11 +340,11 @@ impl<T: Real, const D: usize> Quartic<T, D> {
     pub fn eval_projective_with_derivative(&self, t: T) -> ([T; D], [T; D]) {
         let s = (t - self.start) * self.inv_span;
         if self.cubic {
-            let (c, mut d) = bernstein3_with_derivative(&self.weighted, s);
+            let mut d = combine4(&self.weighted, &cubic_basis_slope(s));
             for v in d.iter_mut() {
                 *v *= self.inv_span;
             }
-            return (c, d);
+            return (combine4(&self.weighted, &cubic_basis(s)), d);
         }
         let [b0, b1, b2, b3, b4] = &self.weighted;
         let (r, drdt, low) = if s <= T::HALF {
