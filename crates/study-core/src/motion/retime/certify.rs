@@ -115,7 +115,7 @@ pub(super) struct CellCertificate<T> {
 pub(super) struct CellData<'a, T> {
     pub(super) k0: &'a TimeKnot<T>,
     pub(super) k1: &'a TimeKnot<T>,
-    pub(super) b: [[T; 8]; 5],
+    pub(super) b: &'a [[T; 8]; 5],
     pub(super) a: T,
     pub(super) span: T,
     pub(super) segment: usize,
@@ -163,7 +163,7 @@ fn at<T: Real>(
         // A jet computed before at that very parameter (a node's, [`NodeJets`]); else (the
         // node's parameter and the law's end round differently) computed here.
         Some((hs, jet)) if *hs == s => *jet,
-        _ => jet_at(&cell.b, cell.span, s).ok_or(Error::CurveMeetsExceptionalSpace {
+        _ => jet_at(cell.b, cell.span, s).ok_or(Error::CurveMeetsExceptionalSpace {
             segment: cell.segment,
         })?,
     };
@@ -431,7 +431,7 @@ pub(super) fn certify_cell<T: Real>(
         }
     }
     if !piece.ready {
-        piece.fill(&cell.b, cell.span, limits);
+        piece.fill(cell.b, cell.span, limits);
     }
     let polys = &piece.polys;
     // (Options: only the discriminants are written, not the parts.)

@@ -64,10 +64,9 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     pub(super) fn t(&self, k: usize) -> T {
         let (q, j) = (k / self.g, k % self.g);
         if q == self.pieces {
-            let (_, _, end) = piece_of(self.motion, q - 1);
-            return end;
+            return piece_interval(self.motion, q - 1).1;
         }
-        let (_, a, b) = piece_of(self.motion, q);
+        let (a, b) = piece_interval(self.motion, q);
         if j == 0 {
             a
         } else {
@@ -78,14 +77,17 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     /// The path's jets at node `k` (both sides at a joint of pieces), each with the local
     /// parameter in its piece it was computed at: that of the node's time `t_k`, as the
     /// certificate of a cell ending there computes it (so that it can take these jets).
-    pub(super) fn sides(&self, k: usize) -> Result<[Side<T>; 2]> {
+    ///
+    /// `memo` holds the Bézier points of the pieces last used (a pass visits the nodes in
+    /// order: each piece's points are computed once a pass).
+    pub(super) fn sides(&self, k: usize, memo: &mut PieceMemo<T>) -> Result<[Side<T>; 2]> {
         let (q, j) = (k / self.g, k % self.g);
         let tk = self.t(k);
-        let side = |q: usize| -> Result<(T, PathJet<T>)> {
-            let (b, a, e) = piece_of(self.motion, q);
+        let mut side = |q: usize| -> Result<(T, PathJet<T>)> {
+            let (b, a, e) = memo.piece(self.motion, q);
             let s = (tk - a) / (e - a);
             let jet =
-                jet_at(&b, e - a, s).ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
+                jet_at(b, e - a, s).ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
             Ok((s, jet))
         };
         let mut sides = [None, None];
@@ -98,9 +100,16 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         Ok(sides)
     }
 
-    /// Cell `k` of the law `knots` for its certificate.
-    pub(super) fn cell<'a>(&self, k: usize, knots: &'a [TimeKnot<T>]) -> CellData<'a, T> {
-        let (q, b, a, e) = self.cell_piece(k);
+    /// Cell `k` of the law `knots` for its certificate (the Bézier points of its piece from
+    /// `memo`).
+    pub(super) fn cell<'a>(
+        &self,
+        k: usize,
+        knots: &'a [TimeKnot<T>],
+        memo: &'a mut PieceMemo<T>,
+    ) -> CellData<'a, T> {
+        let q = (k / self.g).min(self.pieces - 1);
+        let (b, a, e) = memo.piece(self.motion, q);
         CellData {
             k0: &knots[k],
             k1: &knots[k + 1],
@@ -119,6 +128,43 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     }
 }
 
+/// The Bézier points of the two pieces last asked for (a joint's node needs both of its
+/// pieces), computed when first asked for.
+pub(super) struct PieceMemo<T> {
+    pieces: [(usize, [[T; 8]; 5], T, T); 2],
+    /// The entry to replace next.
+    next: usize,
+}
+
+impl<T: Real> PieceMemo<T> {
+    pub(super) fn new() -> Self {
+        Self {
+            pieces: [(usize::MAX, [[T::ZERO; 8]; 5], T::ZERO, T::ZERO); 2],
+            next: 0,
+        }
+    }
+
+    /// Piece `q` of `motion`: its Bézier points and interval.
+    pub(super) fn piece<M: MotionCurve<T> + ?Sized>(
+        &mut self,
+        motion: &M,
+        q: usize,
+    ) -> (&[[T; 8]; 5], T, T) {
+        let i = match self.pieces.iter().position(|p| p.0 == q) {
+            Some(i) => i,
+            None => {
+                let i = self.next;
+                self.next = 1 - i;
+                let (b, a, e) = piece_of(motion, q);
+                self.pieces[i] = (q, b, a, e);
+                i
+            }
+        };
+        let (_, b, a, e) = &self.pieces[i];
+        (b, *a, *e)
+    }
+}
+
 /// The path data of the nodes a pass of the profile visits: from the cache of the nodes' jets
 /// (filled on first use), or, without one, computed into two slots (a pass looks at a node
 /// and its neighbour only).
@@ -127,6 +173,7 @@ pub(super) struct Nodes<'c, 'p, T> {
     slots: [(usize, NodeJets<T>); 2],
     points: &'p [[T; 3]],
     use_points: bool,
+    memo: PieceMemo<T>,
 }
 
 impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
@@ -137,6 +184,7 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
             slots: [(usize::MAX, NodeJets::placeholder()); 2],
             points: lim.points,
             use_points: lim.has_points(),
+            memo: PieceMemo::new(),
         }
     }
 
@@ -150,7 +198,7 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
             let c = &mut self.cache[k];
             if !c.filled {
                 *c = NodeJets {
-                    sides: grid.sides(k)?,
+                    sides: grid.sides(k, &mut self.memo)?,
                     filled: true,
                 };
             }
@@ -166,7 +214,7 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
                 self.slots[i] = (
                     k,
                     NodeJets {
-                        sides: grid.sides(k)?,
+                        sides: grid.sides(k, &mut self.memo)?,
                         filled: true,
                     },
                 );

@@ -186,6 +186,12 @@ pub(super) fn piece_of<T: Real, M: MotionCurve<T> + ?Sized>(
     (p.bezier_points(), p.start, p.end)
 }
 
+/// The interval of the Bézier piece `q` of a motion (without its points).
+pub(super) fn piece_interval<T: Real, M: MotionCurve<T> + ?Sized>(m: &M, q: usize) -> (T, T) {
+    let p = &m.segments()[q / 2].pieces[q % 2];
+    (p.start, p.end)
+}
+
 /// The path jet of piece `q` at its local parameter `s` (derivatives in `t`).
 pub(super) fn jet_at<T: Real>(b: &[[T; 8]; 5], span: T, s: T) -> Option<PathJet<T>> {
     let [v, d, dd] = bezier_jet(b, s);

@@ -525,6 +525,7 @@ pub fn retime_into_cached<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         }
         let mut piece = PieceCache::empty();
         let mut piece_q = usize::MAX;
+        let mut memo = PieceMemo::new();
         for k in 0..n - 1 {
             // A cell that passed and whose law did not change passes again.
             let same =
@@ -536,7 +537,7 @@ pub fn retime_into_cached<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             {
                 continue;
             }
-            let cell = grid.cell(k, knots);
+            let cell = grid.cell(k, knots, &mut memo);
             let q = (k / grid.g).min(grid.pieces - 1);
             if piece_q != q {
                 piece.forget();

@@ -286,7 +286,7 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
         let data = CellData {
             k0: &ks[cell],
             k1: &ks[cell + 1],
-            b,
+            b: &b,
             a,
             span: e - a,
             segment: q / 2,
