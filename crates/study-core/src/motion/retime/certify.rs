@@ -476,7 +476,15 @@ pub(super) fn certify_cell<T: Real>(
         let mut own = None;
         // (At a leaf they still tighten the bound reported.)
         let can_split = part.depth < MAX_DEPTH && used + top < CELL_BUDGET;
-        if !bound.as_ref().is_some_and(fits) && (fits(&hull) || !can_split) {
+        // Halving a part quarters its chord's error: where a quarter of the error under the
+        // parent's bounds would fit, the halves are tried with them before the part's own.
+        let halves_fit = can_split
+            && bound.as_ref().is_some_and(|b| {
+                (0..4).all(|i| {
+                    hull[i] + (b[i] - hull[i]) * T::from_f64(0.25) <= accept * T::from_f64(0.999)
+                })
+            });
+        if !bound.as_ref().is_some_and(fits) && !halves_fit && (fits(&hull) || !can_split) {
             let s0 = cell.k0.t + pl.s0;
             let (points, origin) = limited_points(limits);
             own = path_bounds(

@@ -194,7 +194,29 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
         grid: &Grid<'_, T, M>,
         k: usize,
     ) -> Result<Node<'_, 'p, T>> {
-        let entry = if k < self.cache.len() {
+        let at = self.fill(grid, k)?;
+        Ok(self.node(at))
+    }
+
+    /// Nodes `k` and `k + 1` of `grid` (a cell's two ends).
+    pub(super) fn pair<M: MotionCurve<T> + ?Sized>(
+        &mut self,
+        grid: &Grid<'_, T, M>,
+        k: usize,
+    ) -> Result<[Node<'_, 'p, T>; 2]> {
+        let at0 = self.fill(grid, k)?;
+        let at1 = self.fill(grid, k + 1)?;
+        Ok([self.node(at0), self.node(at1)])
+    }
+
+    /// Make node `k`'s jets present: where they are (`Ok(Ok(k))` in the cache, `Ok(Err(i))`
+    /// in slot `i`).
+    fn fill<M: MotionCurve<T> + ?Sized>(
+        &mut self,
+        grid: &Grid<'_, T, M>,
+        k: usize,
+    ) -> Result<core::result::Result<usize, usize>> {
+        if k < self.cache.len() {
             let c = &mut self.cache[k];
             if !c.filled {
                 *c = NodeJets {
@@ -202,30 +224,33 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
                     filled: true,
                 };
             }
-            &*c
-        } else {
-            let i = if self.slots[0].0 == k {
-                0
-            } else if self.slots[1].0 == k {
-                1
-            } else {
-                // The slot that does not hold the neighbour just visited.
-                let i = usize::from(self.slots[0].0.abs_diff(k) == 1);
-                self.slots[i] = (
-                    k,
-                    NodeJets {
-                        sides: grid.sides(k, &mut self.memo)?,
-                        filled: true,
-                    },
-                );
-                i
-            };
-            &self.slots[i].1
+            return Ok(Ok(k));
+        }
+        if let Some(i) = self.slots.iter().position(|s| s.0 == k) {
+            return Ok(Err(i));
+        }
+        // The slot that does not hold the neighbour just visited.
+        let i = usize::from(self.slots[0].0.abs_diff(k) == 1);
+        self.slots[i] = (
+            k,
+            NodeJets {
+                sides: grid.sides(k, &mut self.memo)?,
+                filled: true,
+            },
+        );
+        Ok(Err(i))
+    }
+
+    /// The node whose jets [`Nodes::fill`] made present at `at`.
+    fn node(&self, at: core::result::Result<usize, usize>) -> Node<'_, 'p, T> {
+        let entry = match at {
+            Ok(k) => &self.cache[k],
+            Err(i) => &self.slots[i].1,
         };
-        Ok(Node {
+        Node {
             sides: [0, 1].map(|i| entry.sides[i].as_ref().map(|(_, j)| j)),
             points: self.points,
             use_points: self.use_points,
-        })
+        }
     }
 }

@@ -30,14 +30,23 @@
 //! where the motion need not brake harder than `σ ≥ -u / 4h` (`u` at most halves across a
 //! cell): near a point where `b` is short (the body stops turning while `ω'` is large, a tool
 //! point reverses) the limit alone admits a large `u` only with a braking no grid profile can
-//! follow. Then the classic passes, from the end conditions (`u = 0` at rest, `u = 1` at the
-//! motion's own speed), with the cell's constant `σ = (u_{k+1} - u_k) / 2h` (`du/dt = 2σ`)
-//! admissible at **both** of its nodes: forward the largest `u_{k+1}`, backward the largest
-//! `u_k` up to the forward value (a line through the convex admissible set of the other node,
-//! met in closed form: every limit is a quadratic inequality in `σ` along the line). Where no
-//! `σ` is admissible at both nodes (a cell too coarse for the way the path's derivatives change
-//! across it), the pass takes the extreme `σ` of the first node, and the certificate below
-//! finds the excess and repairs it.
+//! follow. Then two passes (the reachability analysis of TOPP-RA, Pham and Pham 2018), with
+//! the cell's constant `σ = (u_{k+1} - u_k) / 2h` (`du/dt = 2σ`) admissible at **both** of
+//! its nodes. Backward, from the end condition (`u = 0` at rest, `u = 1` at the motion's own
+//! speed), the *controllable* bound `K_k` of every node: the largest `u_k` (up to its cap)
+//! from which some admissible `σ` leads to a `u_{k+1}` in `[0, K_{k+1}]`. These `u_k` form
+//! an interval `[0, K_k]` (the projection of a convex set that holds `(0, 0)`), so `K_k` is
+//! the cap where the cap is controllable and else found by bisection (from below: what it
+//! returns is controllable). Forward, from the start condition, the largest `u_{k+1} ≤
+//! K_{k+1}` (a line through the convex admissible set of the next node, met in closed form:
+//! every limit is a quadratic inequality in `σ` along the line). Such a `σ` exists at every
+//! step, so the profile never has to leave the admissible region at a node: the passes of
+//! the phase plane taken the other way round (forward the largest reachable `u`, then
+//! backward) can end on the boundary of the admissible region where the next cell admits no
+//! `σ` (a switch of the bang-bang profile that the grid cannot follow), and the repairs that
+//! follow slow the whole neighbourhood down (on the benchmark's Algorithm 1 motion, 17 %
+//! longer). Where rounding leaves no `σ`, the pass takes the largest `σ` of the first node,
+//! and the certificate below finds any excess and repairs it.
 //!
 //! # The polynomial time law
 //! Between grid nodes the profile has constant `σ`, i.e. `s` is quadratic in `τ`, and the time
@@ -281,13 +290,13 @@ pub struct TimeKnot<T> {
     /// used at the node.
     #[cfg_attr(feature = "serde", serde(skip))]
     u: T,
-    /// The forward pass's `u` (kept for the next round's, which starts where a fraction
-    /// changed).
+    /// The controllable bound `K_k` of the backward pass (the largest `u` from which the
+    /// rest of the grid can be run within the limits).
     #[cfg_attr(feature = "serde", serde(skip))]
-    uf: T,
-    /// Whether the forward pass's `u` is the same as in the round before.
+    ctl: T,
+    /// Whether `ctl` is the same as in the round before.
     #[cfg_attr(feature = "serde", serde(skip))]
-    uf_same: bool,
+    ctl_same: bool,
     /// The fractions of the velocity and acceleration limits used at the node.
     #[cfg_attr(feature = "serde", serde(skip))]
     kappa: [T; 2],

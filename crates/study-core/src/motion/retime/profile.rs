@@ -238,31 +238,29 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
 ) -> Result<()> {
     let n = knots.len();
     let changed = |k: &TimeKnot<T>| first || k.proposal != [T::ONE; 2];
+    /// Bisections of a controllable bound not at the node's cap (a relative precision of
+    /// `2^-30`).
+    const CONTROL_BISECTIONS: usize = 30;
     let own = |b: Boundary| match b {
         Boundary::Rest => T::ZERO,
         Boundary::OwnSpeed => T::ONE,
     };
-    // Forward: from node k - 1 at u_{k-1}, the largest u_k whose cell acceleration
-    // σ = (u_k - u_{k-1}) / 2h is admissible at both nodes.
+    // Backward: the controllable bound K_k of every node, the largest u_k from which the rest
+    // of the grid can be run within the limits (the reachability analysis of TOPP-RA): the
+    // largest u ≤ cap_k for which some σ is admissible at node k at u, at node k + 1 at
+    // u + 2hσ, with 0 ≤ u + 2hσ ≤ K_{k+1}. The u that allow this form an interval [0, K_k]
+    // (the projection of a convex set that holds (0, 0)); K_k is the cap where the cap
+    // allows it, else found by bisection (a lower bound: always controllable).
     let mut nodes = Nodes::new(jets, limits);
+    let end = own(limits.end);
     // Whether the step's start is as in the round before.
-    let mut same_prev = false;
-    for k in 0..n {
-        if same_prev && !changed(&knots[k]) && !changed(&knots[k - 1]) {
-            knots[k].uf_same = true;
+    let mut same_next = false;
+    for k in (0..n).rev() {
+        if same_next && !changed(&knots[k]) && !changed(&knots[k + 1]) {
+            knots[k].ctl_same = true;
             continue;
         }
         let l = limits.scaled(knots[k].kappa);
-        // The admissible σ at node k - 1 (at its u).
-        let window = match k.checked_sub(1) {
-            Some(p) => {
-                let lp = limits.scaled(knots[p].kappa);
-                let w = nodes.get(grid, p)?.interval(&lp, knots[p].uf);
-                Some(w.unwrap_or((T::ZERO, T::ZERO)))
-            }
-            None => None,
-        };
-        let node = nodes.get(grid, k)?;
         // The shorter of the cells at the node.
         let h = match (k.checked_sub(1), k + 1 < n) {
             (Some(p), true) => (knots[k].t - knots[p].t).min(knots[k + 1].t - knots[k].t),
@@ -272,91 +270,102 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         let cap = if knots[k].cap[1] == knots[k].kappa[0] && knots[k].cap[2] == knots[k].kappa[1] {
             knots[k].cap[0]
         } else {
-            let c = node.cap(&l, T::ONE / (T::from_f64(4.0) * h));
+            let c = nodes.get(grid, k)?.cap(&l, T::ONE / (T::from_f64(4.0) * h));
             knots[k].cap = [c, knots[k].kappa[0], knots[k].kappa[1]];
             c
         };
-        let u = match window {
-            None => {
-                let u0 = own(limits.start);
-                if u0 > cap {
-                    return Err(Error::RetimeInfeasible {
-                        reason: "the motion's own speed at the start exceeds the limits",
-                        parameter: knots[0].t.to_f64(),
-                    });
-                }
-                u0
+        let ctl = if k + 1 == n {
+            if end > cap {
+                return Err(Error::RetimeInfeasible {
+                    reason: "the motion's own speed at the end exceeds the limits",
+                    parameter: knots[k].t.to_f64(),
+                });
             }
-            Some((lo0, hi0)) => {
-                let u0 = knots[k - 1].uf;
-                let two_h = T::TWO * (knots[k].t - knots[k - 1].t);
-                let s_lo = lo0.max(-u0 / two_h);
-                let s_hi = hi0.min((cap - u0) / two_h);
-                if !(s_hi.is_finite() && s_lo.is_finite()) {
-                    cap
-                } else {
-                    // The largest σ of the window admissible at node k (closed form).
-                    match node.line_interval(&l, u0, two_h) {
-                        Some((a, b)) if s_lo.max(a) <= s_hi.min(b) => {
-                            (u0 + two_h * s_hi.min(b)).max(T::ZERO).min(cap)
-                        }
-                        _ => (u0 + two_h * hi0).max(T::ZERO).min(cap),
+            end
+        } else {
+            let l1 = limits.scaled(knots[k + 1].kappa);
+            let k1 = knots[k + 1].ctl;
+            let two_h = T::TWO * (knots[k + 1].t - knots[k].t);
+            let [node, next] = nodes.pair(grid, k)?;
+            let controllable = |u: T| {
+                let Some((lo, hi)) = node.interval(&l, u) else {
+                    return false;
+                };
+                let Some((a, b)) = next.line_interval(&l1, u, two_h) else {
+                    return false;
+                };
+                lo.max(a) <= hi.min(b).min((k1 - u) / two_h)
+            };
+            if !cap.is_finite() || controllable(cap) {
+                cap
+            } else {
+                let (mut lo, mut hi) = (T::ZERO, cap);
+                for _ in 0..CONTROL_BISECTIONS {
+                    let mid = (lo + hi) * T::HALF;
+                    if controllable(mid) {
+                        lo = mid;
+                    } else {
+                        hi = mid;
                     }
                 }
+                lo
             }
         };
-        same_prev = !first && knots[k].uf == u;
-        knots[k].uf_same = same_prev;
-        knots[k].uf = u;
+        same_next = !first && knots[k].ctl == ctl;
+        knots[k].ctl_same = same_next;
+        knots[k].ctl = ctl;
     }
-    // Backward: from node k + 1 at u_{k+1}, the largest u_k (at most the forward value) whose
-    // cell acceleration is admissible at both nodes.
-    let end = own(limits.end);
-    if knots[n - 1].uf < end {
+    // Forward: from node k - 1 at u_{k-1}, the largest u_k ≤ K_k whose cell acceleration
+    // σ = (u_k - u_{k-1}) / 2h is admissible at both nodes (closed form: a line through the
+    // convex admissible set of node k). Such a σ exists wherever u_{k-1} ≤ K_{k-1}: where
+    // rounding (or a bisection's last step) leaves none, the largest σ of node k - 1 is taken
+    // and the certificate finds the excess.
+    let start = own(limits.start);
+    if start > knots[0].ctl {
         return Err(Error::RetimeInfeasible {
-            reason: "the motion's own speed at the end cannot be reached within the limits",
-            parameter: knots[n - 1].t.to_f64(),
+            reason: if start > knots[0].cap[0] {
+                "the motion's own speed at the start exceeds the limits"
+            } else {
+                "the motion cannot start at its own speed: it could not slow down in time for the limits ahead"
+            },
+            parameter: knots[0].t.to_f64(),
         });
     }
-    knots[n - 1].u = end;
-    let mut same_next = !first;
-    for k in (0..n - 1).rev() {
-        if same_next && knots[k].uf_same && !changed(&knots[k]) && !changed(&knots[k + 1]) {
+    knots[0].u = start;
+    let mut same_prev = !first;
+    for k in 1..n {
+        if same_prev && knots[k].ctl_same && !changed(&knots[k]) && !changed(&knots[k - 1]) {
             continue;
         }
-        let (l, l1) = (
+        let (lp, l) = (
+            limits.scaled(knots[k - 1].kappa),
             limits.scaled(knots[k].kappa),
-            limits.scaled(knots[k + 1].kappa),
         );
-        let u1 = knots[k + 1].u;
-        let uf = knots[k].uf;
-        let two_h = T::TWO * (knots[k + 1].t - knots[k].t);
-        let (lo1, hi1) = nodes
-            .get(grid, k + 1)?
-            .interval(&l1, u1)
-            .unwrap_or((T::ZERO, T::ZERO));
-        let node = nodes.get(grid, k)?;
-        let s_lo = lo1.max((u1 - uf) / two_h);
-        let s_hi = hi1.min(u1 / two_h);
-        let explicit = uf.min((u1 - two_h * lo1).max(T::ZERO));
+        let u0 = knots[k - 1].u;
+        let ctl = knots[k].ctl;
+        let two_h = T::TWO * (knots[k].t - knots[k - 1].t);
+        let [prev, node] = nodes.pair(grid, k - 1)?;
+        let (lo0, hi0) = prev.interval(&lp, u0).unwrap_or((T::ZERO, T::ZERO));
+        let s_lo = lo0;
+        let s_hi = hi0.min((ctl - u0) / two_h);
+        let explicit = (u0 + two_h * hi0).max(T::ZERO).min(ctl);
         let u = if s_lo.is_finite() && s_hi.is_finite() {
-            // The smallest σ of the window admissible at node k (closed form).
-            match node.line_interval(&l, u1, -two_h) {
+            match node.line_interval(&l, u0, two_h) {
                 Some((a, b)) if s_lo.max(a) <= s_hi.min(b) => {
-                    (u1 - two_h * s_lo.max(a)).max(T::ZERO).min(uf)
+                    (u0 + two_h * s_hi.min(b)).max(T::ZERO).min(ctl)
                 }
                 _ => explicit,
             }
         } else {
-            explicit
+            ctl
         };
-        same_next = !first && knots[k].u == u;
+        same_prev = !first && knots[k].u == u;
         knots[k].u = u;
     }
-    if limits.start == Boundary::OwnSpeed && knots[0].u < T::ONE {
+    if limits.end == Boundary::OwnSpeed && knots[n - 1].u < T::ONE {
         return Err(Error::RetimeInfeasible {
-            reason: "the motion cannot start at its own speed: it could not slow down in time for the limits ahead",
-            parameter: knots[0].t.to_f64(),
+            reason: "the motion's own speed at the end cannot be reached within the limits",
+            parameter: knots[n - 1].t.to_f64(),
         });
     }
     if let Some(k) = knots.iter().position(|k| !k.u.is_finite()) {
