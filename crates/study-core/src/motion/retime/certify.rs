@@ -145,10 +145,6 @@ struct Pt<T> {
     r: [T; 4],
 }
 
-fn norm<T: Real>(v: [T; 3]) -> T {
-    dot(&v, &v).sqrt()
-}
-
 /// The point at `θ` of the cell.
 fn at<T: Real>(
     cell: &CellData<'_, T>,
@@ -366,7 +362,7 @@ impl<T: Real> PieceCache<T> {
         self.ready = true;
         fill_piece_polys(b, &mut self.polys);
         let (points, origin) = limited_points(limits);
-        self.whole = path_bounds(&self.polys, T::ZERO, T::ONE, span, points, origin);
+        self.whole = leibniz_path_bounds(&self.polys, T::ZERO, T::ONE, span, points, origin);
     }
 }
 
@@ -487,7 +483,7 @@ pub(super) fn certify_cell<T: Real>(
         if !bound.as_ref().is_some_and(fits) && !halves_fit && (fits(&hull) || !can_split) {
             let s0 = cell.k0.t + pl.s0;
             let (points, origin) = limited_points(limits);
-            own = path_bounds(
+            own = taylor_path_bounds(
                 polys,
                 to_local(s0 - allow[0]),
                 to_local(s0 + pl.ds),

@@ -388,6 +388,10 @@ pub(super) fn dot<T: Real>(a: &[T; 3], b: &[T; 3]) -> T {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+pub(super) fn norm<T: Real>(v: [T; 3]) -> T {
+    dot(&v, &v).sqrt()
+}
+
 pub(super) fn cross<T: Real>(a: &[T; 3], b: &[T; 3]) -> [T; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
