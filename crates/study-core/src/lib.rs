@@ -101,6 +101,8 @@ pub use motion::retime::{
     Boundary, Kinematics, NodeJets, Reparametrization, RetimeLimits, Retimed, TimeKnot,
     cells_per_piece, reparametrize_into, retime_into, retime_into_cached, time_knot_count,
 };
+#[cfg(feature = "std")]
+pub use motion::retime::{MIN_CELLS_PER_THREAD, retime_on_threads};
 #[cfg(feature = "alloc")]
 pub use motion::retime::{OwnedRetimed, RetimedSpline, reparametrize, retime};
 pub use motion::segment::{Method, Segment};

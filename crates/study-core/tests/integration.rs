@@ -19,6 +19,7 @@ mod no_alloc;
 mod reference_vectors;
 mod retime;
 mod retime_no_alloc;
+mod retime_threads;
 // Not `mod serde`: that name would shadow the serde crate in paths.
 #[path = "serde.rs"]
 mod saved_motions;

@@ -121,8 +121,11 @@ mod certify;
 mod grid;
 mod jet;
 mod profile;
+mod repair;
 mod reparametrize;
 mod retimed;
+#[cfg(feature = "std")]
+mod threads;
 
 use certify::*;
 use grid::*;
@@ -136,6 +139,8 @@ pub use reparametrize::{Reparametrization, reparametrize_into};
 pub use retimed::Retimed;
 #[cfg(feature = "alloc")]
 pub use retimed::{OwnedRetimed, RetimedSpline, retime};
+#[cfg(feature = "std")]
+pub use threads::{MIN_CELLS_PER_THREAD, retime_on_threads};
 
 /// The profile is computed with this fraction of every limit (`1 - 2^-8`).
 const PROFILE_FRACTION: f64 = 1.0 - 1.0 / 256.0;
@@ -480,6 +485,18 @@ pub fn retime_into_cached<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     knots: &'k mut [TimeKnot<T>],
     jets: &mut [NodeJets<T>],
 ) -> Result<&'k [TimeKnot<T>]> {
+    retime_cached_with(motion, limits, knots, jets, None)
+}
+
+/// [`retime_into_cached`] with, where given, a [`repair::Batch`] for the certificates of a
+/// round and its storage (one entry a cell).
+fn retime_cached_with<'k, T: Real, M: MotionCurve<T> + ?Sized>(
+    motion: &M,
+    limits: &RetimeLimits<'_, T>,
+    knots: &'k mut [TimeKnot<T>],
+    jets: &mut [NodeJets<T>],
+    batch: repair::Batched<'_, '_, T, M>,
+) -> Result<&'k [TimeKnot<T>]> {
     limits.validate()?;
     let pieces = 2 * motion.segments().len();
     if pieces == 0 {
@@ -516,128 +533,8 @@ pub fn retime_into_cached<'k, T: Real, M: MotionCurve<T> + ?Sized>(
             ..TimeKnot::default()
         };
     }
-    let full = limits.scaled([T::ONE; 2]);
-    let accept = T::from_f64(ACCEPT_FRACTION);
-    let mut worst = (T::ZERO, 0usize);
-    for round in 0..MAX_ROUNDS {
-        for k in 0..n {
-            let dtau = if k + 1 < n {
-                knots[k + 1].tau - knots[k].tau
-            } else {
-                T::ZERO
-            };
-            knots[k].old = [knots[k].rate, knots[k].accel, dtau];
-        }
-        profile(&grid, limits, knots, jets, round == 0)?;
-        // Certify every cell; where a cell fails, lower the velocity or the acceleration limits
-        // (whichever it exceeds) used for the profile at its nodes.
-        let mut failed = false;
-        worst = (T::ZERO, 0);
-        for kn in knots.iter_mut() {
-            kn.proposal = [T::ONE; 2];
-        }
-        let mut piece = PieceCache::empty();
-        let mut piece_q = usize::MAX;
-        let mut memo = PieceMemo::new();
-        for k in 0..n - 1 {
-            // A cell that passed and whose law did not change passes again.
-            let same =
-                |i: usize| knots[i].old[0] == knots[i].rate && knots[i].old[1] == knots[i].accel;
-            if knots[k].passed
-                && same(k)
-                && same(k + 1)
-                && knots[k].old[2] == knots[k + 1].tau - knots[k].tau
-            {
-                continue;
-            }
-            let cell = grid.cell(k, knots, &mut memo);
-            let q = (k / grid.g).min(grid.pieces - 1);
-            if piece_q != q {
-                piece.forget();
-                piece_q = q;
-            }
-            let end_side = usize::from((k + 1) % grid.g == 0);
-            let hints = [
-                jets.get(k).and_then(|c| c.side(0)),
-                jets.get(k + 1).and_then(|c| c.side(end_side)),
-            ];
-            let cert = certify_cell(&cell, &mut piece, limits, &full, accept, true, hints)?;
-            // A violation at a point is repaired by its size; a bound that did not settle
-            // within the budget by what was seen, with room for the next certificate.
-            let c = if cert.at_point {
-                cert.ratio
-            } else {
-                // (A slower law has smaller derivatives, and so smaller remainders.)
-                let room = T::ONE - T::from_f64(1.0 / 1024.0);
-                let least = accept * T::from_f64(1.02);
-                core::array::from_fn(|i| {
-                    if cert.ratio[i] > accept {
-                        (cert.seen[i] / room).max(least)
-                    } else {
-                        cert.ratio[i]
-                    }
-                })
-            };
-            let r = [c[0].max(c[2]), c[1].max(c[3])];
-            // A cell that failed before and whose law the repair did not change (the nodes'
-            // speeds were held by something else than the fraction lowered: a brake cap, a
-            // neighbour) is repaired more widely: both fractions, the neighbours too.
-            let stuck = !knots[k].passed && same(k) && same(k + 1);
-            knots[k].passed = r[0] <= accept && r[1] <= accept;
-            for (which, r) in r.into_iter().enumerate() {
-                if r > worst.0 {
-                    worst = (r, k);
-                }
-                if !(r > accept) {
-                    continue;
-                }
-                failed = true;
-                // Velocities scale with the velocity fraction, accelerations (to first order)
-                // with the acceleration fraction: lower it by a little more than the excess,
-                // and the neighbours' too where the excess is large (a switch of the profile
-                // the C² law cannot follow).
-                // (To the profile's own fraction of the limit, so that the next certificate
-                // has room and settles at a shallow depth.)
-                let f = if r.is_finite() {
-                    T::from_f64(PROFILE_FRACTION) / r
-                } else {
-                    T::HALF
-                };
-                let f = (f * f.sqrt()).min(T::from_f64(0.999)).max(T::HALF);
-                let mut propose = |i: usize, v: T| {
-                    if let Some(kn) = knots.get_mut(i) {
-                        kn.proposal[which] = kn.proposal[which].min(v);
-                    }
-                };
-                propose(k, f);
-                propose(k + 1, f);
-                if r > T::from_f64(1.02) {
-                    let g = f.sqrt();
-                    if k > 0 {
-                        propose(k - 1, g);
-                    }
-                    propose(k + 2, g);
-                }
-                if stuck {
-                    for i in k.saturating_sub(1)..k + 3 {
-                        if let Some(kn) = knots.get_mut(i) {
-                            kn.proposal = [kn.proposal[0].min(f), kn.proposal[1].min(f)];
-                        }
-                    }
-                }
-            }
-        }
-        for kn in knots.iter_mut() {
-            kn.kappa = [kn.kappa[0] * kn.proposal[0], kn.kappa[1] * kn.proposal[1]];
-        }
-        if !failed {
-            return Ok(knots);
-        }
-    }
-    Err(Error::RetimeInfeasible {
-        reason: "no C2 time law certified within the limits was found (the limits are exceeded, or not provably met, in this cell after every repair)",
-        parameter: knots[worst.1].t.to_f64(),
-    })
+    repair::rounds(&grid, limits, knots, jets, batch)?;
+    Ok(knots)
 }
 
 #[cfg(test)]

@@ -205,11 +205,21 @@ pub fn reparametrize<T: Real, M: MotionCurve<T>>(
 #[cfg(feature = "alloc")]
 impl<T: Real> crate::MotionSpline<T> {
     /// This motion retimed under `limits` ([`retime`]; the motion is copied into the result).
+    /// With the feature `std`, the certificates of long motions are computed on all the
+    /// machine's cores ([`retime_on_threads`](super::retime_on_threads)): the same law, bit
+    /// for bit.
     ///
     /// # Errors
     /// As [`retime_into`].
     pub fn retime(&self, limits: &RetimeLimits<'_, T>) -> Result<RetimedSpline<T>> {
-        retime(self.clone(), limits)
+        #[cfg(feature = "std")]
+        {
+            super::retime_on_threads(self.clone(), limits, 0)
+        }
+        #[cfg(not(feature = "std"))]
+        {
+            retime(self.clone(), limits)
+        }
     }
 
     /// This motion at constant speed ([`reparametrize`]): the retimed motion and the

@@ -472,6 +472,17 @@ pub fn retime<T: Real, M: MotionCurve<T>>(
     motion: M,
     limits: &RetimeLimits<'_, T>,
 ) -> Result<OwnedRetimed<T, M>> {
+    retime_with(motion, limits, None)
+}
+
+/// [`retime`] with, where given, a [`Batch`](super::repair::Batch) for the certificates of a
+/// round (storage for it is allocated here).
+#[cfg(feature = "alloc")]
+pub(super) fn retime_with<T: Real, M: MotionCurve<T>>(
+    motion: M,
+    limits: &RetimeLimits<'_, T>,
+    batch: Option<super::repair::Batch<'_, T, M>>,
+) -> Result<OwnedRetimed<T, M>> {
     limits.validate()?;
     let g = cells_per_piece(&motion, limits);
     let n = time_knot_count(&motion, limits);
@@ -481,7 +492,16 @@ pub fn retime<T: Real, M: MotionCurve<T>>(
     if jets.try_reserve_exact(n).is_ok() {
         jets.resize(n, NodeJets::placeholder());
     }
-    retime_into_cached(&motion, limits, &mut knots, &mut jets)?;
+    let mut certs = alloc::vec::Vec::new();
+    let batch = match batch {
+        // (One a cell.)
+        Some(b) if certs.try_reserve_exact(n).is_ok() => {
+            certs.resize(n.saturating_sub(1), None);
+            Some((b, &mut certs[..]))
+        }
+        _ => None,
+    };
+    retime_cached_with(&motion, limits, &mut knots, &mut jets, batch)?;
     Ok(Retimed {
         motion,
         knots,

@@ -1,0 +1,100 @@
+//! The certificates of a round on several threads (feature `std`): [`retime_on_threads`].
+//!
+//! The cells are cut into runs of whole pieces that the threads take in turn from a shared
+//! queue (so that a thread slowed down by other work does less of it); each run keeps its own
+//! cache of its pieces. The repairs are applied afterwards in the order of the cells
+//! ([`super::repair`]), so the law is the same, bit for bit, as [`retime`]'s on one thread,
+//! and so is an error (that of the first failing cell).
+
+use super::repair::{Certifier, pending};
+use super::retimed::retime_with;
+use super::*;
+use std::sync::Mutex;
+
+/// The fewest cells for a second thread: below that, starting it costs more than it saves.
+pub const MIN_CELLS_PER_THREAD: usize = 256;
+
+/// Cells per run of work (rounded up to whole pieces).
+const RUN: usize = 128;
+
+/// The certificates of the pending cells of the law `knots` into `certs`, on up to `threads`
+/// threads.
+fn certify_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
+    grid: &Grid<'_, T, M>,
+    limits: &RetimeLimits<'_, T>,
+    knots: &[TimeKnot<T>],
+    jets: &[NodeJets<T>],
+    certs: &mut [Option<CellCertificate<T>>],
+    threads: usize,
+) -> Result<()> {
+    let run = RUN.div_ceil(grid.g) * grid.g;
+    let queue = Mutex::new(certs.chunks_mut(run).enumerate());
+    let first_error: Mutex<Option<(usize, Error)>> = Mutex::new(None);
+    let work = || {
+        let mut certifier = Certifier::new();
+        loop {
+            let next = queue.lock().map(|mut q| q.next());
+            let Ok(Some((i, out))) = next else { break };
+            let start = i * run;
+            for (j, slot) in out.iter_mut().enumerate() {
+                let k = start + j;
+                *slot = None;
+                if !pending(knots, k) {
+                    continue;
+                }
+                match certifier.certify(grid, knots, jets, limits, k) {
+                    Ok(c) => *slot = Some(c),
+                    Err(e) => {
+                        if let Ok(mut f) = first_error.lock()
+                            && f.as_ref().is_none_or(|(at, _)| *at > k)
+                        {
+                            *f = Some((k, e));
+                        }
+                        break;
+                    }
+                }
+            }
+        }
+    };
+    std::thread::scope(|s| {
+        for _ in 1..threads {
+            // A system that refuses a thread leaves the work to the others.
+            let _ = std::thread::Builder::new().spawn_scoped(s, work);
+        }
+        work();
+    });
+    match first_error.into_inner() {
+        Ok(None) => Ok(()),
+        Ok(Some((_, e))) => Err(e),
+        Err(_) => Err(Error::RetimeInfeasible {
+            reason: "a thread of the retiming failed",
+            parameter: f64::NAN,
+        }),
+    }
+}
+
+/// [`retime`] with the certificates of every round computed on up to `threads` threads (`0`:
+/// as many as the machine has cores; never more than one per [`MIN_CELLS_PER_THREAD`] cells):
+/// the same law, bit for bit. [`MotionSpline::retime`](crate::MotionSpline::retime) uses it.
+///
+/// # Errors
+/// As [`retime_into`].
+pub fn retime_on_threads<T: Real, M: MotionCurve<T> + Sync>(
+    motion: M,
+    limits: &RetimeLimits<'_, T>,
+    threads: usize,
+) -> Result<OwnedRetimed<T, M>> {
+    let n = time_knot_count(&motion, limits);
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let threads = if threads == 0 { cores } else { threads }.min((n / MIN_CELLS_PER_THREAD).max(1));
+    if threads <= 1 {
+        return retime(motion, limits);
+    }
+    let batch = |grid: &Grid<'_, T, M>,
+                 knots: &[TimeKnot<T>],
+                 jets: &[NodeJets<T>],
+                 certs: &mut [Option<CellCertificate<T>>]| {
+        certify_on_threads(grid, limits, knots, jets, certs, threads)
+    };
+    retime_with(motion, limits, Some(&batch))
+}
