@@ -193,8 +193,18 @@ impl<T: Real> Node<'_, '_, T> {
         if ok(hi) {
             return hi;
         }
+        // (From below, to a relative 2^-40: what it returns is admissible; the pairs as
+        // scalars, where they fit, for the many steps.)
+        let scalars = self.scalars(l);
+        let ok = |u: T| {
+            match &scalars {
+                Some(p) => p.interval(u),
+                None => self.interval(l, u),
+            }
+            .is_some_and(|(_, hi)| hi >= -u * brake)
+        };
         let mut lo = T::ZERO;
-        for _ in 0..80 {
+        for _ in 0..40 {
             let mid = (lo + hi) * T::HALF;
             if !(mid > lo && mid < hi) {
                 break;
@@ -206,6 +216,136 @@ impl<T: Real> Node<'_, '_, T> {
             }
         }
         lo
+    }
+}
+
+/// The most limited pairs a node's [`PairScalars`] hold (two sides, the angular pair and
+/// three body points each); a node with more is examined with the vectors.
+const PAIRS: usize = 8;
+
+/// The numbers the admissible `σ` of one limited pair `(a, b)` depend on (`|a|²`, `|b|²`,
+/// `a·b`, `|a × b|²`), with the pair's velocity limit squared and acceleration limit: what the
+/// bisection of a controllable bound asks many times of the same two nodes.
+#[derive(Clone, Copy, Default)]
+struct PairScalar<T> {
+    aa: T,
+    bb: T,
+    ab: T,
+    axb2: T,
+    vl: T,
+    al: T,
+}
+
+/// The [`PairScalar`]s of a node under given limits.
+struct PairScalars<T> {
+    p: [PairScalar<T>; PAIRS],
+    n: usize,
+}
+
+impl<T: Real> Node<'_, '_, T> {
+    /// The node's pairs as scalars under the limits `l` (`None`: more than [`PAIRS`]).
+    fn scalars(&self, l: &Scaled<T>) -> Option<PairScalars<T>> {
+        let mut out = PairScalars {
+            p: [PairScalar::default(); PAIRS],
+            n: 0,
+        };
+        let fits = self.for_each_pair(|a, b, point| {
+            if out.n == PAIRS {
+                return false;
+            }
+            let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
+            let axb = cross(a, b);
+            out.p[out.n] = PairScalar {
+                aa: dot(a, a),
+                bb: dot(b, b),
+                ab: dot(a, b),
+                axb2: dot(&axb, &axb),
+                vl,
+                al,
+            };
+            out.n += 1;
+            true
+        });
+        fits.then_some(out)
+    }
+}
+
+impl<T: Real> PairScalars<T> {
+    /// [`Node::interval`] from the scalars (the same arithmetic).
+    fn interval(&self, u: T) -> Option<(T, T)> {
+        let inf = T::from_f64(f64::INFINITY);
+        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
+        let (mut lo, mut hi) = (-inf, inf);
+        for q in &self.p[..self.n] {
+            if q.bb * u > q.vl * q.vl * slack {
+                return None;
+            }
+            if !q.al.is_finite() {
+                continue;
+            }
+            if q.bb == T::ZERO {
+                if q.aa.sqrt() * u > q.al {
+                    return None;
+                }
+                continue;
+            }
+            let disc = q.bb * q.al * q.al - u * u * q.axb2;
+            if !(disc >= T::ZERO) {
+                return None;
+            }
+            let mid = -q.ab * u / q.bb;
+            let half = disc.sqrt() / q.bb;
+            lo = lo.max(mid - half);
+            hi = hi.min(mid + half);
+            if !(lo <= hi) {
+                return None;
+            }
+        }
+        Some((lo, hi))
+    }
+
+    /// [`Node::line_interval`] from the scalars: along the line `(u0 + slope σ, σ)` the
+    /// acceleration is `a u0 + (b + slope a) σ`, so `|d|² = |b|² + slope (2 a·b + slope |a|²)`,
+    /// `|c × d|² = u0² |a × b|²` and `c·d = u0 (a·b + slope |a|²)`.
+    fn line_interval(&self, u0: T, slope: T) -> Option<(T, T)> {
+        let inf = T::from_f64(f64::INFINITY);
+        let (mut lo, mut hi) = if slope > T::ZERO {
+            (-u0 / slope, inf)
+        } else {
+            (-inf, -u0 / slope)
+        };
+        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
+        for q in &self.p[..self.n] {
+            if q.vl.is_finite() && q.bb > T::ZERO {
+                let edge = (q.vl * q.vl * slack / q.bb - u0) / slope;
+                if slope > T::ZERO {
+                    hi = hi.min(edge);
+                } else {
+                    lo = lo.max(edge);
+                }
+            }
+            if q.al.is_finite() {
+                let dd = q.bb + slope * (T::TWO * q.ab + slope * q.aa);
+                if !(dd > T::ZERO) {
+                    if q.aa.sqrt() * u0 > q.al {
+                        return None;
+                    }
+                } else {
+                    let disc = dd * q.al * q.al - u0 * u0 * q.axb2;
+                    if !(disc >= T::ZERO) {
+                        return None;
+                    }
+                    let mid = -u0 * (q.ab + slope * q.aa) / dd;
+                    let half = disc.sqrt() / dd;
+                    lo = lo.max(mid - half);
+                    hi = hi.min(mid + half);
+                }
+            }
+            if !(lo <= hi) {
+                return None;
+            }
+        }
+        Some((lo, hi))
     }
 }
 
@@ -287,18 +427,21 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             let k1 = knots[k + 1].ctl;
             let two_h = T::TWO * (knots[k + 1].t - knots[k].t);
             let [node, next] = nodes.pair(grid, k)?;
-            let controllable = |u: T| {
-                let Some((lo, hi)) = node.interval(&l, u) else {
-                    return false;
-                };
-                let Some((a, b)) = next.line_interval(&l1, u, two_h) else {
-                    return false;
-                };
-                lo.max(a) <= hi.min(b).min((k1 - u) / two_h)
+            let within = |w0: Option<(T, T)>, w1: Option<(T, T)>, u: T| match (w0, w1) {
+                (Some((lo, hi)), Some((a, b))) => lo.max(a) <= hi.min(b).min((k1 - u) / two_h),
+                _ => false,
             };
+            let controllable =
+                |u: T| within(node.interval(&l, u), next.line_interval(&l1, u, two_h), u);
             if !cap.is_finite() || controllable(cap) {
                 cap
             } else {
+                // (The same two nodes many times: their pairs as scalars where they fit.)
+                let fast = node.scalars(&l).zip(next.scalars(&l1));
+                let controllable = |u: T| match &fast {
+                    Some((p, q)) => within(p.interval(u), q.line_interval(u, two_h), u),
+                    None => controllable(u),
+                };
                 let (mut lo, mut hi) = (T::ZERO, cap);
                 for _ in 0..CONTROL_BISECTIONS {
                     let mid = (lo + hi) * T::HALF;
