@@ -234,24 +234,32 @@ fn part_law<T: Real>(law: &Law<T>, allow: &[T; 3], th0: T, th1: T) -> PartLaw<T>
 
 /// `max_i |P_i|` of a velocity `b0 ṡ + (b1 - b0) λ ṡ`.
 fn hull_velocity<T: Real>(pl: &PartLaw<T>, b0: &[T; 3], b1: &[T; 3]) -> T {
-    let db = [0, 1, 2].map(|k| b1[k] - b0[k]);
-    let sq = (0..10).fold(T::ZERO, |m, i| {
-        let v = [0, 1, 2].map(|k| b0[k] * pl.v[i] + db[k] * pl.lv[i]);
-        m.max(dot(&v, &v))
-    });
-    sq.sqrt()
+    let [x0, y0, z0] = *b0;
+    let (dx, dy, dz) = (b1[0] - x0, b1[1] - y0, b1[2] - z0);
+    let mut m = T::ZERO;
+    for (v, lv) in pl.v.iter().zip(pl.lv.iter()) {
+        let x = x0 * *v + dx * *lv;
+        let y = y0 * *v + dy * *lv;
+        let z = z0 * *v + dz * *lv;
+        m = m.max(x * x + y * y + z * z);
+    }
+    m.sqrt()
 }
 
 /// `max_i |P_i|` of an acceleration `a0 u + (a1 - a0) λ u + b0 σ + (b1 - b0) λ σ`.
 fn hull_acceleration<T: Real>(pl: &PartLaw<T>, a: (&[T; 3], &[T; 3]), b: (&[T; 3], &[T; 3])) -> T {
     let da = [0, 1, 2].map(|k| a.1[k] - a.0[k]);
     let db = [0, 1, 2].map(|k| b.1[k] - b.0[k]);
-    let sq = (0..14).fold(T::ZERO, |m, i| {
-        let v = [0, 1, 2]
-            .map(|k| a.0[k] * pl.u[i] + da[k] * pl.lu[i] + b.0[k] * pl.s[i] + db[k] * pl.ls[i]);
-        m.max(dot(&v, &v))
-    });
-    sq.sqrt()
+    let (a0, b0) = (a.0, b.0);
+    let mut m = T::ZERO;
+    for i in 0..14 {
+        let (u, lu, s, ls) = (pl.u[i], pl.lu[i], pl.s[i], pl.ls[i]);
+        let x = a0[0] * u + da[0] * lu + b0[0] * s + db[0] * ls;
+        let y = a0[1] * u + da[1] * lu + b0[1] * s + db[1] * ls;
+        let z = a0[2] * u + da[2] * lu + b0[2] * s + db[2] * ls;
+        m = m.max(x * x + y * y + z * z);
+    }
+    m.sqrt()
 }
 
 /// The bounds of the four ratios on a part with ends `p0`, `p1` and law `pl`, less the chord's
@@ -271,7 +279,8 @@ fn hull_bound<T: Real>(
     // The law's rounding: ṡ and σ off by their allowances, u by 2 sup ṡ that of ṡ.
     let (av, as_) = (law_allow[1], law_allow[2]);
     let au = T::TWO * pl.sup_v * av;
-    let big = |x: &[T; 3], y: &[T; 3]| norm(*x).max(norm(*y));
+    // (One root: the root of the larger square is the larger root.)
+    let big = |x: &[T; 3], y: &[T; 3]| dot(x, x).max(dot(y, y)).sqrt();
     let mut out = [T::ZERO; 4];
     if inv.l[0] > T::ZERO {
         let h = hull_velocity(pl, &j0.w, &j1.w) * grow;
