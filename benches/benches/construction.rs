@@ -144,8 +144,9 @@ fn summary(sizes: &[usize], rounds: usize) {
 }
 
 /// Retiming (issue 14): the time to retime a motion of `n` poses (both constructions, f64,
-/// the default, automatic time-law resolution; every cell certified) against the time to
-/// construct it, best of `rounds`, with the law's cell count.
+/// the default, automatic time-law resolution; every cell certified) on one thread and on all
+/// the machine's cores, against the time to construct it, best of `rounds`, with the law's
+/// cell count.
 fn retime_cost(n: usize, rounds: usize) {
     let data = poses::<f64>(n, SEED);
     let limits = study_core::RetimeLimits {
@@ -158,29 +159,38 @@ fn retime_cost(n: usize, rounds: usize) {
     println!();
     println!("## Retiming a {n}-pose motion (best of {rounds})");
     println!();
-    println!("| construction | construct ms | retime ms | ratio | duration | cells |");
-    println!("| --- | ---: | ---: | ---: | ---: | ---: |");
+    println!(
+        "| construction | construct ms | retime ms, one thread | ratio | retime ms, all cores | ratio | duration | cells |"
+    );
+    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     for (name, options) in [
         ("cubic", MotionOptions::default()),
         ("qb", MotionOptions::algorithm1()),
     ] {
-        let (mut build, mut retime) = (f64::MAX, f64::MAX);
+        let (mut build, mut one, mut all) = (f64::MAX, f64::MAX, f64::MAX);
         let (mut duration, mut cells) = (0.0, 0);
         for _ in 0..rounds {
             let start = Instant::now();
             let m = black_box(MotionSpline::new(&data, None, &options).expect("builds"));
             build = build.min(start.elapsed().as_secs_f64());
             let start = Instant::now();
-            let r = black_box(m.retime(&limits).expect("retimes"));
-            retime = retime.min(start.elapsed().as_secs_f64());
+            let r = black_box(study_core::retime(m.clone(), &limits).expect("retimes"));
+            one = one.min(start.elapsed().as_secs_f64());
+            // `MotionSpline::retime`: the certificates on all the machine's cores.
+            let start = Instant::now();
+            let r2 = black_box(m.retime(&limits).expect("retimes"));
+            all = all.min(start.elapsed().as_secs_f64());
+            assert_eq!(r.knots(), r2.knots(), "threads change nothing");
             duration = r.duration();
             cells = r.knots().len() - 1;
         }
         println!(
-            "| {name} | {:.3} | {:.3} | {:.0} | {duration:.3} | {cells} |",
+            "| {name} | {:.3} | {:.3} | {:.0} | {:.3} | {:.0} | {duration:.3} | {cells} |",
             build * 1e3,
-            retime * 1e3,
-            retime / build
+            one * 1e3,
+            one / build,
+            all * 1e3,
+            all / build
         );
     }
 }

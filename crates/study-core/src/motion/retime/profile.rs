@@ -58,8 +58,6 @@ pub(super) struct Node<'a, 'p, T> {
     pub(super) use_points: bool,
 }
 
-pub(super) const ORIGIN: [[f64; 3]; 1] = [[0.0; 3]];
-
 impl<T: Real> Node<'_, '_, T> {
     fn for_each_pair(&self, mut f: impl FnMut(&[T; 3], &[T; 3], bool) -> bool) -> bool {
         for j in self.sides.iter().flatten() {
@@ -67,12 +65,9 @@ impl<T: Real> Node<'_, '_, T> {
                 return false;
             }
             if self.use_points {
-                if self.points.is_empty() {
-                    let o = ORIGIN[0].map(T::from_f64);
-                    let (d1, d2) = j.point(&o);
-                    if !f(&d2, &d1, true) {
-                        return false;
-                    }
+                // The moving frame's origin (the default point) moves with p.
+                if self.points.is_empty() && !f(&j.ddp, &j.dp, true) {
+                    return false;
                 }
                 for x in self.points {
                     let (d1, d2) = j.point(x);
