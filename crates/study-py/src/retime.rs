@@ -358,9 +358,9 @@ fn positive(name: &str, v: Option<f64>) -> PyResult<Option<f64>> {
 
 /// Retime ``motion`` (a ``MotionSpline``) to run as fast as the limits allow: the
 /// time-optimal profile along the path (phase plane: largest path speed from the velocity
-/// limits, forward and backward passes under the acceleration limits), represented by a C2
-/// piecewise-quintic time law certified against the limits on every cell (upper bounds over
-/// the whole cell, not samples). Limits (any of them, at least one): ``angular_speed``,
+/// limits, then TOPP-RA's backward and forward passes under the acceleration limits),
+/// represented by a C2 piecewise-quintic time law certified against the limits on every cell
+/// (upper bounds over the whole cell, not samples; computed on all cores, the GIL released). Limits (any of them, at least one): ``angular_speed``,
 /// ``angular_acceleration`` of the body, ``speed``, ``acceleration`` of each of ``points``
 /// (``(K, 3)`` body points, default the moving frame's origin); ``start``/``end``: ``"rest"``
 /// (default) or ``"own-speed"``; ``cells_per_piece``: cells of the time law in every Bézier

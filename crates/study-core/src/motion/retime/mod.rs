@@ -85,24 +85,26 @@
 //! [`AUTO_MIN_CELLS_PER_PIECE`] (2) cells a piece and at least [`AUTO_MIN_CELLS`] (1,024) in
 //! all, up to [`AUTO_MAX_CELLS_PER_PIECE`] (32) a piece: long motions get 2 cells a piece
 //! (their pieces are short against the variation of their quantities), short ones enough
-//! cells to stay within a few per cent of time-optimal (the corpus tests: at most +3.9 %,
-//! against +2.2 % with 32 cells a piece everywhere). The path's second-order jets at the
+//! cells to stay within a few per cent of time-optimal (the corpus tests: at most +0.63 % for
+//! the cubic construction and +1.71 % for Algorithm 1). The path's second-order jets at the
 //! grid's nodes are the same in every pass and every round: [`retime_into_cached`] (and
 //! [`retime`]) computes them once a node into caller storage ([`NodeJets`], about 0.5 KB a
 //! node in f64) and the certificate of a cell takes those of its ends; [`retime_into`] (no
 //! such storage) computes them at every pass, to the same law. After the first round a pass
 //! of the profile computes again only the steps whose inputs a repair changed. The
-//! certificate costs a few polynomial products a part; a piece's numerators of eq. (7) are
-//! computed once, for the first cell of the piece that does not fail at its ends, and a part
-//! computes its own path bounds only where the law's hull leaves room for them. Most cells of
-//! the cubic construction settle at their first part; Algorithm 1's fast-turning pieces need
-//! about eight parts a cell after their first repair. Retiming the benchmark's 1,001-pose
-//! motion took about 16 ms for the cubic construction (35 times its construction) and about
-//! 96 ms for Algorithm 1 (63 times; it takes several rounds of repairs: its C¹ joints and
-//! fast-turning pieces make the profile overshoot at the nodes of 2-cell pieces);
-//! BENCHMARKS.md, "Retiming". The certificate of a cell uses about 12 KB of
-//! stack in f64 (a fixed stack of 18 parts, their ends kept once, and one order of the path's
-//! coefficients restricted at a time).
+//! certificate costs a few polynomial products a part; a piece's numerators of eq. (7) and
+//! their coarse bounds are computed once, for the first cell of the piece that does not fail
+//! at its ends, and a part computes its own (tight) path bounds only where the law's hull
+//! leaves room for them. Most cells of the cubic construction settle at their first part;
+//! Algorithm 1's fast-turning pieces need about five. The certificates of a round do not
+//! depend on each other: with the feature `std`, [`retime_on_threads`] (which
+//! [`MotionSpline::retime`](crate::MotionSpline::retime) uses) computes them on all cores and
+//! applies the repairs in the order of the cells, so the law is the same bit for bit.
+//! Retiming the benchmark's 1,001-pose motion took about 12 ms on one thread for the cubic
+//! construction (27 times its construction; 9 ms on two cores) and about 57 ms for
+//! Algorithm 1 (38 times; 39 ms on two cores); BENCHMARKS.md, "Session 6". The certificate of
+//! a cell uses about 15 KB of stack in f64 (a fixed stack of 18 parts, their ends kept once;
+//! read from the release build's frame sizes).
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a

@@ -1,6 +1,7 @@
 //! The time-optimal profile on the grid of the path parameter (the phase plane of the module
 //! documentation of [`super`]): the admissible `(u, σ)` at one path point, the grid's nodes,
-//! and the forward and backward passes under the nodes' fractions of the limits.
+//! and the backward (controllable bounds) and forward passes under the nodes' fractions of the
+//! limits.
 
 use super::*;
 // ---------------------------------------------------------------------------------------
