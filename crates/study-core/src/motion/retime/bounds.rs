@@ -596,8 +596,10 @@ fn quotient_sups<T: Real>(
             size += dt[j].abs() * nx;
             err += dt_err[j] * nx;
         }
-        // Each component rounds at most at every one of its ≤ 10 operations.
-        *r = norm(v) + T::from_f64(3.0).sqrt() * (err + T::TWO * eps16 * size);
+        // Each component rounds at most at every one of its ≤ 10 operations. (The 1-norm, at
+        // least the length and without a root: these terms are small.)
+        *r =
+            v[0].abs() + v[1].abs() + v[2].abs() + T::from_f64(3.0) * (err + T::TWO * eps16 * size);
     }
     let xk = monomial_sups(&xn);
     let rk = monomial_sups(&rho);

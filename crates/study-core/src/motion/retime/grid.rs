@@ -34,6 +34,35 @@ impl<T: Real> NodeJets<T> {
         self.filled = false;
     }
 
+    /// Fill the entry with node `k` of `grid`; `false` (left empty) where the jets cannot be
+    /// computed (the pass that needs them then finds the error).
+    pub(super) fn fill_at<M: MotionCurve<T> + ?Sized>(
+        &mut self,
+        grid: &Grid<'_, T, M>,
+        k: usize,
+        memo: &mut PieceMemo<T>,
+    ) -> bool {
+        match grid.sides(k, memo) {
+            Ok(sides) => {
+                *self = Self {
+                    sides,
+                    filled: true,
+                };
+                true
+            }
+            Err(_) => false,
+        }
+    }
+
+    /// The node's path data for the limits `lim`.
+    pub(super) fn node<'p>(&self, lim: &RetimeLimits<'p, T>) -> Node<'_, 'p, T> {
+        Node {
+            sides: [0, 1].map(|i| self.sides[i].as_ref().map(|(_, j)| j)),
+            points: lim.points,
+            use_points: lim.has_points(),
+        }
+    }
+
     /// The jet of side `side` (0: the piece the node starts or lies in, 1: the piece that ends
     /// at the node) with its local parameter, if computed.
     pub(super) fn side(&self, side: usize) -> Option<&(T, PathJet<T>)> {
@@ -71,6 +100,16 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
             a
         } else {
             a + (b - a) * (T::from_usize(j) / T::from_usize(self.g))
+        }
+    }
+
+    /// The shorter of the cells at node `k` of the `n` nodes (what the profile's brake rule
+    /// at the node takes).
+    pub(super) fn shorter_cell(&self, k: usize, n: usize) -> T {
+        match (k.checked_sub(1), k + 1 < n) {
+            (Some(p), true) => (self.t(k) - self.t(p)).min(self.t(k + 1) - self.t(k)),
+            (Some(p), false) => self.t(k) - self.t(p),
+            (None, _) => self.t(1) - self.t(0),
         }
     }
 

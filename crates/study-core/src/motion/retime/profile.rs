@@ -160,7 +160,7 @@ impl<T: Real> Node<'_, '_, T> {
     /// with a short `b` (near a point where the body stops turning while `ω'` is large, or a
     /// tool point reverses) admits a large `u` only with a braking `σ ≈ -(a·b) u / |b|²` that no
     /// profile on the grid can follow; with it the profile slows down to where it can.
-    fn cap(&self, l: &Scaled<T>, brake: T) -> T {
+    pub(super) fn cap(&self, l: &Scaled<T>, brake: T) -> T {
         let inf = T::from_f64(f64::INFINITY);
         let ok = |u: T| self.interval(l, u).is_some_and(|(_, hi)| hi >= -u * brake);
         let mut cap = inf;

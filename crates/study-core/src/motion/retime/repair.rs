@@ -17,9 +17,18 @@ pub(super) type Batch<'b, T, M> = &'b dyn Fn(
     &mut [Option<CellCertificate<T>>],
 ) -> Result<()>;
 
-/// A [`Batch`] with its storage (one entry a cell), or none: certify in order instead.
-pub(super) type Batched<'b, 'c, T, M> =
-    Option<(Batch<'b, T, M>, &'c mut [Option<CellCertificate<T>>])>;
+/// Work of the first round done beforehand, e.g. on several threads: the nodes' jets (into
+/// the cache) and caps (into the knots), which the profile then finds computed.
+pub(super) type Prepare<'b, T, M> =
+    &'b dyn Fn(&Grid<'_, T, M>, &mut [TimeKnot<T>], &mut [NodeJets<T>]);
+
+/// A [`Batch`] with its storage (one entry a cell) and a [`Prepare`], or none: everything in
+/// order on the calling thread.
+pub(super) type Batched<'b, 'c, T, M> = Option<(
+    Batch<'b, T, M>,
+    Prepare<'b, T, M>,
+    &'c mut [Option<CellCertificate<T>>],
+)>;
 
 /// Whether cell `k` must be certified: it did not pass, or its law changed since it did.
 pub(super) fn pending<T: Real>(knots: &[TimeKnot<T>], k: usize) -> bool {
@@ -89,6 +98,9 @@ pub(super) fn rounds<T: Real, M: MotionCurve<T> + ?Sized>(
     let n = knots.len();
     let mut worst = (T::ZERO, 0usize);
     let mut batch = batch;
+    if let Some((_, prepare, _)) = batch.as_ref() {
+        prepare(grid, knots, jets);
+    }
     for round in 0..MAX_ROUNDS {
         for k in 0..n {
             let dtau = if k + 1 < n {
@@ -106,7 +118,7 @@ pub(super) fn rounds<T: Real, M: MotionCurve<T> + ?Sized>(
         for kn in knots.iter_mut() {
             kn.proposal = [T::ONE; 2];
         }
-        if let Some((run, certs)) = batch.as_mut() {
+        if let Some((run, _, certs)) = batch.as_mut() {
             run(grid, knots, jets, certs)?;
             for k in 0..n - 1 {
                 if let Some(cert) = certs[k].take() {

@@ -476,12 +476,16 @@ pub fn retime<T: Real, M: MotionCurve<T>>(
 }
 
 /// [`retime`] with, where given, a [`Batch`](super::repair::Batch) for the certificates of a
-/// round (storage for it is allocated here).
+/// round (storage for it is allocated here) and a [`Prepare`](super::repair::Prepare) for the
+/// first round's nodes.
 #[cfg(feature = "alloc")]
 pub(super) fn retime_with<T: Real, M: MotionCurve<T>>(
     motion: M,
     limits: &RetimeLimits<'_, T>,
-    batch: Option<super::repair::Batch<'_, T, M>>,
+    batch: Option<(
+        super::repair::Batch<'_, T, M>,
+        super::repair::Prepare<'_, T, M>,
+    )>,
 ) -> Result<OwnedRetimed<T, M>> {
     limits.validate()?;
     let g = cells_per_piece(&motion, limits);
@@ -495,9 +499,9 @@ pub(super) fn retime_with<T: Real, M: MotionCurve<T>>(
     let mut certs = alloc::vec::Vec::new();
     let batch = match batch {
         // (One a cell.)
-        Some(b) if certs.try_reserve_exact(n).is_ok() => {
+        Some((b, p)) if certs.try_reserve_exact(n).is_ok() => {
             certs.resize(n.saturating_sub(1), None);
-            Some((b, &mut certs[..]))
+            Some((b, p, &mut certs[..]))
         }
         _ => None,
     };

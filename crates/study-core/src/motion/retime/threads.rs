@@ -1,4 +1,5 @@
-//! The certificates of a round on several threads (feature `std`): [`retime_on_threads`].
+//! The certificates of a round, and the nodes' jets and caps before the first, on several
+//! threads (feature `std`): [`retime_on_threads`].
 //!
 //! The cells are cut into runs of whole pieces that the threads take in turn from a shared
 //! queue (so that a thread slowed down by other work does less of it); each run keeps its own
@@ -73,6 +74,46 @@ fn certify_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
     }
 }
 
+/// The first round's work that does not depend on the order of the nodes, on up to `threads`
+/// threads: the nodes' jets (into `jets`, if given) and their caps under the first fractions
+/// (into the knots' cache of them), computed as the profile would compute them.
+fn prepare_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
+    grid: &Grid<'_, T, M>,
+    limits: &RetimeLimits<'_, T>,
+    knots: &mut [TimeKnot<T>],
+    jets: &mut [NodeJets<T>],
+    threads: usize,
+) {
+    let n = knots.len();
+    if jets.len() != n {
+        return;
+    }
+    let run = RUN.div_ceil(grid.g) * grid.g;
+    let queue = Mutex::new(knots.chunks_mut(run).zip(jets.chunks_mut(run)).enumerate());
+    let work = || {
+        let mut memo = PieceMemo::new();
+        loop {
+            let next = queue.lock().map(|mut q| q.next());
+            let Ok(Some((i, (kn, js)))) = next else { break };
+            for (j, (kn, jet)) in kn.iter_mut().zip(js.iter_mut()).enumerate() {
+                let k = i * run + j;
+                if !jet.fill_at(grid, k, &mut memo) {
+                    continue;
+                }
+                let brake = T::ONE / (T::from_f64(4.0) * grid.shorter_cell(k, n));
+                let c = jet.node(limits).cap(&limits.scaled(kn.kappa), brake);
+                kn.cap = [c, kn.kappa[0], kn.kappa[1]];
+            }
+        }
+    };
+    std::thread::scope(|s| {
+        for _ in 1..threads {
+            let _ = std::thread::Builder::new().spawn_scoped(s, work);
+        }
+        work();
+    });
+}
+
 /// [`retime`] with the certificates of every round computed on up to `threads` threads (`0`:
 /// as many as the machine has cores; never more than one per [`MIN_CELLS_PER_THREAD`] cells):
 /// the same law, bit for bit. [`MotionSpline::retime`](crate::MotionSpline::retime) uses it.
@@ -96,5 +137,8 @@ pub fn retime_on_threads<T: Real, M: MotionCurve<T> + Sync>(
                  certs: &mut [Option<CellCertificate<T>>]| {
         certify_on_threads(grid, limits, knots, jets, certs, threads)
     };
-    retime_with(motion, limits, Some(&batch))
+    let prepare = |grid: &Grid<'_, T, M>, knots: &mut [TimeKnot<T>], jets: &mut [NodeJets<T>]| {
+        prepare_on_threads(grid, limits, knots, jets, threads);
+    };
+    retime_with(motion, limits, Some((&batch, &prepare)))
 }
