@@ -16,7 +16,7 @@ use std::sync::Mutex;
 pub const MIN_CELLS_PER_THREAD: usize = 256;
 
 /// Cells per run of work (rounded up to whole pieces).
-const RUN: usize = 128;
+const RUN: usize = 32;
 
 /// The certificates of the pending cells of the law `knots` into `certs`, on up to `threads`
 /// threads.
