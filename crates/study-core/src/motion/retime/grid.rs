@@ -42,16 +42,7 @@ impl<T: Real> NodeJets<T> {
         k: usize,
         memo: &mut PieceMemo<T>,
     ) -> bool {
-        match grid.sides(k, memo) {
-            Ok(sides) => {
-                *self = Self {
-                    sides,
-                    filled: true,
-                };
-                true
-            }
-            Err(_) => false,
-        }
+        grid.sides(k, memo, self).is_ok()
     }
 
     /// The node's path data for the limits `lim`.
@@ -119,24 +110,33 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     ///
     /// `memo` holds the Bézier points of the pieces last used (a pass visits the nodes in
     /// order: each piece's points are computed once a pass).
-    pub(super) fn sides(&self, k: usize, memo: &mut PieceMemo<T>) -> Result<[Side<T>; 2]> {
+    pub(super) fn sides(
+        &self,
+        k: usize,
+        memo: &mut PieceMemo<T>,
+        out: &mut NodeJets<T>,
+    ) -> Result<()> {
         let (q, j) = (k / self.g, k % self.g);
         let tk = self.t(k);
-        let mut side = |q: usize| -> Result<(T, PathJet<T>)> {
+        // (In place: a node's jets are half a kilobyte.)
+        out.filled = false;
+        out.sides = [None, None];
+        let mut side = |q: usize, slot: &mut Side<T>| -> Result<()> {
             let (b, a, e) = memo.piece(self.motion, q);
             let s = (tk - a) / (e - a);
             let jet =
                 jet_at(b, e - a, s).ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
-            Ok((s, jet))
+            *slot = Some((s, jet));
+            Ok(())
         };
-        let mut sides = [None, None];
         if q < self.pieces {
-            sides[0] = Some(side(q)?);
+            side(q, &mut out.sides[0])?;
         }
         if j == 0 && q > 0 {
-            sides[1] = Some(side(q - 1)?);
+            side(q - 1, &mut out.sides[1])?;
         }
-        Ok(sides)
+        out.filled = true;
+        Ok(())
     }
 
     /// Cell `k` of the law `knots` for its certificate (the Bézier points of its piece from
@@ -258,10 +258,7 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
         if k < self.cache.len() {
             let c = &mut self.cache[k];
             if !c.filled {
-                *c = NodeJets {
-                    sides: grid.sides(k, &mut self.memo)?,
-                    filled: true,
-                };
+                grid.sides(k, &mut self.memo, c)?;
             }
             return Ok(Ok(k));
         }
@@ -270,13 +267,9 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
         }
         // The slot that does not hold the neighbour just visited.
         let i = usize::from(self.slots[0].0.abs_diff(k) == 1);
-        self.slots[i] = (
-            k,
-            NodeJets {
-                sides: grid.sides(k, &mut self.memo)?,
-                filled: true,
-            },
-        );
+        self.slots[i].0 = usize::MAX;
+        grid.sides(k, &mut self.memo, &mut self.slots[i].1)?;
+        self.slots[i].0 = k;
         Ok(Err(i))
     }
 
