@@ -16,20 +16,15 @@
 //! `r_k = (q_k + Σ C(k, j) δ_j r_{k-j}) / D_min` bounds `‖R^(k)‖_F` (`r_0 = √3`: `R` is a
 //! rotation), and likewise `p_k` bounds `|P^(k)|`; a body point moves by
 //! `|X^(k)| ≤ r_k |x| + p_k`, and with `[ω] = R' Rᵀ` (`‖[ω]‖_F = √2 |ω|`),
-//! `|ω^(k)| ≤ Σ_j C(k, j) r_{j+1} r_{k-j} / √2` ([`leibniz_path_bounds`]). These bounds are
+//! `|ω^(k)| ≤ Σ_j C(k, j) r_{j+1} r_{k-j} / √2` (`leibniz_path_bounds`). These bounds are
 //! coarse: the triangle inequality at every step of Leibniz's rule loses the cancellations of
 //! a quotient whose denominator varies, and on the fast-turning pieces of Algorithm 1 they
 //! exceed the true third and fourth derivatives 5 to 500 times. They are cheap, and serve for
 //! a whole piece (where the cubic construction's cells settle with them).
 //!
-//! # Tight bounds on a part ([`taylor_path_bounds`])
-//! For any polynomial `X_K`, `F / D = X_K + ρ / D` with `ρ = F - D X_K`, exactly. With `X_K`
-//! the Taylor polynomial of order 10 of `F / D` at the middle of the part (computed by the
-//! division of series: floating point is good enough, since any `X_K` makes the identity
-//! hold), `ρ` vanishes to order 11 there, so Leibniz's coarse rule applied to `ρ / D` only
-//! bounds what `X_K` leaves, while the derivatives of `X_K` itself are bounded by its
-//! coefficients. On short parts these bounds come within a few per cent of the true
-//! derivatives (the tests: within 25 %, against differences of the jets).
+//! # Tight bounds on a part
+//! [`super::taylor`] splits off the Taylor polynomial of the part's middle and applies the
+//! coarse rule to the remainder only.
 //!
 //! Rounding is paid for as in the quality gate's certificate: every Bernstein coefficient
 //! carries an absolute allowance of `ROUNDING ε` times the sizes of the products it is made of
@@ -81,16 +76,7 @@ const W43: [[f64; 4]; 5] = {
 const POINT_CHUNK: usize = 4;
 
 /// `8! / (8 - k)!`: the factor of the `k`-th hodograph of a polynomial of degree 8.
-const FALLING8: [f64; 5] = [1.0, 8.0, 56.0, 336.0, 1680.0];
-/// `C(k, j)` for `k ≤ 4`.
-const BINOM: [[f64; 5]; 5] = [
-    [1.0, 0.0, 0.0, 0.0, 0.0],
-    [1.0, 1.0, 0.0, 0.0, 0.0],
-    [1.0, 2.0, 1.0, 0.0, 0.0],
-    [1.0, 3.0, 3.0, 1.0, 0.0],
-    [1.0, 4.0, 6.0, 4.0, 1.0],
-];
-
+pub(super) const FALLING8: [f64; 5] = [1.0, 8.0, 56.0, 336.0, 1680.0];
 /// The Bernstein coefficients `c[..=n]` (degree `n`, over `[0, 1]`, `M` components)
 /// restricted to `[u0, u1]` in place: de Casteljau at `u1` (the left part), then at `u0 / u1`
 /// (the right part of that).
@@ -142,10 +128,10 @@ fn max_norms<T: Real>(c: &[[T; 16]]) -> [T; 4] {
 /// derivative (`8!/(8-k)! Δ^k`), `allow[k]` the absolute rounding allowances of one of them
 /// (for `D` and the entries of `Q`, and for those of `T`).
 pub(super) struct PiecePolys<T> {
-    hod: [[[T; 16]; 9]; 5],
-    allow: [[T; 2]; 5],
+    pub(super) hod: [[[T; 16]; 9]; 5],
+    pub(super) allow: [[T; 2]; 5],
     /// The largest norms of each order's coefficients (`D`, `Q`, `T`, `N`).
-    sizes: [[T; 4]; 5],
+    pub(super) sizes: [[T; 4]; 5],
 }
 
 /// The numerator `N = 2 (p'_0 p_v - p_0 p'_v + p_v × p'_v)` of the spatial angular velocity
@@ -389,7 +375,7 @@ pub(super) fn leibniz_path_bounds<T: Real>(
                 }
                 let mut s = (top.sqrt() + allow_y[0] * nx + allow_y[1]) * scale;
                 for j in 1..=k {
-                    s += T::from_f64(BINOM[k][j]) * delta[j] * xs[k - j];
+                    s += T::from_f64(BIN[k][j]) * delta[j] * xs[k - j];
                 }
                 xs[k] = s / d_min * grow;
                 x[k] = x[k].max(xs[k]);
@@ -407,7 +393,7 @@ pub(super) fn leibniz_path_bounds<T: Real>(
     for k in 1..5 {
         let mut sr = qn[k];
         for j in 1..=k {
-            sr += T::from_f64(BINOM[k][j]) * delta[j] * r[k - j];
+            sr += T::from_f64(BIN[k][j]) * delta[j] * r[k - j];
         }
         r[k] = sr / d_min * grow;
     }
@@ -420,11 +406,11 @@ pub(super) fn leibniz_path_bounds<T: Real>(
         let mut s = T::ZERO;
         for j in 0..=k {
             let rk = if k == j { r0 } else { r[k - j] };
-            s += T::from_f64(BINOM[k][j]) * r[j + 1] * rk;
+            s += T::from_f64(BIN[k][j]) * r[j + 1] * rk;
         }
         let mut sn = nn[k] * unit;
         for j in 1..=k {
-            sn += T::from_f64(BINOM[k][j]) * delta[j] * wn[k - j];
+            sn += T::from_f64(BIN[k][j]) * delta[j] * wn[k - j];
         }
         wn[k] = sn / d_min;
         w[k] = (s * T::HALF.sqrt()).min(wn[k]) * grow;
@@ -433,50 +419,11 @@ pub(super) fn leibniz_path_bounds<T: Real>(
     ok.then_some(PathBounds { w, x })
 }
 
-/// The order of the Taylor polynomial `X_K` that the bounds of [`path_bounds`] split off.
-const TAYLOR: usize = 10;
-/// Terms of the residual `F - D X_K` (degree `8 + TAYLOR`).
-const RESIDUAL: usize = 9 + TAYLOR;
-
-/// `TAYLOR8[n][i]`: the coefficient of `v^n` in the Bernstein polynomial `B_{i,8}(1/2 + v)`
-/// (exact: integers times powers of 2), so that a polynomial of degree 8 with Bernstein
-/// coefficients `b` over `[0, 1]` is `Σ_n (Σ_i TAYLOR8[n][i] b_i) v^n` around `1/2`.
-const TAYLOR8: [[f64; 9]; 9] = {
-    let mut m = [[0.0; 9]; 9];
+/// `C(n, k)` for `n ≤ 13`.
+pub(super) const BIN: [[f64; 14]; 14] = {
+    let mut b = [[0.0; 14]; 14];
     let mut n = 0;
-    while n < 9 {
-        let mut i = 0;
-        while i < 9 {
-            // C(8, i) 2^-(8-n) Σ_{a+b=n} C(i, a) C(8-i, b) (-1)^b.
-            let mut s = 0.0;
-            let mut a = 0;
-            while a <= n {
-                let b = n - a;
-                if a <= i && b <= 8 - i {
-                    let sign = if b % 2 == 0 { 1.0 } else { -1.0 };
-                    s += sign * BIN8[i][a] * BIN8[8 - i][b];
-                }
-                a += 1;
-            }
-            let mut scale = BIN8[8][i];
-            let mut k = n;
-            while k < 8 {
-                scale *= 0.5;
-                k += 1;
-            }
-            m[n][i] = scale * s;
-            i += 1;
-        }
-        n += 1;
-    }
-    m
-};
-
-/// `C(n, k)` for `n ≤ 8`.
-const BIN8: [[f64; 9]; 9] = {
-    let mut b = [[0.0; 9]; 9];
-    let mut n = 0;
-    while n < 9 {
+    while n < 14 {
         b[n][0] = 1.0;
         let mut k = 1;
         while k <= n {
@@ -488,229 +435,20 @@ const BIN8: [[f64; 9]; 9] = {
     b
 };
 
-/// `MONO[k][m] = m!/(m-k)! 2^-(m-k)` (0 for `m < k`): the largest `k`-th derivative of `v^m` on
-/// `|v| ≤ 1/2`.
-const MONO: [[f64; RESIDUAL]; 5] = {
-    let mut t = [[0.0; RESIDUAL]; 5];
-    let mut k = 0;
-    while k < 5 {
-        let mut m = k;
-        while m < RESIDUAL {
-            let mut f = 1.0;
-            let mut j = 0;
-            while j < k {
-                f *= (m - j) as f64;
-                j += 1;
-            }
-            let mut p = m - k;
-            while p > 0 {
-                f *= 0.5;
-                p -= 1;
-            }
-            t[k][m] = f;
-            m += 1;
+/// `1 / C(n, k)` for `n ≤ 13`.
+pub(super) const INV_BIN: [[f64; 14]; 14] = {
+    let mut b = [[0.0; 14]; 14];
+    let mut n = 0;
+    while n < 14 {
+        let mut k = 0;
+        while k <= n {
+            b[n][k] = 1.0 / BIN[n][k];
+            k += 1;
         }
-        k += 1;
+        n += 1;
     }
-    t
+    b
 };
-
-/// `sup_{|v| ≤ 1/2} |p^(k)(v)|` for `k ≤ 4` of the vector polynomial `Σ_m c_m v^m` whose
-/// coefficient `m` has the norm `norms[m]`: at most `Σ_m norms[m] MONO[k][m]`.
-fn monomial_sups<T: Real>(norms: &[T]) -> [T; 5] {
-    core::array::from_fn(|k| {
-        norms
-            .iter()
-            .zip(MONO[k].iter())
-            .fold(T::ZERO, |s, (c, f)| s + *c * T::from_f64(*f))
-    })
-}
-
-/// Bounds `[sup |(F/D)^(k)|]_{k ≤ 4}` over `u ∈ [0, 1]` (derivatives in `u`) of the quotient
-/// of the vector polynomial `F` (3 components) by `D`, both of degree 8 with the Bernstein
-/// coefficients `f`, `d` over `[0, 1]` (each carrying the absolute allowances `af`, `ad`),
-/// given `d_min ≤ D` and `delta[j] ≥ sup |D^(j)|`.
-///
-/// `F/D = X_K + ρ/D` exactly for any polynomial `X_K`, with `ρ = F - D X_K`. With `X_K` the
-/// Taylor polynomial of order [`TAYLOR`] of `F/D` at `u = 1/2` (computed in floating point: any
-/// polynomial would do, this one makes `ρ` vanish to order `K + 1` there), the bounds are
-/// those of the polynomial `X_K` plus Leibniz's rule on `D (ρ/D) = ρ` with the coarse norms:
-/// the coarse part only multiplies what `X_K` leaves, not the derivatives themselves.
-fn quotient_sups<T: Real>(
-    f: &[[T; 3]; 9],
-    d: &[T; 9],
-    af: T,
-    ad: T,
-    d_min: T,
-    delta: &[T; 5],
-) -> [T; 5] {
-    let eps16 = T::EPSILON * T::from_f64(16.0);
-    // Taylor coefficients around 1/2, and the absolute errors of their computation.
-    let mut dt = [T::ZERO; 9];
-    let mut dt_err = [T::ZERO; 9];
-    let mut ft = [[T::ZERO; 3]; 9];
-    let mut ft_err = [T::ZERO; 9];
-    for n in 0..9 {
-        for i in 0..9 {
-            let m = T::from_f64(TAYLOR8[n][i]);
-            dt[n] += m * d[i];
-            dt_err[n] += (m * d[i]).abs();
-            let mut size = T::ZERO;
-            for c in 0..3 {
-                ft[n][c] += m * f[i][c];
-                size = size.max((m * f[i][c]).abs());
-            }
-            ft_err[n] += size;
-        }
-        dt_err[n] *= eps16;
-        ft_err[n] *= eps16;
-    }
-    // X_K by the division of the series (d_0 = D(1/2) > 0).
-    let mut x = [[T::ZERO; 3]; TAYLOR + 1];
-    for n in 0..=TAYLOR {
-        for c in 0..3 {
-            let mut s = if n < 9 { ft[n][c] } else { T::ZERO };
-            for j in 1..=n.min(8) {
-                s -= dt[j] * x[n - j][c];
-            }
-            x[n][c] = s / dt[0];
-        }
-    }
-    let xn: [T; TAYLOR + 1] = core::array::from_fn(|n| norm(x[n]));
-    // ρ = F - D X_K (monomial coefficients with their rounding, and the conversion's errors).
-    let mut rho = [T::ZERO; RESIDUAL];
-    for (m, r) in rho.iter_mut().enumerate() {
-        let mut v = if m < 9 { ft[m] } else { [T::ZERO; 3] };
-        let mut size = if m < 9 {
-            norm(ft[m]) + ft_err[m]
-        } else {
-            T::ZERO
-        };
-        let mut err = if m < 9 { ft_err[m] } else { T::ZERO };
-        for j in m.saturating_sub(TAYLOR)..=m.min(8) {
-            let xm = x[m - j];
-            for c in 0..3 {
-                v[c] -= dt[j] * xm[c];
-            }
-            let nx = xn[m - j];
-            size += dt[j].abs() * nx;
-            err += dt_err[j] * nx;
-        }
-        // Each component rounds at most at every one of its ≤ 10 operations. (The 1-norm, at
-        // least the length and without a root: these terms are small.)
-        *r =
-            v[0].abs() + v[1].abs() + v[2].abs() + T::from_f64(3.0) * (err + T::TWO * eps16 * size);
-    }
-    let xk = monomial_sups(&xn);
-    let rk = monomial_sups(&rho);
-    // The Bernstein coefficients' allowances: a polynomial of degree 8 whose coefficients are
-    // at most `a` has a k-th derivative of at most a 8!/(8-k)! 2^k; for D X_K, Leibniz.
-    let grow = T::ONE + T::from_f64(64.0) * T::EPSILON;
-    let hod = |a: T, k: usize| a * T::from_f64(FALLING8[k] * (1u32 << k) as f64);
-    let af = af * T::from_f64(3.0).sqrt();
-    let mut r = [T::ZERO; 5];
-    for k in 0..5 {
-        let mut s = rk[k] + hod(af, k);
-        for j in 0..=k {
-            s += T::from_f64(BINOM[k][j]) * hod(ad, j) * xk[k - j];
-        }
-        for j in 1..=k {
-            s += T::from_f64(BINOM[k][j]) * delta[j] * r[k - j];
-        }
-        r[k] = s / d_min * grow;
-    }
-    core::array::from_fn(|k| (xk[k] + r[k]) * grow)
-}
-
-/// The bounds of [`PathBounds`] on `[s0, s1] ⊂ [0, 1]` of the piece with numerators `polys`
-/// (`t = a + span s`) for the body points `points` (with `origin`: the moving frame's origin
-/// too); `None` if `|p|²` cannot be bounded away from 0 there.
-///
-/// On the part, with its own parameter `u` (`dt = L du`, `L = span (s1 - s0)`), the limited
-/// vectors are quotients of polynomials of degree 8 by `D`: `ω = N / (D span)` and a body
-/// point's `X - X_c = Y / D`, `Y = (Q - R_c D) x + 2 (T - P_c D / 2)`; [`quotient_sups`] bounds
-/// their derivatives in `u`, and the `k`-th derivative in `t` is that over `L^k`.
-pub(super) fn taylor_path_bounds<T: Real>(
-    polys: &PiecePolys<T>,
-    s0: T,
-    s1: T,
-    span: T,
-    points: &[[T; 3]],
-    origin: bool,
-) -> Option<PathBounds<T>> {
-    // Restriction rounds too: a few ε of the coefficients' own size.
-    let tiny = T::EPSILON * T::from_f64(32.0);
-    let mut c = polys.hod[0];
-    if s0 > T::ZERO || s1 < T::ONE {
-        restrict(&mut c, s0, s1);
-    }
-    let full = polys.sizes[0];
-    let [eq, et] = polys.allow[0];
-    let (ad, aq, at) = (
-        eq + tiny * full[0],
-        eq + tiny * full[1],
-        et + tiny * full[2],
-    );
-    // N's coefficients are sums of twice as many products as T's, of p and 4 Δp.
-    let an = T::from_f64(16.0) * (eq + tiny * full[3]);
-    let d: [T; 9] = core::array::from_fn(|i| c[i][0]);
-    let d_min = d.iter().fold(T::from_f64(f64::INFINITY), |v, r| v.min(*r)) - ad;
-    let d_max = d.iter().fold(T::ZERO, |v, r| v.max(r.abs())) + ad;
-    if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > tiny * d_max) {
-        return None;
-    }
-    // sup |D^(j)| in u: the hull of its hodographs, with the allowance doubled by every
-    // difference.
-    let mut delta = [T::ZERO; 5];
-    let mut diff = d;
-    delta[0] = d_max;
-    for (j, dj) in delta.iter_mut().enumerate().skip(1) {
-        for i in 0..=8 - j {
-            diff[i] = diff[i + 1] - diff[i];
-        }
-        let m = diff[..=8 - j].iter().fold(T::ZERO, |v, r| v.max(r.abs()));
-        *dj =
-            (m * (T::ONE + tiny) + ad * T::from_f64((1u32 << j) as f64)) * T::from_f64(FALLING8[j]);
-    }
-    let l = span * (s1 - s0);
-    let scale = |v: [T; 5]| -> [T; 5] {
-        let mut p = T::ONE;
-        core::array::from_fn(|k| {
-            let out = v[k] / p;
-            p *= l;
-            out
-        })
-    };
-    let nw: [[T; 3]; 9] = core::array::from_fn(|i| [c[i][13], c[i][14], c[i][15]]);
-    let qw = scale(quotient_sups(&nw, &d, an, ad, d_min, &delta));
-    let w: [T; 4] = core::array::from_fn(|k| qw[k] / span);
-    let count = usize::from(origin) + points.len();
-    let mut x = [T::ZERO; 5];
-    for i in 0..count {
-        let p = match (origin, i) {
-            (true, 0) => [T::ZERO; 3],
-            (true, _) => points[i - 1],
-            (false, _) => points[i],
-        };
-        let y: [[T; 3]; 9] = core::array::from_fn(|r| {
-            let row = &c[r];
-            core::array::from_fn(|i| {
-                row[1 + 3 * i] * p[0]
-                    + row[2 + 3 * i] * p[1]
-                    + row[3 + 3 * i] * p[2]
-                    + T::TWO * row[10 + i]
-            })
-        });
-        let n1 = p[0].abs() + p[1].abs() + p[2].abs();
-        let ay = n1 * aq + T::TWO * at + tiny * (n1 * full[1] + T::TWO * full[2]);
-        let qx = scale(quotient_sups(&y, &d, ay, ad, d_min, &delta));
-        for k in 0..5 {
-            x[k] = x[k].max(qx[k]);
-        }
-    }
-    let ok = x.iter().chain(w.iter()).all(|v| v.is_finite());
-    ok.then_some(PathBounds { w, x })
-}
 
 /// The cell's quintic law in Bernstein form: its ordinates relative to `t_k` (in the cell's
 /// local time `θ ∈ [0, 1]`, as [`super::Retimed::cell_bezier`] writes them) and the
@@ -781,7 +519,24 @@ pub(super) fn law_allowance<T: Real>(law: &Law<T>) -> [T; 3] {
 }
 
 #[cfg(test)]
+/// A general quartic piece (its primal part not of unit length), for the tests.
+pub(super) const PIECE: [[f64; 8]; 5] = [
+    [1.0, 0.1, -0.2, 0.05, 0.0, 0.3, -0.1, 0.2],
+    [0.9, 0.3, -0.1, 0.2, 0.1, 0.2, 0.4, -0.1],
+    [0.7, 0.5, 0.1, 0.3, -0.2, 0.1, 0.5, 0.3],
+    [0.5, 0.6, 0.3, 0.2, 0.3, -0.4, 0.2, 0.1],
+    [0.3, 0.7, 0.4, 0.1, 0.2, 0.1, -0.3, 0.4],
+];
+
+/// The tests' piece, its span, its numerators and a body point.
+#[cfg(test)]
+pub(super) fn test_piece() -> ([[f64; 8]; 5], f64, PiecePolys<f64>, [f64; 3]) {
+    (PIECE, 0.7, piece_polys(&PIECE), [0.3, -0.2, 0.5])
+}
+
+#[cfg(test)]
 mod tests {
+    use super::super::taylor::taylor_path_bounds;
     use super::*;
 
     /// `N / |p|²` is the angular velocity of the jets (the spatial one of eq. (7)), and the
@@ -789,16 +544,7 @@ mod tests {
     /// the jets).
     #[test]
     fn omega_numerator_and_bounds_match_the_jets() {
-        let b: [[f64; 8]; 5] = [
-            [1.0, 0.1, -0.2, 0.05, 0.0, 0.3, -0.1, 0.2],
-            [0.9, 0.3, -0.1, 0.2, 0.1, 0.2, 0.4, -0.1],
-            [0.7, 0.5, 0.1, 0.3, -0.2, 0.1, 0.5, 0.3],
-            [0.5, 0.6, 0.3, 0.2, 0.3, -0.4, 0.2, 0.1],
-            [0.3, 0.7, 0.4, 0.1, 0.2, 0.1, -0.3, 0.4],
-        ];
-        let span = 0.7;
-        let polys = piece_polys(&b);
-        let x = [0.3, -0.2, 0.5];
+        let (b, span, polys, x) = test_piece();
         let pb = leibniz_path_bounds(&polys, 0.2, 0.6, span, &[x], true).unwrap();
         let pt = taylor_path_bounds(&polys, 0.2, 0.6, span, &[x], true).unwrap();
         for i in 0..=20 {
@@ -819,154 +565,5 @@ mod tests {
                 assert!(nrm(d1) <= pt.x[1] && nrm(d2) <= pt.x[2]);
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod taylor_tests {
-    //! The bounds of the higher derivatives against differences of the jets.
-    use super::*;
-
-    #[test]
-    /// Both kinds of bound hold (against central differences of the jets, which are within
-    /// 0.1 % here); on a short part the Taylor bounds are within 25 % of the sampled
-    /// derivatives and below the coarse ones, by up to 1.7 times.
-    fn higher_derivative_bounds_hold_and_the_taylor_ones_are_tight_on_short_parts() {
-        let b: [[f64; 8]; 5] = [
-            [1.0, 0.1, -0.2, 0.05, 0.0, 0.3, -0.1, 0.2],
-            [0.9, 0.3, -0.1, 0.2, 0.1, 0.2, 0.4, -0.1],
-            [0.7, 0.5, 0.1, 0.3, -0.2, 0.1, 0.5, 0.3],
-            [0.5, 0.6, 0.3, 0.2, 0.3, -0.4, 0.2, 0.1],
-            [0.3, 0.7, 0.4, 0.1, 0.2, 0.1, -0.3, 0.4],
-        ];
-        let span = 0.7;
-        let polys = piece_polys(&b);
-        let x = [0.3, -0.2, 0.5];
-        for (s0, s1) in [(0.0, 1.0), (0.2, 0.6), (0.5, 0.5625)] {
-            let new = taylor_path_bounds(&polys, s0, s1, span, &[x], true).unwrap();
-            let old = leibniz_path_bounds(&polys, s0, s1, span, &[x], true).unwrap();
-            // Sampled derivatives by differences of the jets.
-            let nrm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            let mut w = [0.0f64; 4];
-            let mut xs = [0.0f64; 5];
-            let m = 400;
-            let h = 1e-3 * (s1 - s0);
-            for i in 0..=m {
-                let s = s0 + (s1 - s0) * i as f64 / m as f64;
-                let s = s.clamp(s0 + h, s1 - h);
-                let j = |s: f64| jet_at(&b, span, s).unwrap();
-                let (jm, j0, jp) = (j(s - h), j(s), j(s + h));
-                let ht = h * span;
-                let d1 = |a: [f64; 3], c: [f64; 3]| [0, 1, 2].map(|k| (c[k] - a[k]) / (2.0 * ht));
-                let d2 = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| {
-                    [0, 1, 2].map(|k| (c[k] - 2.0 * b[k] + a[k]) / (ht * ht))
-                };
-                w[0] = w[0].max(nrm(j0.w));
-                w[1] = w[1].max(nrm(j0.dw));
-                w[2] = w[2].max(nrm(d1(jm.dw, jp.dw)));
-                w[3] = w[3].max(nrm(d2(jm.dw, j0.dw, jp.dw)));
-                for p in [x, [0.0; 3]] {
-                    let (pm, p0, pp) = (jm.point(&p), j0.point(&p), jp.point(&p));
-                    xs[1] = xs[1].max(nrm(p0.0));
-                    xs[2] = xs[2].max(nrm(p0.1));
-                    xs[3] = xs[3].max(nrm(d1(pm.1, pp.1)));
-                    xs[4] = xs[4].max(nrm(d2(pm.1, p0.1, pp.1)));
-                }
-            }
-            let short = s1 - s0 < 0.1;
-            for (k, sampled) in w.iter().enumerate() {
-                assert!(new.w[k] >= 0.999 * sampled && old.w[k] >= 0.999 * sampled);
-                if short {
-                    assert!(new.w[k] <= 1.25 * sampled, "w{k}");
-                }
-                if short && k > 0 {
-                    assert!(new.w[k] <= old.w[k], "w{k}");
-                }
-            }
-            for (k, sampled) in xs.iter().enumerate().skip(1) {
-                assert!(new.x[k] >= 0.999 * sampled && old.x[k] >= 0.999 * sampled);
-                if short {
-                    assert!(new.x[k] <= 1.25 * sampled, "x{k}");
-                }
-                if short && k > 1 {
-                    assert!(new.x[k] <= old.x[k], "x{k}");
-                }
-            }
-        }
-    }
-
-    /// The Taylor bounds hold on random pieces and parts (against differences of the jets).
-    #[test]
-    fn taylor_bounds_hold_on_random_pieces() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
-        let nrm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        let mut checked = 0;
-        for _ in 0..40 {
-            let b: [[f64; 8]; 5] = core::array::from_fn(|i| {
-                core::array::from_fn(|c| {
-                    if c == 0 {
-                        1.0 + 0.3 * rnd()
-                    } else if c < 4 {
-                        0.4 * rnd() + 0.2 * i as f64 * (c as f64 - 2.0)
-                    } else {
-                        rnd()
-                    }
-                })
-            });
-            let span = 0.2 + rnd().abs();
-            let polys = piece_polys(&b);
-            let x = [rnd(), rnd(), rnd()];
-            let (a, c) = (rnd().abs(), rnd().abs());
-            let (s0, s1) = (a.min(c), a.max(c).max(a.min(c) + 0.05).min(1.0));
-            let Some(pb) = taylor_path_bounds(&polys, s0, s1, span, &[x], true) else {
-                continue;
-            };
-            checked += 1;
-            let h = 1e-3 * (s1 - s0);
-            let ht = h * span;
-            for i in 0..=200 {
-                let s = (s0 + (s1 - s0) * i as f64 / 200.0).clamp(s0 + h, s1 - h);
-                let j = |s: f64| jet_at(&b, span, s).unwrap();
-                let (jm, j0, jp) = (j(s - h), j(s), j(s + h));
-                let d1 = |a: [f64; 3], c: [f64; 3]| [0, 1, 2].map(|k| (c[k] - a[k]) / (2.0 * ht));
-                let d2 = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| {
-                    [0, 1, 2].map(|k| (c[k] - 2.0 * b[k] + a[k]) / (ht * ht))
-                };
-                let w = [
-                    nrm(j0.w),
-                    nrm(j0.dw),
-                    nrm(d1(jm.dw, jp.dw)),
-                    nrm(d2(jm.dw, j0.dw, jp.dw)),
-                ];
-                for k in 0..4 {
-                    assert!(w[k] <= pb.w[k] * 1.005, "w{k} {} {}", w[k], pb.w[k]);
-                }
-                for p in [x, [0.0; 3]] {
-                    let (pm, p0, pp) = (jm.point(&p), j0.point(&p), jp.point(&p));
-                    let xs = [
-                        nrm(p0.0),
-                        nrm(p0.1),
-                        nrm(d1(pm.1, pp.1)),
-                        nrm(d2(pm.1, p0.1, pp.1)),
-                    ];
-                    for k in 0..4 {
-                        assert!(
-                            xs[k] <= pb.x[k + 1] * 1.005,
-                            "x{} {} {}",
-                            k + 1,
-                            xs[k],
-                            pb.x[k + 1]
-                        );
-                    }
-                }
-            }
-        }
-        assert!(checked >= 30, "{checked} of 40 pieces bounded");
     }
 }

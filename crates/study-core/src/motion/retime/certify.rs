@@ -33,6 +33,7 @@
 //! not negative, less their rounding allowance).
 
 use super::bounds::*;
+use super::taylor::*;
 use super::*;
 
 /// The deepest halving of a cell (parts of `2^-16` of it).
@@ -43,37 +44,6 @@ const CELL_BUDGET: usize = 2048;
 /// Relative rounding allowance on the values at the ends of a part (the jets of eq. (7)
 /// there), in units of `ε`.
 const POINT_ROUNDING: f64 = 2048.0;
-
-/// `C(n, k)` for `n ≤ 13`.
-const BIN: [[f64; 14]; 14] = {
-    let mut b = [[0.0; 14]; 14];
-    let mut n = 0;
-    while n < 14 {
-        b[n][0] = 1.0;
-        let mut k = 1;
-        while k <= n {
-            b[n][k] = b[n - 1][k - 1] + if k < n { b[n - 1][k] } else { 0.0 };
-            k += 1;
-        }
-        n += 1;
-    }
-    b
-};
-
-/// `1 / C(n, k)` for `n ≤ 13`.
-const INV_BIN: [[f64; 14]; 14] = {
-    let mut b = [[0.0; 14]; 14];
-    let mut n = 0;
-    while n < 14 {
-        let mut k = 0;
-        while k <= n {
-            b[n][k] = 1.0 / BIN[n][k];
-            k += 1;
-        }
-        n += 1;
-    }
-    b
-};
 
 /// The Bernstein coefficients of the product of two polynomials in Bernstein form over the
 /// same interval (degrees `A - 1`, `B - 1`; `C = A + B - 1`): in the scaled basis

@@ -126,6 +126,7 @@ mod profile;
 mod repair;
 mod reparametrize;
 mod retimed;
+mod taylor;
 #[cfg(feature = "std")]
 mod threads;
 

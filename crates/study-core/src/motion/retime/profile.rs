@@ -51,6 +51,30 @@ pub(super) fn pair_cap<T: Real>(a: &[T; 3], b: &[T; 3], vlim: T, alim: T) -> T {
     cap
 }
 
+/// The `σ` along the line `(u0 + slope σ, σ)` with `u ≥ 0`.
+fn line_start<T: Real>(u0: T, slope: T) -> (T, T) {
+    let inf = T::from_f64(f64::INFINITY);
+    if slope > T::ZERO {
+        (-u0 / slope, inf)
+    } else {
+        (-inf, -u0 / slope)
+    }
+}
+
+/// Narrow `(lo, hi)` to the `σ` along the line `(u0 + slope σ, σ)` where a velocity of squared
+/// length `bb u` stays within `vl` (`bb (u0 + slope σ) ≤ V²`, with a slack of `4 ε`).
+fn velocity_edge<T: Real>(vl: T, bb: T, u0: T, slope: T, lo: &mut T, hi: &mut T) {
+    if vl.is_finite() && bb > T::ZERO {
+        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
+        let edge = (vl * vl * slack / bb - u0) / slope;
+        if slope > T::ZERO {
+            *hi = hi.min(edge);
+        } else {
+            *lo = lo.max(edge);
+        }
+    }
+}
+
 /// The path data at a grid node or a sample: up to two one-sided jets (at a joint of pieces
 /// both sides must hold).
 pub(super) struct Node<'a, 'p, T> {
@@ -109,26 +133,10 @@ impl<T: Real> Node<'_, '_, T> {
     /// inequality in `σ` along the line, `|a u0 + (b + slope a) σ| ≤ A` and
     /// `|b|² (u0 + slope σ) ≤ V²` (the same slack as [`Node::interval`]).
     fn line_interval(&self, l: &Scaled<T>, u0: T, slope: T) -> Option<(T, T)> {
-        let inf = T::from_f64(f64::INFINITY);
-        // u ≥ 0.
-        let (mut lo, mut hi) = if slope > T::ZERO {
-            (-u0 / slope, inf)
-        } else {
-            (-inf, -u0 / slope)
-        };
-        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
+        let (mut lo, mut hi) = line_start(u0, slope);
         let ok = self.for_each_pair(|a, b, point| {
             let (vl, lim) = if point { (l.v, l.a) } else { (l.w, l.aw) };
-            let bb = dot(b, b);
-            if vl.is_finite() && bb > T::ZERO {
-                // bb (u0 + slope σ) ≤ V² slack.
-                let edge = (vl * vl * slack / bb - u0) / slope;
-                if slope > T::ZERO {
-                    hi = hi.min(edge);
-                } else {
-                    lo = lo.max(edge);
-                }
-            }
+            velocity_edge(vl, dot(b, b), u0, slope, &mut lo, &mut hi);
             if lim.is_finite() {
                 let c = a.map(|v| v * u0);
                 let d: [T; 3] = core::array::from_fn(|i| b[i] + slope * a[i]);
@@ -304,22 +312,9 @@ impl<T: Real> PairScalars<T> {
     /// acceleration is `a u0 + (b + slope a) σ`, so `|d|² = |b|² + slope (2 a·b + slope |a|²)`,
     /// `|c × d|² = u0² |a × b|²` and `c·d = u0 (a·b + slope |a|²)`.
     fn line_interval(&self, u0: T, slope: T) -> Option<(T, T)> {
-        let inf = T::from_f64(f64::INFINITY);
-        let (mut lo, mut hi) = if slope > T::ZERO {
-            (-u0 / slope, inf)
-        } else {
-            (-inf, -u0 / slope)
-        };
-        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
+        let (mut lo, mut hi) = line_start(u0, slope);
         for q in &self.p[..self.n] {
-            if q.vl.is_finite() && q.bb > T::ZERO {
-                let edge = (q.vl * q.vl * slack / q.bb - u0) / slope;
-                if slope > T::ZERO {
-                    hi = hi.min(edge);
-                } else {
-                    lo = lo.max(edge);
-                }
-            }
+            velocity_edge(q.vl, q.bb, u0, slope, &mut lo, &mut hi);
             if q.al.is_finite() {
                 let dd = q.bb + slope * (T::TWO * q.ab + slope * q.aa);
                 if !(dd > T::ZERO) {
