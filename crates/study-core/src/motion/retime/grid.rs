@@ -35,7 +35,8 @@ impl<T: Real> NodeJets<T> {
     }
 
     /// Fill the entry with node `k` of `grid`; `false` (left empty) where the jets cannot be
-    /// computed (the pass that needs them then finds the error).
+    /// computed (the pass that needs them then finds the error). For the threads' first round.
+    #[cfg(feature = "std")]
     pub(super) fn fill_at<M: MotionCurve<T> + ?Sized>(
         &mut self,
         grid: &Grid<'_, T, M>,
@@ -45,12 +46,12 @@ impl<T: Real> NodeJets<T> {
         grid.sides(k, memo, self).is_ok()
     }
 
-    /// The node's path data for the limits `lim`.
-    pub(super) fn node<'p>(&self, lim: &RetimeLimits<'p, T>) -> Node<'_, 'p, T> {
+    /// The node's path data, with the limited body `points` (if `use_points`).
+    pub(super) fn node<'p>(&self, points: &'p [[T; 3]], use_points: bool) -> Node<'_, 'p, T> {
         Node {
             sides: [0, 1].map(|i| self.sides[i].as_ref().map(|(_, j)| j)),
-            points: lim.points,
-            use_points: lim.has_points(),
+            points,
+            use_points,
         }
     }
 
@@ -279,10 +280,6 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
             Ok(k) => &self.cache[k],
             Err(i) => &self.slots[i].1,
         };
-        Node {
-            sides: [0, 1].map(|i| entry.sides[i].as_ref().map(|(_, j)| j)),
-            points: self.points,
-            use_points: self.use_points,
-        }
+        entry.node(self.points, self.use_points)
     }
 }

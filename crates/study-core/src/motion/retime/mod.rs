@@ -324,6 +324,11 @@ pub struct TimeKnot<T> {
 }
 
 impl<T: Real> TimeKnot<T> {
+    /// The node's cap, if it was found for the fractions the node has now.
+    fn cached_cap(&self) -> Option<T> {
+        (self.cap[1] == self.kappa[0] && self.cap[2] == self.kappa[1]).then_some(self.cap[0])
+    }
+
     /// A zero knot to fill storage for [`retime_into`].
     #[must_use]
     pub fn placeholder() -> Self {

@@ -7,25 +7,15 @@ use super::*;
 // ---------------------------------------------------------------------------------------
 // The admissible region at one path point.
 
-/// `σ` with `|a u + b σ| ≤ lim`: `Some((lo, hi))` (possibly infinite), `None` if empty.
+/// `σ` with `|a u + b σ| ≤ lim`: `Some((lo, hi))` (possibly infinite), `None` if empty (one
+/// pair's step of [`Node::interval`], for the tests).
+#[cfg(test)]
 pub(super) fn accel_interval<T: Real>(a: &[T; 3], b: &[T; 3], lim: T, u: T) -> Option<(T, T)> {
     let inf = T::from_f64(f64::INFINITY);
-    if !lim.is_finite() {
-        return Some((-inf, inf));
-    }
-    let bb = dot(b, b);
-    if bb == T::ZERO {
-        return (dot(a, a).sqrt() * u <= lim).then_some((-inf, inf));
-    }
-    let axb = cross(a, b);
-    // disc / |b|²... written as |b|² A² - u² |a × b|² (Lagrange's identity).
-    let disc = bb * lim * lim - u * u * dot(&axb, &axb);
-    if !(disc >= T::ZERO) {
-        return None;
-    }
-    let mid = -dot(a, b) * u / bb;
-    let half = disc.sqrt() / bb;
-    Some((mid - half, mid + half))
+    let (mut lo, mut hi) = (-inf, inf);
+    PairScalar::of(a, b, inf, lim)
+        .narrow(u, &mut lo, &mut hi)
+        .then_some((lo, hi))
 }
 
 /// The single-limit bounds of `u` of one (velocity, acceleration) pair `(b, a)`.
@@ -110,20 +100,9 @@ impl<T: Real> Node<'_, '_, T> {
     fn interval(&self, l: &Scaled<T>, u: T) -> Option<(T, T)> {
         let inf = T::from_f64(f64::INFINITY);
         let (mut lo, mut hi) = (-inf, inf);
-        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
         let ok = self.for_each_pair(|a, b, point| {
-            let (vl, lim) = if point { (l.v, l.a) } else { (l.w, l.aw) };
-            if dot(b, b) * u > vl * vl * slack {
-                return false;
-            }
-            match accel_interval(a, b, lim, u) {
-                Some((x, y)) => {
-                    lo = lo.max(x);
-                    hi = hi.min(y);
-                    lo <= hi
-                }
-                None => false,
-            }
+            let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
+            PairScalar::of(a, b, vl, al).narrow(u, &mut lo, &mut hi)
         });
         (ok && lo <= hi).then_some((lo, hi))
     }
@@ -168,7 +147,7 @@ impl<T: Real> Node<'_, '_, T> {
     /// with a short `b` (near a point where the body stops turning while `ω'` is large, or a
     /// tool point reverses) admits a large `u` only with a braking `σ ≈ -(a·b) u / |b|²` that no
     /// profile on the grid can follow; with it the profile slows down to where it can.
-    pub(super) fn cap(&self, l: &Scaled<T>, brake: T) -> T {
+    fn cap(&self, l: &Scaled<T>, brake: T) -> T {
         let inf = T::from_f64(f64::INFINITY);
         let ok = |u: T| self.interval(l, u).is_some_and(|(_, hi)| hi >= -u * brake);
         let mut cap = inf;
@@ -240,6 +219,46 @@ struct PairScalar<T> {
     al: T,
 }
 
+impl<T: Real> PairScalar<T> {
+    /// The pair `(a, b)` (`|a u + b σ| ≤ al`, `|b| ṡ ≤ vl`).
+    fn of(a: &[T; 3], b: &[T; 3], vl: T, al: T) -> Self {
+        let axb = cross(a, b);
+        Self {
+            aa: dot(a, a),
+            bb: dot(b, b),
+            ab: dot(a, b),
+            axb2: dot(&axb, &axb),
+            vl,
+            al,
+        }
+    }
+
+    /// Narrow `(lo, hi)` to the `σ` this pair admits at `u` (the quadratic
+    /// `|b|² σ² + 2 (a·b) u σ + |a|² u² - A²` not positive; its discriminant by Lagrange's
+    /// identity); `false` if none is left, or `u` exceeds the velocity limit (a slack of `4 ε`).
+    fn narrow(&self, u: T, lo: &mut T, hi: &mut T) -> bool {
+        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
+        if self.bb * u > self.vl * self.vl * slack {
+            return false;
+        }
+        if !self.al.is_finite() {
+            return *lo <= *hi;
+        }
+        if self.bb == T::ZERO {
+            return self.aa.sqrt() * u <= self.al && *lo <= *hi;
+        }
+        let disc = self.bb * self.al * self.al - u * u * self.axb2;
+        if !(disc >= T::ZERO) {
+            return false;
+        }
+        let mid = -self.ab * u / self.bb;
+        let half = disc.sqrt() / self.bb;
+        *lo = lo.max(mid - half);
+        *hi = hi.min(mid + half);
+        *lo <= *hi
+    }
+}
+
 /// The [`PairScalar`]s of a node under given limits.
 struct PairScalars<T> {
     p: [PairScalar<T>; PAIRS],
@@ -258,15 +277,7 @@ impl<T: Real> Node<'_, '_, T> {
                 return false;
             }
             let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
-            let axb = cross(a, b);
-            out.p[out.n] = PairScalar {
-                aa: dot(a, a),
-                bb: dot(b, b),
-                ab: dot(a, b),
-                axb2: dot(&axb, &axb),
-                vl,
-                al,
-            };
+            out.p[out.n] = PairScalar::of(a, b, vl, al);
             out.n += 1;
             true
         });
@@ -275,37 +286,14 @@ impl<T: Real> Node<'_, '_, T> {
 }
 
 impl<T: Real> PairScalars<T> {
-    /// [`Node::interval`] from the scalars (the same arithmetic).
+    /// [`Node::interval`] from the scalars.
     fn interval(&self, u: T) -> Option<(T, T)> {
         let inf = T::from_f64(f64::INFINITY);
-        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
         let (mut lo, mut hi) = (-inf, inf);
-        for q in &self.p[..self.n] {
-            if q.bb * u > q.vl * q.vl * slack {
-                return None;
-            }
-            if !q.al.is_finite() {
-                continue;
-            }
-            if q.bb == T::ZERO {
-                if q.aa.sqrt() * u > q.al {
-                    return None;
-                }
-                continue;
-            }
-            let disc = q.bb * q.al * q.al - u * u * q.axb2;
-            if !(disc >= T::ZERO) {
-                return None;
-            }
-            let mid = -q.ab * u / q.bb;
-            let half = disc.sqrt() / q.bb;
-            lo = lo.max(mid - half);
-            hi = hi.min(mid + half);
-            if !(lo <= hi) {
-                return None;
-            }
-        }
-        Some((lo, hi))
+        self.p[..self.n]
+            .iter()
+            .all(|q| q.narrow(u, &mut lo, &mut hi))
+            .then_some((lo, hi))
     }
 
     /// [`Node::line_interval`] from the scalars: along the line `(u0 + slope σ, σ)` the
@@ -340,6 +328,22 @@ impl<T: Real> PairScalars<T> {
     }
 }
 
+/// The cap of node `k` (of `n`) of `grid` under its knot's fractions, the brake rule taking the
+/// shorter of its cells: computed, and kept in the knot ([`TimeKnot::cached_cap`]).
+pub(super) fn node_cap<T: Real, M: MotionCurve<T> + ?Sized>(
+    node: &Node<'_, '_, T>,
+    grid: &Grid<'_, T, M>,
+    limits: &RetimeLimits<'_, T>,
+    knot: &mut TimeKnot<T>,
+    k: usize,
+    n: usize,
+) -> T {
+    let brake = T::ONE / (T::from_f64(4.0) * grid.shorter_cell(k, n));
+    let c = node.cap(&limits.scaled(knot.kappa), brake);
+    knot.cap = [c, knot.kappa[0], knot.kappa[1]];
+    c
+}
+
 /// `s̈` at a node between cells with the accelerations `a` and `b`: their harmonic mean
 /// where they have the same sign (at most twice the smaller one, as in monotone Hermite
 /// interpolation: a cell's law then stays close to its own `σ`), 0 where they differ. Both
@@ -357,9 +361,9 @@ pub(super) fn node_acceleration<T: Real>(a: T, b: T) -> T {
 ///
 /// After the `first` round only what the changed fractions (the nodes whose `proposal` of the
 /// round before is not 1) can change is computed again: a step of a pass is a function of its
-/// two nodes' fractions, of the value it starts from and (backward) of the forward value, so a
-/// step whose inputs are all as in the round before is skipped (its old value stands). The
-/// profile is the same, bit for bit, as one computed afresh.
+/// two nodes' fractions, of the value it starts from and (forward) of the node's controllable
+/// bound, so a step whose inputs are all as in the round before is skipped (its old value
+/// stands). The profile is the same, bit for bit, as one computed afresh.
 pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     grid: &Grid<'_, T, M>,
     limits: &RetimeLimits<'_, T>,
@@ -392,18 +396,9 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             continue;
         }
         let l = limits.scaled(knots[k].kappa);
-        // The shorter of the cells at the node.
-        let h = match (k.checked_sub(1), k + 1 < n) {
-            (Some(p), true) => (knots[k].t - knots[p].t).min(knots[k + 1].t - knots[k].t),
-            (Some(p), false) => knots[k].t - knots[p].t,
-            (None, _) => knots[1].t - knots[0].t,
-        };
-        let cap = if knots[k].cap[1] == knots[k].kappa[0] && knots[k].cap[2] == knots[k].kappa[1] {
-            knots[k].cap[0]
-        } else {
-            let c = nodes.get(grid, k)?.cap(&l, T::ONE / (T::from_f64(4.0) * h));
-            knots[k].cap = [c, knots[k].kappa[0], knots[k].kappa[1]];
-            c
+        let cap = match knots[k].cached_cap() {
+            Some(c) => c,
+            None => node_cap(&nodes.get(grid, k)?, grid, limits, &mut knots[k], k, n),
         };
         let ctl = if k + 1 == n {
             if end > cap {
@@ -480,12 +475,11 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         let two_h = T::TWO * (knots[k].t - knots[k - 1].t);
         let [prev, node] = nodes.pair(grid, k - 1)?;
         let (lo0, hi0) = prev.interval(&lp, u0).unwrap_or((T::ZERO, T::ZERO));
-        let s_lo = lo0;
         let s_hi = hi0.min((ctl - u0) / two_h);
         let explicit = (u0 + two_h * hi0).max(T::ZERO).min(ctl);
-        let u = if s_lo.is_finite() && s_hi.is_finite() {
+        let u = if lo0.is_finite() && s_hi.is_finite() {
             match node.line_interval(&l, u0, two_h) {
-                Some((a, b)) if s_lo.max(a) <= s_hi.min(b) => {
+                Some((a, b)) if lo0.max(a) <= s_hi.min(b) => {
                     (u0 + two_h * s_hi.min(b)).max(T::ZERO).min(ctl)
                 }
                 _ => explicit,

@@ -499,7 +499,7 @@ pub(super) fn retime_with<T: Real, M: MotionCurve<T>>(
     let mut certs = alloc::vec::Vec::new();
     let batch = match batch {
         // (One a cell.)
-        Some((b, p)) if certs.try_reserve_exact(n).is_ok() => {
+        Some((b, p)) if certs.try_reserve_exact(n.saturating_sub(1)).is_ok() => {
             certs.resize(n.saturating_sub(1), None);
             Some((b, p, &mut certs[..]))
         }

@@ -97,12 +97,10 @@ fn prepare_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
             let Ok(Some((i, (kn, js)))) = next else { break };
             for (j, (kn, jet)) in kn.iter_mut().zip(js.iter_mut()).enumerate() {
                 let k = i * run + j;
-                if !jet.fill_at(grid, k, &mut memo) {
-                    continue;
+                if jet.fill_at(grid, k, &mut memo) {
+                    let node = jet.node(limits.points, limits.has_points());
+                    node_cap(&node, grid, limits, kn, k, n);
                 }
-                let brake = T::ONE / (T::from_f64(4.0) * grid.shorter_cell(k, n));
-                let c = jet.node(limits).cap(&limits.scaled(kn.kappa), brake);
-                kn.cap = [c, kn.kappa[0], kn.kappa[1]];
             }
         }
     };
