@@ -89,6 +89,8 @@ pub(super) struct CellData<'a, T> {
     pub(super) a: T,
     pub(super) span: T,
     pub(super) segment: usize,
+    /// The curve the piece lies on, whose numerators the bounds take.
+    pub(super) carrier: &'a Carrier<T>,
 }
 
 /// The inverses of the limits (0 where none is given).
@@ -311,8 +313,8 @@ fn chord_bound<T: Real>(
     })
 }
 
-/// What the certificate of a piece's cells shares: the piece's numerators and the bounds of
-/// its path over the whole piece.
+/// What the certificate of a carrier's cells shares: the numerators of its curve
+/// ([`Carrier`]) and the bounds of its path over the whole carrier.
 pub(super) struct PieceCache<T> {
     polys: PiecePolys<T>,
     whole: Option<PathBounds<T>>,
@@ -406,7 +408,7 @@ pub(super) fn certify_cell<T: Real>(
         }
     }
     if !piece.ready {
-        piece.fill(cell.b, cell.span, limits);
+        piece.fill(&cell.carrier.b, cell.carrier.span, limits);
     }
     let polys = &piece.polys;
     // (Options: only the discriminants are written, not the parts.)
@@ -423,7 +425,11 @@ pub(super) fn certify_cell<T: Real>(
     });
     let mut top = 1;
     let mut used = 0;
-    let to_local = |t: T| ((t - cell.a) / cell.span).max(T::ZERO).min(T::ONE);
+    let to_local = |t: T| {
+        ((t - cell.carrier.a) / cell.carrier.span)
+            .max(T::ZERO)
+            .min(T::ONE)
+    };
     while top > 0 {
         top -= 1;
         let (Some(part), Some(p0), Some(p1)) = (stack[top].take(), &ends[top + 1], &ends[top])
@@ -466,7 +472,7 @@ pub(super) fn certify_cell<T: Real>(
                 polys,
                 to_local(s0 - allow[0]),
                 to_local(s0 + pl.ds),
-                cell.span,
+                cell.carrier.span,
                 points,
                 origin,
             );

@@ -16,6 +16,8 @@ pub(super) type Side<T> = Option<(T, PathJet<T>)>;
 pub struct NodeJets<T> {
     /// Each side's local parameter in its piece and its jet there.
     sides: [Side<T>; 2],
+    /// Side 1 is side 0's jet (the node is not a joint of two curves).
+    shared: bool,
     filled: bool,
 }
 
@@ -25,6 +27,7 @@ impl<T: Real> NodeJets<T> {
     pub fn placeholder() -> Self {
         Self {
             sides: [None, None],
+            shared: false,
             filled: false,
         }
     }
@@ -49,7 +52,11 @@ impl<T: Real> NodeJets<T> {
     /// The node's path data, with the limited body `points` (if `use_points`).
     pub(super) fn node<'p>(&self, points: &'p [[T; 3]], use_points: bool) -> Node<'_, 'p, T> {
         Node {
-            sides: [0, 1].map(|i| self.sides[i].as_ref().map(|(_, j)| j)),
+            // (A shared side is one constraint, not two.)
+            sides: [0, 1].map(|i| {
+                let side = self.sides[i].as_ref().filter(|_| i == 0 || !self.shared);
+                side.map(|(_, j)| j)
+            }),
             points,
             use_points,
         }
@@ -121,6 +128,7 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         let tk = self.t(k);
         // (In place: a node's jets are half a kilobyte.)
         out.filled = false;
+        out.shared = false;
         out.sides = [None, None];
         let mut side = |q: usize, slot: &mut Side<T>| -> Result<()> {
             let (b, a, e) = memo.piece(self.motion, q);
@@ -134,7 +142,14 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
             side(q, &mut out.sides[0])?;
         }
         if j == 0 && q > 0 {
-            side(q - 1, &mut out.sides[1])?;
+            if q < self.pieces && carrier_key(self.motion, q) == carrier_key(self.motion, q - 1) {
+                // The middle of a cubic segment: both pieces are halves of one curve, whose
+                // jet there is the same (the end of the left half, at its local 1).
+                out.sides[1] = out.sides[0].map(|(_, jet)| (T::ONE, jet));
+                out.shared = true;
+            } else {
+                side(q - 1, &mut out.sides[1])?;
+            }
         }
         out.filled = true;
         Ok(())
@@ -149,8 +164,9 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         memo: &'a mut PieceMemo<T>,
     ) -> CellData<'a, T> {
         let q = (k / self.g).min(self.pieces - 1);
-        let (b, a, e) = memo.piece(self.motion, q);
+        let (b, a, e, carrier) = memo.piece_and_carrier(self.motion, q);
         CellData {
+            carrier,
             k0: &knots[k],
             k1: &knots[k + 1],
             b,
@@ -169,11 +185,14 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
 }
 
 /// The Bézier points of the two pieces last asked for (a joint's node needs both of its
-/// pieces), computed when first asked for.
+/// pieces), and the carrier last asked for, computed when first asked for.
 pub(super) struct PieceMemo<T> {
     pieces: [(usize, [[T; 8]; 5], T, T); 2],
     /// The entry to replace next.
     next: usize,
+    /// The piece whose carrier `carrier` is.
+    carrier_of: usize,
+    carrier: Carrier<T>,
 }
 
 impl<T: Real> PieceMemo<T> {
@@ -181,7 +200,29 @@ impl<T: Real> PieceMemo<T> {
         Self {
             pieces: [(usize::MAX, [[T::ZERO; 8]; 5], T::ZERO, T::ZERO); 2],
             next: 0,
+            carrier_of: usize::MAX,
+            carrier: Carrier {
+                key: usize::MAX,
+                b: [[T::ZERO; 8]; 5],
+                a: T::ZERO,
+                span: T::ZERO,
+            },
         }
+    }
+
+    /// Piece `q` of `motion` (as [`Self::piece`]) and its [`Carrier`].
+    pub(super) fn piece_and_carrier<M: MotionCurve<T> + ?Sized>(
+        &mut self,
+        motion: &M,
+        q: usize,
+    ) -> (&[[T; 8]; 5], T, T, &Carrier<T>) {
+        if self.carrier_of != q {
+            self.carrier_of = q;
+            self.carrier = carrier_of(motion, q);
+        }
+        let (_, a, e) = self.piece(motion, q);
+        let i = self.pieces.iter().position(|p| p.0 == q).unwrap_or(0);
+        (&self.pieces[i].1, a, e, &self.carrier)
     }
 
     /// Piece `q` of `motion`: its Bézier points and interval.

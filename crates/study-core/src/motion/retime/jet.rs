@@ -2,6 +2,8 @@
 //! path parameter, which the limits are written in.
 
 use super::*;
+use crate::geometry::bezier::elevate_cubic;
+use crate::geometry::quartic::unit_scale;
 
 /// `(f, f', f'')` along the path.
 #[derive(Clone, Copy, Debug)]
@@ -184,6 +186,58 @@ pub(super) fn piece_of<T: Real, M: MotionCurve<T> + ?Sized>(
 ) -> ([[T; 8]; 5], T, T) {
     let p = &m.segments()[q / 2].pieces[q % 2];
     (p.bezier_points(), p.start, p.end)
+}
+
+/// The polynomial curve that Bézier piece `q` of a motion lies on, for the numerators of
+/// eq. (7) the certificate bounds ([`super::bounds`]): the whole segment for the cubic
+/// construction (its two pieces are the halves of one cubic, [`Segment::set_cubic`]), else the
+/// piece itself. The numerators are then computed once a carrier, not once a piece.
+///
+/// [`Segment::set_cubic`]: crate::Segment
+pub(super) struct Carrier<T> {
+    /// Equal for the pieces of one carrier: the index of its first piece.
+    pub(super) key: usize,
+    /// Its Bézier points over `s ∈ [0, 1]` (a cubic elevated: the same curve).
+    pub(super) b: [[T; 8]; 5],
+    /// The start of its interval in the motion's parameter, and its length.
+    pub(super) a: T,
+    pub(super) span: T,
+}
+
+/// The [`Carrier::key`] of Bézier piece `q` of a motion.
+pub(super) fn carrier_key<T: Real, M: MotionCurve<T> + ?Sized>(m: &M, q: usize) -> usize {
+    if m.segments()[q / 2].method() == crate::Method::Cubic {
+        q - q % 2
+    } else {
+        q
+    }
+}
+
+/// The [`Carrier`] of Bézier piece `q` of a motion.
+pub(super) fn carrier_of<T: Real, M: MotionCurve<T> + ?Sized>(m: &M, q: usize) -> Carrier<T> {
+    let seg = &m.segments()[q / 2];
+    let key = carrier_key(m, q);
+    if seg.method() == crate::Method::Cubic {
+        let cubic: [[T; 8]; 4] = core::array::from_fn(|i| seg.control_points[i]);
+        // (Scaled as the pieces are: homogeneous points, kept away from overflow.)
+        let scale = unit_scale(&cubic);
+        let b = elevate_cubic(&cubic).map(|p| p.map(|v| v * scale));
+        let [a, _, e] = seg.knots;
+        Carrier {
+            key,
+            b,
+            a,
+            span: e - a,
+        }
+    } else {
+        let (b, a, e) = piece_of(m, q);
+        Carrier {
+            key: q,
+            b,
+            a,
+            span: e - a,
+        }
+    }
 }
 
 /// The interval of the Bézier piece `q` of a motion (without its points).

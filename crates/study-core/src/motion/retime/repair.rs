@@ -71,10 +71,9 @@ impl<T: Real> Certifier<T> {
         let full = limits.scaled([T::ONE; 2]);
         let accept = T::from_f64(ACCEPT_FRACTION);
         let cell = grid.cell(k, knots, &mut self.memo);
-        let q = (k / grid.g).min(grid.pieces - 1);
-        if self.piece_q != q {
+        if self.piece_q != cell.carrier.key {
             self.piece.forget();
-            self.piece_q = q;
+            self.piece_q = cell.carrier.key;
         }
         let end_side = usize::from((k + 1).is_multiple_of(grid.g));
         let hints = [
