@@ -2,37 +2,15 @@
 //! speed and acceleration and of its body points' speeds and accelerations over the whole
 //! cell, not at samples.
 //!
-//! # The bound on a part of a cell
-//! On a part `[θ0, θ1]` of a cell the law `s(θ)` is the cell's quintic restricted there (in
-//! Bernstein form: blossoming), running from `s0` to `s1`. A limited vector of the retimed
-//! motion is `b(s) ṡ` (a velocity: `b = ω` or `X'`) or `a(s) ṡ² + b(s) s̈` (an acceleration:
-//! `a = ω'` or `X''`), with `a`, `b` functions of the path parameter. Replace each by its
-//! chord in `s` between the part's ends, `a0 + (a1 - a0) λ`, `λ = (s - s0) / (s1 - s0)`: the
-//! error is at most `sup|a''| Δs² / 8` (`Δs = s1 - s0`; the interpolation error of a chord)
-//! where the law increases, so that `s` stays in `[s0, s1]`. What is left,
-//!
-//! `P(θ) = a0 u + (a1 - a0) λ u + b0 σ + (b1 - b0) λ σ`   (`u = ṡ²`, `σ = s̈`),
-//!
-//! is a vector polynomial in `θ` (degree 13; for a velocity `b0 ṡ + (b1 - b0) λ ṡ`, degree 9)
-//! whose Bernstein coefficients are products of the law's: its norm is at most the largest
-//! norm of its coefficients (convex hull). So, with the law's own sups on the part,
-//!
-//! `|a u + b σ| ≤ max_i |P_i| + Δs²/8 (sup|a''| sup u + sup|b''| sup|σ|)`,
-//!
-//! and `|b ṡ| ≤ max_i |P_i| + Δs²/8 sup|b''| sup ṡ`. The end values `a0, a1, b0, b1` are the
-//! exact second-order jets of eq. (7) ([`super::jet`]) with a relative rounding allowance; the
-//! sups of the second derivatives of `a` and `b` in the path parameter (up to the fourth
-//! derivative of a point's path and the third of `ω`) come from [`super::bounds`] (Bernstein
-//! hulls of eq. (7)'s numerators and Leibniz's rule): coarse, but multiplied by `Δs²`. The law
-//! enters exactly (its coefficients), so a switch of the profile, where the C² law changes `s̈`
-//! quickly, needs no bound of the law's higher derivatives. Both the hull's excess and the
-//! chord's error are `O(H²)` in the part's width: where a part's bound exceeds the accepted
-//! fraction of a limit while its end values do not, it is halved (depth first, on a fixed
-//! stack: no allocation), the path bounds of the parent serving until they no longer suffice.
-//! The law is also proved non-decreasing on every part (the Bernstein coefficients of `ṡ` are
-//! not negative, less their rounding allowance).
+//! The cell is cut into parts where needed ([`super::part`] bounds each part): where a part's
+//! bound exceeds the accepted fraction of a limit while its end values do not, it is halved
+//! (depth first, on a fixed stack: no allocation), the path bounds of the parent serving until
+//! they no longer suffice; a part computes its own (tight) path bounds ([`super::taylor`])
+//! only where the law's hull leaves room for them. Most cells of a smooth motion settle as one
+//! part, by its corners ([`vertex_bound`]).
 
 use super::bounds::*;
+use super::part::*;
 use super::taylor::*;
 use super::*;
 
@@ -43,31 +21,7 @@ const MAX_DEPTH: usize = 16;
 const CELL_BUDGET: usize = 2048;
 /// Relative rounding allowance on the values at the ends of a part (the jets of eq. (7)
 /// there), in units of `ε`.
-const POINT_ROUNDING: f64 = 2048.0;
-
-/// The Bernstein coefficients of the product of two polynomials in Bernstein form over the
-/// same interval (degrees `A - 1`, `B - 1`; `C = A + B - 1`): in the scaled basis
-/// (`C(n, i) a_i`) a product is a convolution.
-fn bmul<T: Real, const A: usize, const B: usize, const C: usize>(a: &[T; A], b: &[T; B]) -> [T; C] {
-    let (m, n) = (A - 1, B - 1);
-    let sa: [T; A] = core::array::from_fn(|i| a[i] * T::from_f64(BIN[m][i]));
-    let sb: [T; B] = core::array::from_fn(|j| b[j] * T::from_f64(BIN[n][j]));
-    let mut out = [T::ZERO; C];
-    for (i, ai) in sa.iter().enumerate() {
-        for (j, bj) in sb.iter().enumerate() {
-            out[i + j] += *ai * *bj;
-        }
-    }
-    for (k, o) in out.iter_mut().enumerate() {
-        *o *= T::from_f64(INV_BIN[m + n][k]);
-    }
-    out
-}
-
-/// Degree elevation to `C - 1` (the product with 1).
-fn elevate<T: Real, const A: usize, const R: usize, const C: usize>(a: &[T; A]) -> [T; C] {
-    bmul::<T, A, R, C>(a, &[T::ONE; R])
-}
+pub(super) const POINT_ROUNDING: f64 = 2048.0;
 
 /// What the certificate found on one cell: upper bounds of the ratios to their limits of the
 /// angular speed, angular acceleration, speed and acceleration (of the limited points) over
@@ -94,12 +48,12 @@ pub(super) struct CellData<'a, T> {
 }
 
 /// The inverses of the limits (0 where none is given).
-struct Inv<T> {
-    l: [T; 4],
+pub(super) struct Inv<T> {
+    pub(super) l: [T; 4],
 }
 
 impl<T: Real> Inv<T> {
-    fn new(full: &Scaled<T>, limits: &RetimeLimits<'_, T>) -> Self {
+    pub(super) fn new(full: &Scaled<T>, limits: &RetimeLimits<'_, T>) -> Self {
         let inv = |v: T| {
             if v.is_finite() { T::ONE / v } else { T::ZERO }
         };
@@ -112,9 +66,9 @@ impl<T: Real> Inv<T> {
 
 /// A point of the cell: the path's jet there and the ratios of the four kinds of quantity.
 #[derive(Clone, Copy)]
-struct Pt<T> {
-    jet: PathJet<T>,
-    r: [T; 4],
+pub(super) struct Pt<T> {
+    pub(super) jet: PathJet<T>,
+    pub(super) r: [T; 4],
 }
 
 /// The point at `θ` of the cell.
@@ -153,164 +107,6 @@ fn at<T: Real>(
         }
     }
     Ok(Pt { jet, r })
-}
-
-/// The law on a part as the scalar polynomials `P` is made of (all in the part's local time):
-/// `ṡ`, `λ ṡ` (degree 9), `u`, `λ u`, `σ`, `λ σ` (degree 13), and the law's sups there.
-struct PartLaw<T> {
-    v: [T; 10],
-    lv: [T; 10],
-    u: [T; 14],
-    lu: [T; 14],
-    s: [T; 14],
-    ls: [T; 14],
-    sup_v: T,
-    sup_u: T,
-    sup_s: T,
-    ds: T,
-    s0: T,
-    increasing: bool,
-}
-
-fn part_law<T: Real>(law: &Law<T>, allow: &[T; 3], th0: T, th1: T) -> PartLaw<T> {
-    let (o, d1, d2) = law_part(law, th0, th1);
-    let ds = o[5] - o[0];
-    let lam: [T; 6] = if ds > T::ZERO {
-        core::array::from_fn(|i| (o[i] - o[0]) / ds)
-    } else {
-        [T::ZERO; 6]
-    };
-    let u: [T; 9] = bmul(&d1, &d1);
-    let v: [T; 10] = elevate::<T, 5, 6, 10>(&d1);
-    let lv: [T; 10] = bmul(&lam, &d1);
-    let lu: [T; 14] = bmul(&lam, &u);
-    let ls9: [T; 9] = bmul(&lam, &d2);
-    let increasing = d1.iter().all(|v| *v >= -allow[1]);
-    let sup_v = d1.iter().fold(T::ZERO, |m, v| m.max(v.abs())) + allow[1];
-    let sup_s = d2.iter().fold(T::ZERO, |m, v| m.max(v.abs())) + allow[2];
-    PartLaw {
-        v,
-        lv,
-        u: elevate::<T, 9, 6, 14>(&u),
-        lu,
-        s: elevate::<T, 4, 11, 14>(&d2),
-        ls: elevate::<T, 9, 6, 14>(&ls9),
-        sup_v,
-        sup_u: sup_v * sup_v,
-        sup_s,
-        ds: ds + allow[0] + allow[0],
-        s0: o[0],
-        increasing,
-    }
-}
-
-/// `max_i |P_i|` of a velocity `b0 ṡ + (b1 - b0) λ ṡ`.
-fn hull_velocity<T: Real>(pl: &PartLaw<T>, b0: &[T; 3], b1: &[T; 3]) -> T {
-    let [x0, y0, z0] = *b0;
-    let (dx, dy, dz) = (b1[0] - x0, b1[1] - y0, b1[2] - z0);
-    let mut m = T::ZERO;
-    for (v, lv) in pl.v.iter().zip(pl.lv.iter()) {
-        let x = x0 * *v + dx * *lv;
-        let y = y0 * *v + dy * *lv;
-        let z = z0 * *v + dz * *lv;
-        m = m.max(x * x + y * y + z * z);
-    }
-    m.sqrt()
-}
-
-/// `max_i |P_i|` of an acceleration `a0 u + (a1 - a0) λ u + b0 σ + (b1 - b0) λ σ`.
-fn hull_acceleration<T: Real>(pl: &PartLaw<T>, a: (&[T; 3], &[T; 3]), b: (&[T; 3], &[T; 3])) -> T {
-    let da = [0, 1, 2].map(|k| a.1[k] - a.0[k]);
-    let db = [0, 1, 2].map(|k| b.1[k] - b.0[k]);
-    let (a0, b0) = (a.0, b.0);
-    let mut m = T::ZERO;
-    for i in 0..14 {
-        let (u, lu, s, ls) = (pl.u[i], pl.lu[i], pl.s[i], pl.ls[i]);
-        let x = a0[0] * u + da[0] * lu + b0[0] * s + db[0] * ls;
-        let y = a0[1] * u + da[1] * lu + b0[1] * s + db[1] * ls;
-        let z = a0[2] * u + da[2] * lu + b0[2] * s + db[2] * ls;
-        m = m.max(x * x + y * y + z * z);
-    }
-    m.sqrt()
-}
-
-/// The bounds of the four ratios on a part with ends `p0`, `p1` and law `pl`, less the chord's
-/// error (which [`chord_bound`] adds for given path bounds): the hulls of the polynomials `P`
-/// with their rounding allowances. A part whose hull part alone exceeds a limit cannot be
-/// accepted with any path bounds: it is halved without computing its own.
-fn hull_bound<T: Real>(
-    p0: &Pt<T>,
-    p1: &Pt<T>,
-    pl: &PartLaw<T>,
-    inv: &Inv<T>,
-    limits: &RetimeLimits<'_, T>,
-    law_allow: &[T; 3],
-) -> [T; 4] {
-    let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
-    let (j0, j1) = (&p0.jet, &p1.jet);
-    // The law's rounding: ṡ and σ off by their allowances, u by 2 sup ṡ that of ṡ.
-    let (av, as_) = (law_allow[1], law_allow[2]);
-    let au = T::TWO * pl.sup_v * av;
-    // (One root: the root of the larger square is the larger root.)
-    let big = |x: &[T; 3], y: &[T; 3]| dot(x, x).max(dot(y, y)).sqrt();
-    let mut out = [T::ZERO; 4];
-    if inv.l[0] > T::ZERO {
-        let h = hull_velocity(pl, &j0.w, &j1.w) * grow;
-        out[0] = (h + big(&j0.w, &j1.w) * av) * inv.l[0];
-    }
-    if inv.l[1] > T::ZERO {
-        let h = hull_acceleration(pl, (&j0.dw, &j1.dw), (&j0.w, &j1.w)) * grow;
-        let e = big(&j0.dw, &j1.dw) * au + big(&j0.w, &j1.w) * as_;
-        out[1] = (h + e) * inv.l[1];
-    }
-    if limits.has_points() && (inv.l[2] > T::ZERO || inv.l[3] > T::ZERO) {
-        let mut each = |x: &[T; 3]| {
-            let (b0, a0) = j0.point(x);
-            let (b1, a1) = j1.point(x);
-            if inv.l[2] > T::ZERO {
-                let h = hull_velocity(pl, &b0, &b1) * grow;
-                out[2] = out[2].max((h + big(&b0, &b1) * av) * inv.l[2]);
-            }
-            if inv.l[3] > T::ZERO {
-                let h = hull_acceleration(pl, (&a0, &a1), (&b0, &b1)) * grow;
-                let e = big(&a0, &a1) * au + big(&b0, &b1) * as_;
-                out[3] = out[3].max((h + e) * inv.l[3]);
-            }
-        };
-        if limits.points.is_empty() {
-            each(&[T::ZERO; 3]);
-        }
-        for x in limits.points {
-            each(x);
-        }
-    }
-    out
-}
-
-/// The bounds of the four ratios on a part with law `pl`: its [`hull_bound`] `hull` plus the
-/// chord's error under the path bounds `pb` (`Δs²/8` times the sups of the second derivatives
-/// in `s` of the limited vectors; the same for every limited point: `pb` bounds them all).
-fn chord_bound<T: Real>(
-    hull: &[T; 4],
-    pl: &PartLaw<T>,
-    pb: &PathBounds<T>,
-    inv: &Inv<T>,
-) -> [T; 4] {
-    let c = pl.ds * pl.ds / T::from_f64(8.0);
-    let (x3, x4) = (pb.x[3], pb.x[4]);
-    let e = [
-        c * pb.w[2] * pl.sup_v,
-        c * (pb.w[3] * pl.sup_u + pb.w[2] * pl.sup_s),
-        c * x3 * pl.sup_v,
-        c * (x4 * pl.sup_u + x3 * pl.sup_s),
-    ];
-    core::array::from_fn(|i| {
-        if inv.l[i] > T::ZERO {
-            hull[i] + e[i] * inv.l[i]
-        } else {
-            hull[i]
-        }
-    })
 }
 
 /// What the certificate of a carrier's cells shares: the numerators of its curve
@@ -410,6 +206,26 @@ pub(super) fn certify_cell<T: Real>(
     if !piece.ready {
         piece.fill(&cell.carrier.b, cell.carrier.span, limits);
     }
+    // The whole cell as one part, settled by its corners (most cells of a smooth motion):
+    // the first step of the loop below, without its stack.
+    if let (true, Some(pb)) = (stop_at_point, piece.whole.as_ref()) {
+        let (o, d1, d2) = law_part(&law, T::ZERO, T::ONE);
+        let range = part_range(&o, &d1, &d2, &allow);
+        let pv = part_velocity(&o, &d1);
+        let b = chord_bound(
+            &vertex_bound(&p0, &p1, &range, &pv, &inv, limits, &allow),
+            &range,
+            pb,
+            &inv,
+        );
+        if range.increasing && b.iter().all(|v| *v <= accept) {
+            return Ok(CellCertificate {
+                ratio: b.map(|v| v.max(T::ZERO)),
+                at_point: false,
+                seen: core::array::from_fn(|i| p0.r[i].max(p1.r[i]) * grow),
+            });
+        }
+    }
     let polys = &piece.polys;
     // (Options: only the discriminants are written, not the parts.)
     let mut stack: [Option<Part<T>>; MAX_DEPTH + 2] = [None; MAX_DEPTH + 2];
@@ -447,10 +263,25 @@ pub(super) fn certify_cell<T: Real>(
                 break;
             }
         }
-        let pl = part_law(&law, &allow, part.th[0], part.th[1]);
-        let hull = hull_bound(p0, p1, &pl, &inv, limits, &allow);
-        let bound_with = |pb: &PathBounds<T>| chord_bound(&hull, &pl, pb, &inv);
-        let fits = |b: &[T; 4]| pl.increasing && b.iter().all(|v| *v <= accept);
+        let (o, d1, d2) = law_part(&law, part.th[0], part.th[1]);
+        let range = part_range(&o, &d1, &d2, &allow);
+        let fits = |b: &[T; 4]| range.increasing && b.iter().all(|v| *v <= accept);
+        // The corners first: where they settle the part under the parent's path bounds, the
+        // law's polynomials are not needed.
+        let pv = part_velocity(&o, &d1);
+        if let Some(pb) = part.parent.as_ref() {
+            let corner = vertex_bound(p0, p1, &range, &pv, &inv, limits, &allow);
+            let b = chord_bound(&corner, &range, pb, &inv);
+            if fits(&b) {
+                for i in 0..4 {
+                    best[i] = best[i].max(b[i]);
+                }
+                continue;
+            }
+        }
+        let pl = part_law(pv, &d1, &d2);
+        let hull = hull_bound(p0, p1, &pl, &range, &inv, limits, &allow);
+        let bound_with = |pb: &PathBounds<T>| chord_bound(&hull, &range, pb, &inv);
         // The parent's path bounds hold on this part's range too; the part's own are tighter,
         // and worth computing only if the hull leaves room for them.
         let mut bound = part.parent.as_ref().map(bound_with);
@@ -466,12 +297,12 @@ pub(super) fn certify_cell<T: Real>(
                 })
             });
         if !bound.as_ref().is_some_and(fits) && !halves_fit && (fits(&hull) || !can_split) {
-            let s0 = cell.k0.t + pl.s0;
+            let s0 = cell.k0.t + range.s0;
             let (points, origin) = limited_points(limits);
             own = taylor_path_bounds(
                 polys,
                 to_local(s0 - allow[0]),
-                to_local(s0 + pl.ds),
+                to_local(s0 + range.ds),
                 cell.carrier.span,
                 points,
                 origin,
@@ -508,7 +339,7 @@ pub(super) fn certify_cell<T: Real>(
         }
         // A leaf: its bound counts (∞ where the law is not proved increasing).
         for i in 0..4 {
-            let v = if pl.increasing { b[i] } else { inf };
+            let v = if range.increasing { b[i] } else { inf };
             best[i] = best[i].max(v);
         }
     }

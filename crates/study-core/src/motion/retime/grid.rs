@@ -190,8 +190,7 @@ pub(super) struct PieceMemo<T> {
     pieces: [(usize, [[T; 8]; 5], T, T); 2],
     /// The entry to replace next.
     next: usize,
-    /// The piece whose carrier `carrier` is.
-    carrier_of: usize,
+    /// The carrier last asked for.
     carrier: Carrier<T>,
 }
 
@@ -200,7 +199,6 @@ impl<T: Real> PieceMemo<T> {
         Self {
             pieces: [(usize::MAX, [[T::ZERO; 8]; 5], T::ZERO, T::ZERO); 2],
             next: 0,
-            carrier_of: usize::MAX,
             carrier: Carrier {
                 key: usize::MAX,
                 b: [[T::ZERO; 8]; 5],
@@ -216,8 +214,7 @@ impl<T: Real> PieceMemo<T> {
         motion: &M,
         q: usize,
     ) -> (&[[T; 8]; 5], T, T, &Carrier<T>) {
-        if self.carrier_of != q {
-            self.carrier_of = q;
+        if self.carrier.key != carrier_key(motion, q) {
             self.carrier = carrier_of(motion, q);
         }
         let (_, a, e) = self.piece(motion, q);

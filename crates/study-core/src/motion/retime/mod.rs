@@ -122,6 +122,7 @@ mod bounds;
 mod certify;
 mod grid;
 mod jet;
+mod part;
 mod profile;
 mod repair;
 mod reparametrize;
