@@ -66,9 +66,9 @@ impl<T: Real> Inv<T> {
 
 /// A point of the cell: the path's jet there and the ratios of the four kinds of quantity.
 #[derive(Clone, Copy)]
-pub(super) struct Pt<T> {
-    pub(super) jet: PathJet<T>,
-    pub(super) r: [T; 4],
+struct Pt<T> {
+    jet: PathJet<T>,
+    r: [T; 4],
 }
 
 /// The point at `θ` of the cell.
@@ -79,16 +79,44 @@ fn at<T: Real>(
     theta: T,
     hint: Option<&(T, PathJet<T>)>,
 ) -> Result<Pt<T>> {
-    let [t, sd, sdd] = hermite(cell.k0, cell.k1, theta);
-    let s = (t - cell.a) / cell.span;
-    let jet = match hint {
-        // A jet computed before at that very parameter (a node's, [`NodeJets`]); else (the
-        // node's parameter and the law's end round differently) computed here.
-        Some((hs, jet)) if *hs == s => *jet,
-        _ => jet_at(cell.b, cell.span, s).ok_or(Error::CurveMeetsExceptionalSpace {
-            segment: cell.segment,
-        })?,
-    };
+    let mut slot = None;
+    let (law, jet) = jet_of(cell, theta, hint, &mut slot)?;
+    Ok(Pt {
+        jet: *jet,
+        r: ratios(jet, law, limits, inv),
+    })
+}
+
+/// The law `(t, ṡ, s̈)` at `θ` of the cell and the path's jet there: `hint` where it was
+/// computed at that very parameter (a node's, [`NodeJets`]), else (the node's parameter and
+/// the law's end round differently) computed into `slot`.
+fn jet_of<'h, T: Real>(
+    cell: &CellData<'_, T>,
+    theta: T,
+    hint: Option<&'h (T, PathJet<T>)>,
+    slot: &'h mut Option<PathJet<T>>,
+) -> Result<([T; 3], &'h PathJet<T>)> {
+    let law = hermite(cell.k0, cell.k1, theta);
+    let s = (law[0] - cell.a) / cell.span;
+    if let Some((hs, jet)) = hint.filter(|(hs, _)| *hs == s) {
+        let _ = hs;
+        return Ok((law, jet));
+    }
+    let jet = jet_at(cell.b, cell.span, s).ok_or(Error::CurveMeetsExceptionalSpace {
+        segment: cell.segment,
+    })?;
+    Ok((law, slot.insert(jet)))
+}
+
+/// The ratios to their limits of the four kinds of quantity where the path's jet is `jet` and
+/// the law `law` (`t, ṡ, s̈`).
+fn ratios<T: Real>(
+    jet: &PathJet<T>,
+    law: [T; 3],
+    limits: &RetimeLimits<'_, T>,
+    inv: &Inv<T>,
+) -> [T; 4] {
+    let [_, sd, sdd] = law;
     let u = sd * sd;
     let mut r = [T::ZERO; 4];
     r[0] = norm(jet.w) * sd * inv.l[0];
@@ -106,7 +134,7 @@ fn at<T: Real>(
             each(x);
         }
     }
-    Ok(Pt { jet, r })
+    r
 }
 
 /// What the certificate of a carrier's cells shares: the numerators of its curve
@@ -189,11 +217,17 @@ pub(super) fn certify_cell<T: Real>(
     let mut best = [T::ZERO; 4];
     let mut seen = [T::ZERO; 4];
     let mut at_point = false;
-    let p0 = at(cell, limits, &inv, T::ZERO, hints[0])?;
-    let p1 = at(cell, limits, &inv, T::ONE, hints[1])?;
+    // The ends' jets where they are (a node's, mostly: not copied unless the cell is cut).
+    let (mut slot0, mut slot1) = (None, None);
+    let (law0, j0) = jet_of(cell, T::ZERO, hints[0], &mut slot0)?;
+    let (law1, j1) = jet_of(cell, T::ONE, hints[1], &mut slot1)?;
+    let (r0, r1) = (
+        ratios(j0, law0, limits, &inv),
+        ratios(j1, law1, limits, &inv),
+    );
     if stop_at_point {
         // The first step of the loop below where it stops there (without the piece's cache).
-        let at_ends: [T; 4] = core::array::from_fn(|i| p0.r[i].max(p1.r[i]) * grow);
+        let at_ends: [T; 4] = core::array::from_fn(|i| r0[i].max(r1[i]) * grow);
         if at_ends.iter().any(|e| !(*e <= accept)) {
             let first = core::array::from_fn(|i| T::ZERO.max(at_ends[i]));
             return Ok(CellCertificate {
@@ -213,7 +247,7 @@ pub(super) fn certify_cell<T: Real>(
         let range = part_range(&o, &d1, &d2, &allow);
         let pv = part_velocity(&o, &d1);
         let b = chord_bound(
-            &vertex_bound(&p0, &p1, &range, &pv, &inv, limits, &allow),
+            &vertex_bound((j0, j1), &range, &pv, &inv, limits, &allow),
             &range,
             pb,
             &inv,
@@ -222,7 +256,7 @@ pub(super) fn certify_cell<T: Real>(
             return Ok(CellCertificate {
                 ratio: b.map(|v| v.max(T::ZERO)),
                 at_point: false,
-                seen: core::array::from_fn(|i| p0.r[i].max(p1.r[i]) * grow),
+                seen: core::array::from_fn(|i| r0[i].max(r1[i]) * grow),
             });
         }
     }
@@ -232,8 +266,8 @@ pub(super) fn certify_cell<T: Real>(
     // The ends of the parts waiting: they tile the rest of the cell, so part `i` of the stack
     // runs from `ends[i + 1]` to `ends[i]` (each point kept once: a point is a path jet).
     let mut ends: [Option<Pt<T>>; MAX_DEPTH + 3] = [None; MAX_DEPTH + 3];
-    ends[0] = Some(p1);
-    ends[1] = Some(p0);
+    ends[0] = Some(Pt { jet: *j1, r: r1 });
+    ends[1] = Some(Pt { jet: *j0, r: r0 });
     stack[0] = Some(Part {
         th: [T::ZERO, T::ONE],
         depth: 0,
@@ -270,7 +304,7 @@ pub(super) fn certify_cell<T: Real>(
         // law's polynomials are not needed.
         let pv = part_velocity(&o, &d1);
         if let Some(pb) = part.parent.as_ref() {
-            let corner = vertex_bound(p0, p1, &range, &pv, &inv, limits, &allow);
+            let corner = vertex_bound((&p0.jet, &p1.jet), &range, &pv, &inv, limits, &allow);
             let b = chord_bound(&corner, &range, pb, &inv);
             if fits(&b) {
                 for i in 0..4 {
@@ -280,7 +314,7 @@ pub(super) fn certify_cell<T: Real>(
             }
         }
         let pl = part_law(pv, &d1, &d2);
-        let hull = hull_bound(p0, p1, &pl, &range, &inv, limits, &allow);
+        let hull = hull_bound((&p0.jet, &p1.jet), &pl, &range, &inv, limits, &allow);
         let bound_with = |pb: &PathBounds<T>| chord_bound(&hull, &range, pb, &inv);
         // The parent's path bounds hold on this part's range too; the part's own are tighter,
         // and worth computing only if the hull leaves room for them.

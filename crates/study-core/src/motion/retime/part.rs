@@ -39,7 +39,7 @@
 //! corners first.
 
 use super::bounds::*;
-use super::certify::{Inv, POINT_ROUNDING, Pt};
+use super::certify::{Inv, POINT_ROUNDING};
 use super::*;
 
 /// The Bernstein coefficients of the product of two polynomials in Bernstein form over the
@@ -183,8 +183,7 @@ pub(super) fn part_range<T: Real>(
 /// part at a velocity limit, or far from the acceleration limits), the law's polynomials of
 /// degree 13 are not formed.
 pub(super) fn vertex_bound<T: Real>(
-    p0: &Pt<T>,
-    p1: &Pt<T>,
+    (j0, j1): (&PathJet<T>, &PathJet<T>),
     range: &PartRange<T>,
     pv: &PartVelocity<T>,
     inv: &Inv<T>,
@@ -192,7 +191,6 @@ pub(super) fn vertex_bound<T: Real>(
     law_allow: &[T; 3],
 ) -> [T; 4] {
     let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
-    let (j0, j1) = (&p0.jet, &p1.jet);
     let (av, as_) = (law_allow[1], law_allow[2]);
     let au = T::TWO * range.sup_v * av;
     let (u_lo, u_hi) = (range.v_lo * range.v_lo, range.sup_u);
@@ -288,8 +286,7 @@ fn hull_acceleration<T: Real>(pl: &PartLaw<T>, a: (&[T; 3], &[T; 3]), b: (&[T; 3
 /// with their rounding allowances. A part whose hull part alone exceeds a limit cannot be
 /// accepted with any path bounds: it is halved without computing its own.
 pub(super) fn hull_bound<T: Real>(
-    p0: &Pt<T>,
-    p1: &Pt<T>,
+    (j0, j1): (&PathJet<T>, &PathJet<T>),
     pl: &PartLaw<T>,
     range: &PartRange<T>,
     inv: &Inv<T>,
@@ -297,7 +294,6 @@ pub(super) fn hull_bound<T: Real>(
     law_allow: &[T; 3],
 ) -> [T; 4] {
     let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
-    let (j0, j1) = (&p0.jet, &p1.jet);
     // The law's rounding: ṡ and σ off by their allowances, u by 2 sup ṡ that of ṡ.
     let (av, as_) = (law_allow[1], law_allow[2]);
     let au = T::TWO * range.sup_v * av;
@@ -381,11 +377,8 @@ mod tests {
         };
         let inv = Inv::new(&limits.scaled([1.0; 2]), &limits);
         let (s0, s1) = (0.2, 0.45);
-        let point = |s: f64| Pt {
-            jet: jet_at(&b, span, s).expect("off G^u"),
-            r: [0.0; 4],
-        };
-        let (p0, p1) = (point(s0), point(s1));
+        let point = |s: f64| jet_at(&b, span, s).expect("off G^u");
+        let (j0, j1) = (point(s0), point(s1));
         let dt = (s1 - s0) * span;
         // (rate, accel) at both ends: speeding up, braking, constant speed.
         for (r0, a0, r1, a1) in [
@@ -409,10 +402,9 @@ mod tests {
             let range = part_range(&o, &d1, &d2, &allow);
             assert!(range.increasing);
             let pv = part_velocity(&o, &d1);
-            let corner = vertex_bound(&p0, &p1, &range, &pv, &inv, &limits, &allow);
+            let corner = vertex_bound((&j0, &j1), &range, &pv, &inv, &limits, &allow);
             let pl = part_law(part_velocity(&o, &d1), &d1, &d2);
-            let hull = hull_bound(&p0, &p1, &pl, &range, &inv, &limits, &allow);
-            let (j0, j1) = (&p0.jet, &p1.jet);
+            let hull = hull_bound((&j0, &j1), &pl, &range, &inv, &limits, &allow);
             let mut most = [0.0f64; 4];
             let chord =
                 |x: &[f64; 3], y: &[f64; 3], l: f64| [0, 1, 2].map(|k| x[k] + l * (y[k] - x[k]));
