@@ -84,10 +84,9 @@ pub(crate) fn multiply<T: Real, const D: usize>(a: &[T], b: &[[T; D]], out: &mut
     }
 }
 
-/// The cubic with the Bézier points `b` as a quartic (degree elevation, exact): the carrier of
-/// a cubic segment's pieces in the retiming's certificate; the constructions use
-/// [`Quartic::set_elevated_cubic`](crate::geometry::quartic::Quartic::set_elevated_cubic),
-/// which this pins.
+/// The cubic with the Bézier points `b` as a quartic (degree elevation, exact); the
+/// constructions use [`Quartic::set_elevated_cubic`](crate::geometry::quartic::Quartic::set_elevated_cubic), which this pins.
+#[cfg(test)]
 pub(crate) fn elevate_cubic<T: Real, const D: usize>(b: &[[T; D]; 4]) -> [[T; D]; 5] {
     let q = T::from_f64(0.25);
     let mix = |x: &[T; D], y: &[T; D], wx: T, wy: T| -> [T; D] {

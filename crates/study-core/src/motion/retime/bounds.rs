@@ -36,40 +36,28 @@ use super::*;
 /// made of (as the certificate of the quality gate).
 const ROUNDING: f64 = 128.0;
 
-/// `C(4, i) C(4, j) / C(8, i + j)`: the weights of the product of two quartics.
-const W44: [[f64; 5]; 5] = {
-    let b4 = [1.0, 4.0, 6.0, 4.0, 1.0];
-    let b8 = [1.0, 8.0, 28.0, 56.0, 70.0, 56.0, 28.0, 8.0, 1.0];
-    let mut w = [[0.0; 5]; 5];
+/// `C(a, i) C(b, j) / C(a + b, i + j)` (`a = A - 1`, `b = B - 1`): the weights of the product
+/// of polynomials of degrees `a` and `b` in Bernstein form.
+const fn product_weights<const A: usize, const B: usize>() -> [[f64; B]; A] {
+    let mut w = [[0.0; B]; A];
     let mut i = 0;
-    while i < 5 {
+    while i < A {
         let mut j = 0;
-        while j < 5 {
-            w[i][j] = b4[i] * b4[j] / b8[i + j];
+        while j < B {
+            w[i][j] = BIN[A - 1][i] * BIN[B - 1][j] / BIN[A + B - 2][i + j];
             j += 1;
         }
         i += 1;
     }
     w
-};
+}
 
-/// `C(4, i) C(3, j) / C(7, i + j)`: the weights of the product of a quartic and a cubic.
-const W43: [[f64; 4]; 5] = {
-    let b4 = [1.0, 4.0, 6.0, 4.0, 1.0];
-    let b3 = [1.0, 3.0, 3.0, 1.0];
-    let b7 = [1.0, 7.0, 21.0, 35.0, 35.0, 21.0, 7.0, 1.0];
-    let mut w = [[0.0; 4]; 5];
-    let mut i = 0;
-    while i < 5 {
-        let mut j = 0;
-        while j < 4 {
-            w[i][j] = b4[i] * b3[j] / b7[i + j];
-            j += 1;
-        }
-        i += 1;
-    }
-    w
-};
+/// The weights of the products of two quartics, a quartic and a cubic, two cubics, a cubic and
+/// a quadratic.
+const W44: [[f64; 5]; 5] = product_weights::<5, 5>();
+const W43: [[f64; 4]; 5] = product_weights::<5, 4>();
+const W33: [[f64; 4]; 4] = product_weights::<4, 4>();
+const W32: [[f64; 3]; 4] = product_weights::<4, 3>();
 
 /// The body points whose bounds [`path_bounds`] computes together (more are taken in turns,
 /// each restricting the coefficients again).
@@ -77,6 +65,8 @@ const POINT_CHUNK: usize = 4;
 
 /// `8! / (8 - k)!`: the factor of the `k`-th hodograph of a polynomial of degree 8.
 pub(super) const FALLING8: [f64; 5] = [1.0, 8.0, 56.0, 336.0, 1680.0];
+/// `6! / (6 - k)!`: the same for degree 6 (the numerators of a cubic).
+const FALLING6: [f64; 5] = [1.0, 6.0, 30.0, 120.0, 360.0];
 /// The Bernstein coefficients `c[..=n]` (degree `n`, over `[0, 1]`, `M` components)
 /// restricted to `[u0, u1]` in place: de Casteljau at `u1` (the left part), then at `u0 / u1`
 /// (the right part of that).
@@ -124,10 +114,12 @@ fn max_norms<T: Real>(c: &[[T; 16]]) -> [T; 4] {
 }
 
 /// The numerators of eq. (7) on one piece, `[D, Q00..Q22, T0..T2]`, and their derivatives
-/// in the piece's parameter: `hod[k]` holds the `9 - k` Bernstein coefficients of the `k`-th
-/// derivative (`8!/(8-k)! Δ^k`), `allow[k]` the absolute rounding allowances of one of them
-/// (for `D` and the entries of `Q`, and for those of `T`).
+/// in the piece's parameter: `hod[k]` holds the `n + 1 - k` Bernstein coefficients of the
+/// `k`-th derivative (`n!/(n-k)! Δ^k`; `n` = [`Self::degree`]), `allow[k]` the absolute
+/// rounding allowances of one of them (for `D` and the entries of `Q`, and for those of `T`).
 pub(super) struct PiecePolys<T> {
+    /// The numerators' degree: 8 for a quartic piece, 6 for a cubic.
+    pub(super) degree: usize,
     pub(super) hod: [[[T; 16]; 9]; 5],
     pub(super) allow: [[T; 2]; 5],
     /// The largest norms of each order's coefficients (`D`, `Q`, `T`, `N`).
@@ -159,6 +151,7 @@ impl<T: Real> PiecePolys<T> {
     /// Zeros, to be filled by [`fill_piece_polys`].
     pub(super) fn empty() -> Self {
         Self {
+            degree: 8,
             hod: [[[T::ZERO; 16]; 9]; 5],
             allow: [[T::ZERO; 2]; 5],
             sizes: [[T::ZERO; 4]; 5],
@@ -166,36 +159,43 @@ impl<T: Real> PiecePolys<T> {
     }
 }
 
-/// [`PiecePolys`] of the piece with Bézier points `b`, written into `out` (in place: they are
-/// a few kilobytes).
-pub(super) fn fill_piece_polys<T: Real>(b: &[[T; 8]; 5], out: &mut PiecePolys<T>) {
+/// [`PiecePolys`] of the curve with the `P` Bézier points `b` (a quartic, `P = 5`: numerators
+/// of degree 8; a cubic, `P = 4`: of degree 6), written into `out` (in place: they are a few
+/// kilobytes).
+pub(super) fn fill_piece_polys<T: Real, const P: usize>(b: &[[T; 8]; P], out: &mut PiecePolys<T>) {
+    // (P is 4 or 5: the weights' tables are chosen at compile time.)
+    let (m, n) = (P - 1, 2 * (P - 1));
+    let wpp = |i: usize, j: usize| if P == 5 { W44[i][j] } else { W33[i][j] };
+    let wph = |i: usize, j: usize| if P == 5 { W43[i][j] } else { W32[i][j] };
+    out.degree = n;
     let c = &mut out.hod[0];
     *c = [[T::ZERO; 16]; 9];
     let two = T::TWO;
-    // N (degree 7: p of degree 4 times its hodograph of degree 3), elevated to degree 8.
+    // N (degree n - 1: p times its hodograph), elevated to degree n.
     let mut nw = [[T::ZERO; 3]; 8];
-    for i in 0..5 {
-        for j in 0..4 {
-            let h: [T; 4] = core::array::from_fn(|k| T::from_f64(4.0) * (b[j + 1][k] - b[j][k]));
-            let w = T::from_f64(W43[i][j]);
+    let dm = T::from_usize(m);
+    for i in 0..P {
+        for j in 0..m {
+            let h: [T; 4] = core::array::from_fn(|k| dm * (b[j + 1][k] - b[j][k]));
+            let w = T::from_f64(wph(i, j));
             let v = omega_numerator(&b[i][..4], &h);
             for k in 0..3 {
                 nw[i + j][k] += w * v[k];
             }
         }
     }
-    for (i, ci) in c.iter_mut().enumerate() {
-        let f = T::from_f64(i as f64 / 8.0);
+    for (i, ci) in c.iter_mut().enumerate().take(n + 1) {
+        let f = T::from_f64(i as f64 / n as f64);
         for k in 0..3 {
             let lo = if i > 0 { nw[i - 1][k] } else { T::ZERO };
-            let hi = if i < 8 { nw[i][k] } else { T::ZERO };
+            let hi = if i < n { nw[i][k] } else { T::ZERO };
             ci[13 + k] = f * lo + (T::ONE - f) * hi;
         }
     }
-    for i in 0..5 {
-        for j in 0..5 {
+    for i in 0..P {
+        for j in 0..P {
             let (x, y) = (&b[i], &b[j]);
-            let w = T::from_f64(W44[i][j]);
+            let w = T::from_f64(wpp(i, j));
             let v: [T; 13] = [
                 x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3],
                 x[0] * y[0] + x[1] * y[1] - x[2] * y[2] - x[3] * y[3],
@@ -219,19 +219,20 @@ pub(super) fn fill_piece_polys<T: Real>(b: &[[T; 8]; 5], out: &mut PiecePolys<T>
     // Only the derivatives of P = 2 T / D matter: P - P_c for a constant P_c, that is T less
     // P_c D / 2, has the same ones, and without P_c's size (the distance of the fixed frame)
     // in the bounds of Leibniz's rule. P_c / 2 = T / D of the middle coefficients.
-    let half_pc: [T; 3] = if c[4][0] > T::ZERO {
-        core::array::from_fn(|k| c[4][10 + k] / c[4][0])
+    let mid = &c[n / 2];
+    let half_pc: [T; 3] = if mid[0] > T::ZERO {
+        core::array::from_fn(|k| mid[10 + k] / mid[0])
     } else {
         [T::ZERO; 3]
     };
     // Likewise R - R_c (R_c = Q / D of the middle coefficients), so that a body point's
     // numerator D (X - X_c) = (Q - R_c D) x + 2 (T - P_c D / 2) is as small as its motion.
-    let r_c: [T; 9] = if c[4][0] > T::ZERO {
-        core::array::from_fn(|k| c[4][1 + k] / c[4][0])
+    let r_c: [T; 9] = if mid[0] > T::ZERO {
+        core::array::from_fn(|k| mid[1 + k] / mid[0])
     } else {
         [T::ZERO; 9]
     };
-    for ci in c.iter_mut() {
+    for ci in c.iter_mut().take(n + 1) {
         for k in 0..3 {
             ci[10 + k] -= half_pc[k] * ci[0];
         }
@@ -248,22 +249,23 @@ pub(super) fn fill_piece_polys<T: Real>(b: &[[T; 8]; 5], out: &mut PiecePolys<T>
         eps * pp * (pp + dd) + T::TWO * shift * eps * pp * pp,
     );
     out.allow[0] = [e_q, e_t];
+    let falling = if n == 8 { FALLING8 } else { FALLING6 };
     let mut diff = out.hod[0];
     for k in 1..5 {
-        for i in 0..=8 - k {
+        for i in 0..=n - k {
             for m in 0..16 {
                 diff[i][m] = diff[i + 1][m] - diff[i][m];
             }
         }
-        let f = T::from_f64(FALLING8[k]);
-        for i in 0..=8 - k {
+        let f = T::from_f64(falling[k]);
+        for i in 0..=n - k {
             out.hod[k][i] = diff[i].map(|v| v * f);
         }
-        let g = T::from_f64(FALLING8[k] * (1u32 << k) as f64);
+        let g = T::from_f64(falling[k] * (1u32 << k) as f64);
         out.allow[k] = [g * e_q, g * e_t];
     }
     for k in 0..5 {
-        out.sizes[k] = max_norms(&out.hod[k][..=8 - k]);
+        out.sizes[k] = max_norms(&out.hod[k][..=n - k]);
     }
 }
 
@@ -279,7 +281,7 @@ pub(super) struct PathBounds<T> {
 
 /// The sizes of a piece's Bézier points (largest primal and dual norms), for the rounding
 /// allowances.
-pub(super) fn piece_sizes<T: Real>(b: &[[T; 8]; 5]) -> (T, T) {
+pub(super) fn piece_sizes<T: Real>(b: &[[T; 8]]) -> (T, T) {
     let (mut pp, mut dd) = (T::ZERO, T::ZERO);
     for bi in b {
         pp = pp.max(bi[..4].iter().fold(T::ZERO, |s, v| s + *v * *v));
@@ -328,7 +330,7 @@ pub(super) fn leibniz_path_bounds<T: Real>(
         let mut xs = [[T::ZERO; 5]; POINT_CHUNK];
         let mut scale = T::ONE;
         for k in 0..5 {
-            let n = 8 - k;
+            let n = polys.degree - k;
             // The coefficients on [s0, s1] (copied only when restricted).
             let c: &[[T; 16]] = if restricted {
                 buf[..=n].copy_from_slice(&polys.hod[k][..=n]);
@@ -563,6 +565,55 @@ mod tests {
                 let (d1, d2) = j.point(&x);
                 assert!(nrm(d1) <= pb.x[1] && nrm(d2) <= pb.x[2]);
                 assert!(nrm(d1) <= pt.x[1] && nrm(d2) <= pt.x[2]);
+            }
+        }
+    }
+
+    /// A cubic's numerators at their own degree 6 give the bounds of the same curve elevated
+    /// to a quartic (degree 8): both hold at the jets, the coarse ones within 1.5 times of each
+    /// other, the tight ones (which raise degree 6 to 8) the same to 1e-9 past the value.
+    #[test]
+    fn a_cubic_at_degree_six_bounds_as_its_elevation() {
+        let cubic: [[f64; 8]; 4] = core::array::from_fn(|i| PIECE[i]);
+        let quartic = crate::geometry::bezier::elevate_cubic(&cubic);
+        let (mut p6, mut p8) = (PiecePolys::empty(), PiecePolys::empty());
+        fill_piece_polys(&cubic, &mut p6);
+        fill_piece_polys(&quartic, &mut p8);
+        assert_eq!((p6.degree, p8.degree), (6, 8));
+        let (span, x) = (0.7, [0.3, -0.2, 0.5]);
+        let nrm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        for (s0, s1) in [(0.0, 1.0), (0.2, 0.6)] {
+            let c6 = leibniz_path_bounds(&p6, s0, s1, span, &[x], true).unwrap();
+            let c8 = leibniz_path_bounds(&p8, s0, s1, span, &[x], true).unwrap();
+            let t6 = taylor_path_bounds(&p6, s0, s1, span, &[x], true).unwrap();
+            let t8 = taylor_path_bounds(&p8, s0, s1, span, &[x], true).unwrap();
+            for (a, b) in
+                c6.w.iter()
+                    .zip(c8.w.iter())
+                    .chain(c6.x.iter().zip(c8.x.iter()))
+            {
+                assert!(*a <= 1.5 * b && *b <= 1.5 * a, "{c6:?} {c8:?}");
+            }
+            let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.max(b);
+            assert!(
+                t6.w.iter().zip(t8.w.iter()).all(|(a, b)| same(*a, *b)),
+                "{t6:?} {t8:?}"
+            );
+            assert!(
+                t6.x[1..]
+                    .iter()
+                    .zip(t8.x[1..].iter())
+                    .all(|(a, b)| same(*a, *b)),
+                "{t6:?} {t8:?}"
+            );
+            for i in 0..=20 {
+                let s = s0 + (s1 - s0) * i as f64 / 20.0;
+                let j = jet_at(&quartic, span, s).unwrap();
+                let (d1, d2) = j.point(&x);
+                for pb in [&c6, &t6] {
+                    assert!(nrm(j.w) <= pb.w[0] && nrm(j.dw) <= pb.w[1]);
+                    assert!(nrm(d1) <= pb.x[1] && nrm(d2) <= pb.x[2]);
+                }
             }
         }
     }

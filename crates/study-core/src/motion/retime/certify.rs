@@ -162,10 +162,16 @@ impl<T: Real> PieceCache<T> {
         self.ready = false;
     }
 
-    /// The cache of the piece with Bézier points `b` (in place: it is a few kilobytes).
-    pub(super) fn fill(&mut self, b: &[[T; 8]; 5], span: T, limits: &RetimeLimits<'_, T>) {
+    /// The cache of the carrier `carrier` (in place: it is a few kilobytes).
+    pub(super) fn fill(&mut self, carrier: &Carrier<T>, limits: &RetimeLimits<'_, T>) {
         self.ready = true;
-        fill_piece_polys(b, &mut self.polys);
+        let (b, span) = (&carrier.b, carrier.span);
+        if carrier.cubic {
+            let cubic: [[T; 8]; 4] = core::array::from_fn(|i| b[i]);
+            fill_piece_polys(&cubic, &mut self.polys);
+        } else {
+            fill_piece_polys(b, &mut self.polys);
+        }
         let (points, origin) = limited_points(limits);
         self.whole = leibniz_path_bounds(&self.polys, T::ZERO, T::ONE, span, points, origin);
     }
@@ -238,7 +244,7 @@ pub(super) fn certify_cell<T: Real>(
         }
     }
     if !piece.ready {
-        piece.fill(&cell.carrier.b, cell.carrier.span, limits);
+        piece.fill(cell.carrier, limits);
     }
     // The whole cell as one part, settled by its corners (most cells of a smooth motion):
     // the first step of the loop below, without its stack.

@@ -202,6 +202,7 @@ impl<T: Real> PieceMemo<T> {
             carrier: Carrier {
                 key: usize::MAX,
                 b: [[T::ZERO; 8]; 5],
+                cubic: false,
                 a: T::ZERO,
                 span: T::ZERO,
             },

@@ -2,7 +2,6 @@
 //! path parameter, which the limits are written in.
 
 use super::*;
-use crate::geometry::bezier::elevate_cubic;
 use crate::geometry::quartic::unit_scale;
 
 /// `(f, f', f'')` along the path.
@@ -197,8 +196,10 @@ pub(super) fn piece_of<T: Real, M: MotionCurve<T> + ?Sized>(
 pub(super) struct Carrier<T> {
     /// Equal for the pieces of one carrier: the index of its first piece.
     pub(super) key: usize,
-    /// Its Bézier points over `s ∈ [0, 1]` (a cubic elevated: the same curve).
+    /// Its Bézier points over `s ∈ [0, 1]` (a cubic's four, and a fifth of zeros).
     pub(super) b: [[T; 8]; 5],
+    /// Whether it is a cubic (else a quartic).
+    pub(super) cubic: bool,
     /// The start of its interval in the motion's parameter, and its length.
     pub(super) a: T,
     pub(super) span: T,
@@ -221,11 +222,18 @@ pub(super) fn carrier_of<T: Real, M: MotionCurve<T> + ?Sized>(m: &M, q: usize) -
         let cubic: [[T; 8]; 4] = core::array::from_fn(|i| seg.control_points[i]);
         // (Scaled as the pieces are: homogeneous points, kept away from overflow.)
         let scale = unit_scale(&cubic);
-        let b = elevate_cubic(&cubic).map(|p| p.map(|v| v * scale));
+        let b = core::array::from_fn(|i| {
+            if i < 4 {
+                cubic[i].map(|v| v * scale)
+            } else {
+                [T::ZERO; 8]
+            }
+        });
         let [a, _, e] = seg.knots;
         Carrier {
             key,
             b,
+            cubic: true,
             a,
             span: e - a,
         }
@@ -234,6 +242,7 @@ pub(super) fn carrier_of<T: Real, M: MotionCurve<T> + ?Sized>(m: &M, q: usize) -
         Carrier {
             key: q,
             b,
+            cubic: false,
             a,
             span: e - a,
         }

@@ -207,6 +207,17 @@ pub(super) fn taylor_path_bounds<T: Real>(
     // Restriction rounds too: a few ε of the coefficients' own size.
     let tiny = T::EPSILON * T::from_f64(32.0);
     let mut c = polys.hod[0];
+    // A cubic's numerators (degree 6) raised to degree 8, the tables' (exact but for the
+    // rounding of convex combinations, within the allowances' `tiny`).
+    for d in polys.degree..8 {
+        let e = T::from_usize(d + 1);
+        for i in (1..=d + 1).rev() {
+            let f = T::from_usize(i) / e;
+            for m in 0..16 {
+                c[i][m] = f * c[i - 1][m] + (T::ONE - f) * c[i][m];
+            }
+        }
+    }
     if s0 > T::ZERO || s1 < T::ONE {
         restrict(&mut c, s0, s1);
     }
