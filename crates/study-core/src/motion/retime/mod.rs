@@ -306,6 +306,10 @@ pub struct TimeKnot<T> {
     /// Whether `ctl` is the same as in the round before.
     #[cfg_attr(feature = "serde", serde(skip))]
     ctl_same: bool,
+    /// Whether the backward pass found, from `u = ctl` here, the cell's `σ` that reaches the
+    /// next node's `ctl` admissible (then the forward pass, arriving at `ctl`, takes it).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    reach: bool,
     /// The fractions of the velocity and acceleration limits used at the node.
     #[cfg_attr(feature = "serde", serde(skip))]
     kappa: [T; 2],
@@ -322,12 +326,17 @@ pub struct TimeKnot<T> {
     /// rounds: it depends on nothing else).
     #[cfg_attr(feature = "serde", serde(skip))]
     cap: [T; 3],
+    /// The admissible `σ` at the cap (found with it), if it is finite.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    cap_sigma: Option<(T, T)>,
 }
 
 impl<T: Real> TimeKnot<T> {
-    /// The node's cap, if it was found for the fractions the node has now.
-    fn cached_cap(&self) -> Option<T> {
-        (self.cap[1] == self.kappa[0] && self.cap[2] == self.kappa[1]).then_some(self.cap[0])
+    /// The node's cap and the admissible `σ` there, if they were found for the fractions the
+    /// node has now.
+    fn cached_cap(&self) -> Option<(T, Option<(T, T)>)> {
+        (self.cap[1] == self.kappa[0] && self.cap[2] == self.kappa[1])
+            .then_some((self.cap[0], self.cap_sigma))
     }
 
     /// A zero knot to fill storage for [`retime_into`].

@@ -147,9 +147,11 @@ impl<T: Real> Node<'_, '_, T> {
     /// with a short `b` (near a point where the body stops turning while `ω'` is large, or a
     /// tool point reverses) admits a large `u` only with a braking `σ ≈ -(a·b) u / |b|²` that no
     /// profile on the grid can follow; with it the profile slows down to where it can.
-    fn cap(&self, l: &Scaled<T>, brake: T) -> T {
+    ///
+    /// With the cap, the admissible `σ` there (where it is finite).
+    fn cap(&self, l: &Scaled<T>, brake: T) -> (T, Option<(T, T)>) {
         let inf = T::from_f64(f64::INFINITY);
-        let ok = |u: T| self.interval(l, u).is_some_and(|(_, hi)| hi >= -u * brake);
+        let ok = |u: T| self.interval(l, u).filter(|(_, hi)| *hi >= -u * brake);
         let mut cap = inf;
         self.for_each_pair(|a, b, point| {
             let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
@@ -165,16 +167,16 @@ impl<T: Real> Node<'_, '_, T> {
             } else {
                 1e60
             });
-            while ok(u) {
+            while ok(u).is_some() {
                 u *= T::from_f64(16.0);
                 if u > big {
-                    return inf;
+                    return (inf, None);
                 }
             }
             hi = u;
         }
-        if ok(hi) {
-            return hi;
+        if let Some(sigma) = ok(hi) {
+            return (hi, Some(sigma));
         }
         // (From below, to a relative 2^-40: what it returns is admissible; the pairs as
         // scalars, where they fit, for the many steps.)
@@ -198,7 +200,7 @@ impl<T: Real> Node<'_, '_, T> {
                 hi = mid;
             }
         }
-        lo
+        (lo, self.interval(l, lo))
     }
 }
 
@@ -337,11 +339,12 @@ pub(super) fn node_cap<T: Real, M: MotionCurve<T> + ?Sized>(
     knot: &mut TimeKnot<T>,
     k: usize,
     n: usize,
-) -> T {
+) -> (T, Option<(T, T)>) {
     let brake = T::ONE / (T::from_f64(4.0) * grid.shorter_cell(k, n));
-    let c = node.cap(&limits.scaled(knot.kappa), brake);
+    let (c, sigma) = node.cap(&limits.scaled(knot.kappa), brake);
     knot.cap = [c, knot.kappa[0], knot.kappa[1]];
-    c
+    knot.cap_sigma = sigma;
+    (c, sigma)
 }
 
 /// `s̈` at a node between cells with the accelerations `a` and `b`: their harmonic mean
@@ -396,10 +399,11 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             continue;
         }
         let l = limits.scaled(knots[k].kappa);
-        let cap = match knots[k].cached_cap() {
+        let (cap, cap_sigma) = match knots[k].cached_cap() {
             Some(c) => c,
             None => node_cap(&nodes.get(grid, k)?, grid, limits, &mut knots[k], k, n),
         };
+        let mut reach = false;
         let ctl = if k + 1 == n {
             if end > cap {
                 return Err(Error::RetimeInfeasible {
@@ -419,7 +423,18 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             };
             let controllable =
                 |u: T| within(node.interval(&l, u), next.line_interval(&l1, u, two_h), u);
-            if !cap.is_finite() || controllable(cap) {
+            // (At the cap: the σ that reaches K_{k+1} too, for the forward pass.)
+            let at_cap =
+                cap.is_finite()
+                    .then(|| match (cap_sigma, next.line_interval(&l1, cap, two_h)) {
+                        (Some((lo, hi)), Some((a, b))) => {
+                            let (lo, hi, to) = (lo.max(a), hi.min(b), (k1 - cap) / two_h);
+                            reach = lo <= to && to <= hi;
+                            lo <= hi.min(to)
+                        }
+                        _ => false,
+                    });
+            if at_cap.is_none_or(|c| c) {
                 cap
             } else {
                 // (The same two nodes many times: their pairs as scalars where they fit.)
@@ -443,6 +458,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         same_next = !first && knots[k].ctl == ctl;
         knots[k].ctl_same = same_next;
         knots[k].ctl = ctl;
+        knots[k].reach = reach && ctl == cap;
     }
     // Forward: from node k - 1 at u_{k-1}, the largest u_k ≤ K_k whose cell acceleration
     // σ = (u_k - u_{k-1}) / 2h is admissible at both nodes (closed form: a line through the
@@ -473,6 +489,14 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         let u0 = knots[k - 1].u;
         let ctl = knots[k].ctl;
         let two_h = T::TWO * (knots[k].t - knots[k - 1].t);
+        if knots[k - 1].reach && u0 == knots[k - 1].ctl {
+            // The backward pass found the σ that reaches K_k from here admissible: the step
+            // below would take it (the same arithmetic).
+            let u = (u0 + two_h * ((ctl - u0) / two_h)).max(T::ZERO).min(ctl);
+            same_prev = !first && knots[k].u == u;
+            knots[k].u = u;
+            continue;
+        }
         let [prev, node] = nodes.pair(grid, k - 1)?;
         let (lo0, hi0) = prev.interval(&lp, u0).unwrap_or((T::ZERO, T::ZERO));
         let s_hi = hi0.min((ctl - u0) / two_h);
