@@ -39,11 +39,8 @@ pub(super) struct CellCertificate<T> {
 pub(super) struct CellData<'a, T> {
     pub(super) k0: &'a TimeKnot<T>,
     pub(super) k1: &'a TimeKnot<T>,
-    pub(super) b: &'a [[T; 8]; 5],
-    pub(super) a: T,
-    pub(super) span: T,
     pub(super) segment: usize,
-    /// The curve the piece lies on, whose numerators the bounds take.
+    /// The curve the cell's piece lies on: its jets, and the numerators the bounds take.
     pub(super) carrier: &'a Carrier<T>,
 }
 
@@ -97,14 +94,17 @@ fn jet_of<'h, T: Real>(
     slot: &'h mut Option<PathJet<T>>,
 ) -> Result<([T; 3], &'h PathJet<T>)> {
     let law = hermite(cell.k0, cell.k1, theta);
-    let s = (law[0] - cell.a) / cell.span;
+    let s = cell.carrier.local(law[0]);
     if let Some((hs, jet)) = hint.filter(|(hs, _)| *hs == s) {
         let _ = hs;
         return Ok((law, jet));
     }
-    let jet = jet_at(cell.b, cell.span, s).ok_or(Error::CurveMeetsExceptionalSpace {
-        segment: cell.segment,
-    })?;
+    let jet = cell
+        .carrier
+        .jet(s)
+        .ok_or(Error::CurveMeetsExceptionalSpace {
+            segment: cell.segment,
+        })?;
     Ok((law, slot.insert(jet)))
 }
 

@@ -131,10 +131,11 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         out.shared = false;
         out.sides = [None, None];
         let mut side = |q: usize, slot: &mut Side<T>| -> Result<()> {
-            let (b, a, e) = memo.piece(self.motion, q);
-            let s = (tk - a) / (e - a);
-            let jet =
-                jet_at(b, e - a, s).ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
+            let carrier = memo.carrier(self.motion, q);
+            let s = carrier.local(tk);
+            let jet = carrier
+                .jet(s)
+                .ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
             *slot = Some((s, jet));
             Ok(())
         };
@@ -143,9 +144,9 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         }
         if j == 0 && q > 0 {
             if q < self.pieces && carrier_key(self.motion, q) == carrier_key(self.motion, q - 1) {
-                // The middle of a cubic segment: both pieces are halves of one curve, whose
-                // jet there is the same (the end of the left half, at its local 1).
-                out.sides[1] = out.sides[0].map(|(_, jet)| (T::ONE, jet));
+                // The middle of a cubic segment: both pieces are halves of one curve, at one
+                // parameter of it.
+                out.sides[1] = out.sides[0];
                 out.shared = true;
             } else {
                 side(q - 1, &mut out.sides[1])?;
@@ -164,14 +165,10 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         memo: &'a mut PieceMemo<T>,
     ) -> CellData<'a, T> {
         let q = (k / self.g).min(self.pieces - 1);
-        let (b, a, e, carrier) = memo.piece_and_carrier(self.motion, q);
         CellData {
-            carrier,
+            carrier: memo.carrier(self.motion, q),
             k0: &knots[k],
             k1: &knots[k + 1],
-            b,
-            a,
-            span: e - a,
             segment: q / 2,
         }
     }
@@ -184,63 +181,46 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     }
 }
 
-/// The Bézier points of the two pieces last asked for (a joint's node needs both of its
-/// pieces), and the carrier last asked for, computed when first asked for.
+/// The two carriers last asked for (a joint's node needs both of its pieces'), computed when
+/// first asked for.
 pub(super) struct PieceMemo<T> {
-    pieces: [(usize, [[T; 8]; 5], T, T); 2],
+    carriers: [Carrier<T>; 2],
     /// The entry to replace next.
     next: usize,
-    /// The carrier last asked for.
-    carrier: Carrier<T>,
 }
 
 impl<T: Real> PieceMemo<T> {
     pub(super) fn new() -> Self {
+        let empty = || Carrier {
+            key: usize::MAX,
+            b: [[T::ZERO; 8]; 5],
+            cubic: false,
+            a: T::ZERO,
+            span: T::ZERO,
+        };
         Self {
-            pieces: [(usize::MAX, [[T::ZERO; 8]; 5], T::ZERO, T::ZERO); 2],
+            carriers: [empty(), empty()],
             next: 0,
-            carrier: Carrier {
-                key: usize::MAX,
-                b: [[T::ZERO; 8]; 5],
-                cubic: false,
-                a: T::ZERO,
-                span: T::ZERO,
-            },
         }
     }
 
-    /// Piece `q` of `motion` (as [`Self::piece`]) and its [`Carrier`].
-    pub(super) fn piece_and_carrier<M: MotionCurve<T> + ?Sized>(
+    /// The [`Carrier`] of piece `q` of `motion`.
+    pub(super) fn carrier<M: MotionCurve<T> + ?Sized>(
         &mut self,
         motion: &M,
         q: usize,
-    ) -> (&[[T; 8]; 5], T, T, &Carrier<T>) {
-        if self.carrier.key != carrier_key(motion, q) {
-            self.carrier = carrier_of(motion, q);
-        }
-        let (_, a, e) = self.piece(motion, q);
-        let i = self.pieces.iter().position(|p| p.0 == q).unwrap_or(0);
-        (&self.pieces[i].1, a, e, &self.carrier)
-    }
-
-    /// Piece `q` of `motion`: its Bézier points and interval.
-    pub(super) fn piece<M: MotionCurve<T> + ?Sized>(
-        &mut self,
-        motion: &M,
-        q: usize,
-    ) -> (&[[T; 8]; 5], T, T) {
-        let i = match self.pieces.iter().position(|p| p.0 == q) {
+    ) -> &Carrier<T> {
+        let key = carrier_key(motion, q);
+        let i = match self.carriers.iter().position(|c| c.key == key) {
             Some(i) => i,
             None => {
                 let i = self.next;
                 self.next = 1 - i;
-                let (b, a, e) = piece_of(motion, q);
-                self.pieces[i] = (q, b, a, e);
+                self.carriers[i] = carrier_of(motion, q);
                 i
             }
         };
-        let (_, b, a, e) = &self.pieces[i];
-        (b, *a, *e)
+        &self.carriers[i]
     }
 }
 

@@ -67,24 +67,27 @@ impl<T: Real> PathJet<T> {
     }
 }
 
-/// `c`, `dc/ds`, `d²c/ds²` of the quartic with Bézier points `b` over `s ∈ [0, 1]`.
-pub(super) fn bezier_jet<T: Real>(b: &[[T; 8]; 5], s: T) -> [[T; 8]; 3] {
-    let lerp = |p: &mut [[T; 8]; 5], n: usize| {
+/// `c`, `dc/ds`, `d²c/ds²` of the curve of degree `m = P - 1` (a quartic or a cubic) with
+/// Bézier points `b` over `s ∈ [0, 1]` (de Casteljau).
+pub(super) fn bezier_jet<T: Real, const P: usize>(b: &[[T; 8]; P], s: T) -> [[T; 8]; 3] {
+    let lerp = |p: &mut [[T; 8]; P], n: usize| {
         for i in 0..n {
             for c in 0..8 {
                 p[i][c] = p[i][c] + s * (p[i + 1][c] - p[i][c]);
             }
         }
     };
+    let m = P - 1;
     let mut p = *b;
-    lerp(&mut p, 4);
-    lerp(&mut p, 3);
-    // p[0..3] are the degree-2 points: c'' = 12 (p0 - 2 p1 + p2).
-    let twelve = T::from_f64(12.0);
-    let dd: [T; 8] = core::array::from_fn(|c| twelve * ((p[0][c] - p[1][c]) + (p[2][c] - p[1][c])));
+    for n in (3..P).rev() {
+        lerp(&mut p, n);
+    }
+    // p[0..3] are the degree-2 points: c'' = m (m - 1) (p0 - 2 p1 + p2).
+    let f2 = T::from_usize(m * (m - 1));
+    let dd: [T; 8] = core::array::from_fn(|c| f2 * ((p[0][c] - p[1][c]) + (p[2][c] - p[1][c])));
     lerp(&mut p, 2);
-    let four = T::from_f64(4.0);
-    let d: [T; 8] = core::array::from_fn(|c| four * (p[1][c] - p[0][c]));
+    let f1 = T::from_usize(m);
+    let d: [T; 8] = core::array::from_fn(|c| f1 * (p[1][c] - p[0][c]));
     let v: [T; 8] = core::array::from_fn(|c| p[0][c] + s * (p[1][c] - p[0][c]));
     [v, d, dd]
 }
@@ -203,6 +206,25 @@ pub(super) struct Carrier<T> {
     /// The start of its interval in the motion's parameter, and its length.
     pub(super) a: T,
     pub(super) span: T,
+}
+
+impl<T: Real> Carrier<T> {
+    /// The path jet at the carrier's own parameter `s` (derivatives in `t`).
+    pub(super) fn jet(&self, s: T) -> Option<PathJet<T>> {
+        let [v, d, dd] = if self.cubic {
+            let cubic: [[T; 8]; 4] = core::array::from_fn(|i| self.b[i]);
+            bezier_jet(&cubic, s)
+        } else {
+            bezier_jet(&self.b, s)
+        };
+        let is = T::ONE / self.span;
+        path_jet(&[v, d.map(|x| x * is), dd.map(|x| x * is * is)])
+    }
+
+    /// The carrier's own parameter at the motion's parameter `t`.
+    pub(super) fn local(&self, t: T) -> T {
+        (t - self.a) / self.span
+    }
 }
 
 /// The [`Carrier::key`] of Bézier piece `q` of a motion.

@@ -282,15 +282,11 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
             return Err(Error::ParameterOutOfRange { value: cell as f64 });
         }
         let q = (cell / self.cells_per_piece).min(2 * self.motion.segments().len() - 1);
-        let (b, a, e) = piece_of(&self.motion, q);
         let carrier = carrier_of(&self.motion, q);
         let data = CellData {
             carrier: &carrier,
             k0: &ks[cell],
             k1: &ks[cell + 1],
-            b: &b,
-            a,
-            span: e - a,
             segment: q / 2,
         };
         let full = limits.scaled([T::ONE; 2]);
