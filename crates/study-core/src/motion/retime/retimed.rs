@@ -492,13 +492,13 @@ pub(super) fn retime_with<T: Real, M: MotionCurve<T>>(
     // The nodes' jets, if they can be allocated (else computed at every pass: the same law).
     let mut jets = alloc::vec::Vec::new();
     if jets.try_reserve_exact(n).is_ok() {
-        jets.resize(n, NodeJets::placeholder());
+        jets.resize_with(n, NodeJets::placeholder);
     }
     let mut certs = alloc::vec::Vec::new();
     let batch = match batch {
         // (One a cell.)
         Some((b, p)) if certs.try_reserve_exact(n.saturating_sub(1)).is_ok() => {
-            certs.resize(n.saturating_sub(1), None);
+            certs.resize_with(n.saturating_sub(1), || None);
             Some((b, p, &mut certs[..]))
         }
         _ => None,
