@@ -126,19 +126,6 @@ pub(super) struct PiecePolys<T> {
     pub(super) sizes: [[T; 4]; 5],
 }
 
-/// The numerator `N = 2 (p'_0 p_v - p_0 p'_v + p_v × p'_v)` of the spatial angular velocity
-/// `ω = N / |p|²` of eq. (7) in the kernel's order of the coordinates (the test below checks
-/// it against the jets), bilinear in `p` and `p'`.
-#[inline(always)]
-fn omega_numerator<T: Real>(p: &[T], dp: &[T]) -> [T; 3] {
-    let two = T::TWO;
-    [
-        two * ((dp[0] * p[1] - p[0] * dp[1]) + (p[2] * dp[3] - p[3] * dp[2])),
-        two * ((dp[0] * p[2] - p[0] * dp[2]) + (p[3] * dp[1] - p[1] * dp[3])),
-        two * ((dp[0] * p[3] - p[0] * dp[3]) + (p[1] * dp[2] - p[2] * dp[1])),
-    ]
-}
-
 /// [`PiecePolys`] of the piece with Bézier points `b`.
 #[cfg(test)]
 pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {

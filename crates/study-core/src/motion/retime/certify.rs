@@ -42,6 +42,8 @@ pub(super) struct CellData<'a, T> {
     pub(super) segment: usize,
     /// The curve the cell's piece lies on: its jets, and the numerators the bounds take.
     pub(super) carrier: &'a Carrier<T>,
+    /// Whether the jets need `R'`, `R''` ([`path_jet`]).
+    pub(super) rotation: bool,
 }
 
 /// The inverses of the limits (0 where none is given).
@@ -101,7 +103,7 @@ fn jet_of<'h, T: Real>(
     }
     let jet = cell
         .carrier
-        .jet(s)
+        .jet(s, cell.rotation)
         .ok_or(Error::CurveMeetsExceptionalSpace {
             segment: cell.segment,
         })?;

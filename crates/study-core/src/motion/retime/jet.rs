@@ -92,9 +92,27 @@ pub(super) fn bezier_jet<T: Real, const P: usize>(b: &[[T; 8]; P], s: T) -> [[T;
     [v, d, dd]
 }
 
+/// The numerator `N = 2 (p'_0 p_v - p_0 p'_v + p_v × p'_v)` of the spatial angular velocity
+/// `ω = N / |p|²` of eq. (7) in the kernel's order of the coordinates (a test of
+/// [`super::bounds`] checks it against `vee(R' Rᵀ)`), bilinear in `p` and `p'`.
+#[inline(always)]
+pub(super) fn omega_numerator<T: Real>(p: &[T], dp: &[T]) -> [T; 3] {
+    let two = T::TWO;
+    [
+        two * ((dp[0] * p[1] - p[0] * dp[1]) + (p[2] * dp[3] - p[3] * dp[2])),
+        two * ((dp[0] * p[2] - p[0] * dp[2]) + (p[3] * dp[1] - p[1] * dp[3])),
+        two * ((dp[0] * p[3] - p[0] * dp[3]) + (p[1] * dp[2] - p[2] * dp[1])),
+    ]
+}
+
 /// The path jet of eq. (7) along the curve with the given value and derivatives (in `t`);
-/// `None` on (numerically at) `G^u`.
-pub(super) fn path_jet<T: Real>(c: &[[T; 8]; 3]) -> Option<PathJet<T>> {
+/// `None` on (numerically at) `G^u`. With `rotation`, `R'` and `R''` too (what a body point
+/// other than the origin needs); else they are left zero.
+///
+/// `ω = N / D` with `N` bilinear in `p`, `p'` ([`omega_numerator`]) and `D = |p|²`; as
+/// `N(p', p') = 0`, `N' = N(p, p'')`, so `ω' = (N(p, p'') - ω D') / D` (`= vee(skew(R'' Rᵀ))`:
+/// `R'' Rᵀ = [ω'] + [ω]²`).
+pub(super) fn path_jet<T: Real>(c: &[[T; 8]; 3], rotation: bool) -> Option<PathJet<T>> {
     let a: [Jet<T>; 8] = core::array::from_fn(|i| Jet {
         v: c[0][i],
         d: c[1][i],
@@ -117,24 +135,6 @@ pub(super) fn path_jet<T: Real>(c: &[[T; 8]; 3]) -> Option<PathJet<T>> {
     };
     let t = s.add(s);
     let [a0, a1, a2, a3, a4, a5, a6, a7] = a;
-    let sq = |x: Jet<T>| x.mul(x);
-    let r = [
-        [
-            sq(a0).add(sq(a1)).sub(sq(a2)).sub(sq(a3)).mul(s),
-            a1.mul(a2).add(a0.mul(a3)).mul(t),
-            a3.mul(a1).sub(a0.mul(a2)).mul(t),
-        ],
-        [
-            a1.mul(a2).sub(a0.mul(a3)).mul(t),
-            sq(a0).sub(sq(a1)).add(sq(a2)).sub(sq(a3)).mul(s),
-            a2.mul(a3).add(a0.mul(a1)).mul(t),
-        ],
-        [
-            a3.mul(a1).add(a0.mul(a2)).mul(t),
-            a2.mul(a3).sub(a0.mul(a1)).mul(t),
-            sq(a0).sub(sq(a1)).sub(sq(a2)).add(sq(a3)).mul(s),
-        ],
-    ];
     let p = [
         a1.mul(a4)
             .sub(a0.mul(a5))
@@ -149,34 +149,50 @@ pub(super) fn path_jet<T: Real>(c: &[[T; 8]; 3]) -> Option<PathJet<T>> {
             .add(a1.mul(a6).sub(a2.mul(a5)))
             .mul(t),
     ];
-    let rv = r.map(|row| row.map(|j| j.v));
-    let dr = r.map(|row| row.map(|j| j.d));
-    let ddr = r.map(|row| row.map(|j| j.e));
-    // vee of the skew part of M Rᵀ.
-    let vee = |m: &[[T; 3]; 3]| {
-        let x = |i: usize, j: usize| m[i][0] * rv[j][0] + m[i][1] * rv[j][1] + m[i][2] * rv[j][2];
-        [
-            (x(2, 1) - x(1, 2)) * T::HALF,
-            (x(0, 2) - x(2, 0)) * T::HALF,
-            (x(1, 0) - x(0, 1)) * T::HALF,
-        ]
-    };
+    let n1 = omega_numerator(&c[0][..4], &c[1][..4]);
+    let n2 = omega_numerator(&c[0][..4], &c[2][..4]);
+    let w = n1.map(|v| v * iv);
+    let dw: [T; 3] = core::array::from_fn(|k| (n2[k] - w[k] * m00.d) * iv);
+    let (mut dr, mut ddr) = ([[T::ZERO; 3]; 3], [[T::ZERO; 3]; 3]);
+    if rotation {
+        let sq = |x: Jet<T>| x.mul(x);
+        let r = [
+            [
+                sq(a0).add(sq(a1)).sub(sq(a2)).sub(sq(a3)).mul(s),
+                a1.mul(a2).add(a0.mul(a3)).mul(t),
+                a3.mul(a1).sub(a0.mul(a2)).mul(t),
+            ],
+            [
+                a1.mul(a2).sub(a0.mul(a3)).mul(t),
+                sq(a0).sub(sq(a1)).add(sq(a2)).sub(sq(a3)).mul(s),
+                a2.mul(a3).add(a0.mul(a1)).mul(t),
+            ],
+            [
+                a3.mul(a1).add(a0.mul(a2)).mul(t),
+                a2.mul(a3).sub(a0.mul(a1)).mul(t),
+                sq(a0).sub(sq(a1)).sub(sq(a2)).add(sq(a3)).mul(s),
+            ],
+        ];
+        dr = r.map(|row| row.map(|j| j.d));
+        ddr = r.map(|row| row.map(|j| j.e));
+    }
     let jet = PathJet {
-        w: vee(&dr),
-        dw: vee(&ddr),
+        w,
+        dw,
         dr,
         ddr,
         dp: p.map(|j| j.d),
         ddp: p.map(|j| j.e),
     };
-    let finite = jet
-        .dr
+    // (Without short cuts: the tests are independent, not a chain.)
+    let mut finite = true;
+    for v in [jet.w, jet.dw, jet.dp, jet.ddp]
         .iter()
-        .chain(jet.ddr.iter())
-        .flatten()
-        .chain(jet.dp.iter())
-        .chain(jet.ddp.iter())
-        .all(|v| v.is_finite());
+        .chain(&jet.dr)
+        .chain(&jet.ddr)
+    {
+        finite &= v[0].is_finite() & v[1].is_finite() & v[2].is_finite();
+    }
     finite.then_some(jet)
 }
 
@@ -210,7 +226,8 @@ pub(super) struct Carrier<T> {
 
 impl<T: Real> Carrier<T> {
     /// The path jet at the carrier's own parameter `s` (derivatives in `t`).
-    pub(super) fn jet(&self, s: T) -> Option<PathJet<T>> {
+    /// With `rotation`, `R'` and `R''` too ([`path_jet`]).
+    pub(super) fn jet(&self, s: T, rotation: bool) -> Option<PathJet<T>> {
         let [v, d, dd] = if self.cubic {
             let cubic: [[T; 8]; 4] = core::array::from_fn(|i| self.b[i]);
             bezier_jet(&cubic, s)
@@ -218,7 +235,7 @@ impl<T: Real> Carrier<T> {
             bezier_jet(&self.b, s)
         };
         let is = T::ONE / self.span;
-        path_jet(&[v, d.map(|x| x * is), dd.map(|x| x * is * is)])
+        path_jet(&[v, d.map(|x| x * is), dd.map(|x| x * is * is)], rotation)
     }
 
     /// The carrier's own parameter at the motion's parameter `t`.
@@ -283,5 +300,80 @@ pub(super) fn jet_at<T: Real>(b: &[[T; 8]; 5], span: T, s: T) -> Option<PathJet<
     let is = T::ONE / span;
     let d = d.map(|x| x * is);
     let dd = dd.map(|x| x * is * is);
-    path_jet(&[v, d, dd])
+    path_jet(&[v, d, dd], true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `ω` and `ω'` from the quaternion (`N / D`, `(N(p, p'') - ω D') / D`) are `vee(R' Rᵀ)`
+    /// and `vee(skew(R'' Rᵀ))` of the rotation's own jets, and `ω'` is the derivative of `ω`
+    /// (central differences); without `rotation` the same, with `R'`, `R''` left zero.
+    #[test]
+    fn angular_velocity_and_acceleration_are_those_of_the_rotation() {
+        let (b, span) = (super::super::bounds::PIECE, 0.7);
+        for s in [0.1, 0.35, 0.8] {
+            let j = jet_at(&b, span, s).unwrap();
+            // R itself: eq. (7) at the point.
+            let [c, _, _] = bezier_jet(&b, s);
+            let (p0, p1, p2, p3) = (c[0], c[1], c[2], c[3]);
+            let d = p0 * p0 + p1 * p1 + p2 * p2 + p3 * p3;
+            let r = [
+                [
+                    p0 * p0 + p1 * p1 - p2 * p2 - p3 * p3,
+                    2.0 * (p1 * p2 + p0 * p3),
+                    2.0 * (p3 * p1 - p0 * p2),
+                ],
+                [
+                    2.0 * (p1 * p2 - p0 * p3),
+                    p0 * p0 - p1 * p1 + p2 * p2 - p3 * p3,
+                    2.0 * (p2 * p3 + p0 * p1),
+                ],
+                [
+                    2.0 * (p3 * p1 + p0 * p2),
+                    2.0 * (p2 * p3 - p0 * p1),
+                    p0 * p0 - p1 * p1 - p2 * p2 + p3 * p3,
+                ],
+            ]
+            .map(|row| row.map(|v| v / d));
+            let vee = |m: &[[f64; 3]; 3]| {
+                let x = |i: usize, k: usize| (0..3).map(|l| m[i][l] * r[k][l]).sum::<f64>();
+                [
+                    (x(2, 1) - x(1, 2)) / 2.0,
+                    (x(0, 2) - x(2, 0)) / 2.0,
+                    (x(1, 0) - x(0, 1)) / 2.0,
+                ]
+            };
+            let (w, dw) = (vee(&j.dr), vee(&j.ddr));
+            let h = 1e-5;
+            let (jm, jp) = (
+                jet_at(&b, span, s - h).unwrap(),
+                jet_at(&b, span, s + h).unwrap(),
+            );
+            for k in 0..3 {
+                assert!((j.w[k] - w[k]).abs() < 1e-12, "{:?} {w:?}", j.w);
+                assert!((j.dw[k] - dw[k]).abs() < 1e-11, "{:?} {dw:?}", j.dw);
+                let fd = (jp.w[k] - jm.w[k]) / (2.0 * h * span);
+                assert!(
+                    (j.dw[k] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "{:?} {fd}",
+                    j.dw
+                );
+            }
+            let carrier = Carrier {
+                key: 0,
+                b,
+                cubic: false,
+                a: 0.0,
+                span,
+            };
+            let lean = carrier.jet(s, false).unwrap();
+            assert_eq!(
+                (lean.w, lean.dw, lean.dp, lean.ddp),
+                (j.w, j.dw, j.dp, j.ddp)
+            );
+            assert_eq!((lean.dr, lean.ddr), ([[0.0; 3]; 3], [[0.0; 3]; 3]));
+        }
+    }
 }

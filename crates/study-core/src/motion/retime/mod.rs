@@ -257,6 +257,11 @@ impl<T: Real> RetimeLimits<'_, T> {
         self.speed.is_some() || self.acceleration.is_some()
     }
 
+    /// Whether a limited body point other than the origin needs `R'`, `R''` ([`path_jet`]).
+    fn needs_rotation(&self) -> bool {
+        self.has_points() && !self.points.is_empty()
+    }
+
     /// The limits with the fractions `k = [velocity, acceleration]` of them.
     fn scaled(&self, k: [T; 2]) -> Scaled<T> {
         let inf = T::from_f64(f64::INFINITY);
@@ -542,6 +547,7 @@ fn retime_cached_with<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         motion,
         g: cells_per_piece(motion, limits),
         pieces,
+        rotation: limits.needs_rotation(),
         _t: PhantomData,
     };
     for (k, kn) in knots.iter_mut().enumerate() {
