@@ -180,26 +180,28 @@ impl<T: Real> Node<'_, '_, T> {
         }
         // (From below, to a relative 2^-40: what it returns is admissible; the pairs as
         // scalars, where they fit, for the many steps.)
-        let scalars = self.scalars(l);
-        let ok = |u: T| {
-            match &scalars {
-                Some(p) => p.interval(u),
-                None => self.interval(l, u),
+        let lo = match self.scalars(l) {
+            // The slack of the σ admitted (concave in u: the admissible set is convex).
+            Some(p) => concave_edge(hi, T::from_f64(1.0 / (1u64 << 40) as f64), |u| {
+                p.raw_interval(u).map(|(lo, h)| h - lo.max(-u * brake))
+            }),
+            None => {
+                let ok = |u: T| self.interval(l, u).is_some_and(|(_, hi)| hi >= -u * brake);
+                let mut lo = T::ZERO;
+                for _ in 0..40 {
+                    let mid = (lo + hi) * T::HALF;
+                    if !(mid > lo && mid < hi) {
+                        break;
+                    }
+                    if ok(mid) {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                lo
             }
-            .is_some_and(|(_, hi)| hi >= -u * brake)
         };
-        let mut lo = T::ZERO;
-        for _ in 0..40 {
-            let mid = (lo + hi) * T::HALF;
-            if !(mid > lo && mid < hi) {
-                break;
-            }
-            if ok(mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
         (lo, self.interval(l, lo))
     }
 }
@@ -287,21 +289,80 @@ impl<T: Real> Node<'_, '_, T> {
     }
 }
 
+/// The largest `u` in `[0, hi]` found where `slack(u) ≥ 0`, for a `slack` concave in `u` with
+/// `slack(0) ≥ 0` and `slack(hi) < 0` or undefined (`None`: some limit admits no `σ` at all
+/// there), to a relative `tol` of `hi`: regula falsi with the Illinois rule (the end kept twice
+/// has its slack halved), a bisection where the slack is undefined or 0 at the feasible end. For a concave slack the
+/// chord from a feasible to an infeasible point meets 0 at a feasible point, so what it
+/// returns is always feasible (a lower bound of the edge, as the bisection's was) and it takes
+/// about half the steps of a bisection (the tests: 15 where it takes 32).
+fn concave_edge<T: Real>(hi: T, tol: T, slack: impl Fn(T) -> Option<T>) -> T {
+    let (mut a, mut b) = (T::ZERO, hi);
+    let (mut fa, mut fb) = (slack(a).unwrap_or(T::ZERO).max(T::ZERO), slack(b));
+    let mut kept = 0i8;
+    let width = tol * hi;
+    for _ in 0..60 {
+        if !(b - a > width) {
+            break;
+        }
+        let mid = (a + b) * T::HALF;
+        let x = match fb {
+            // (A slack of 0 at the feasible end, e.g. where the next node must be reached at
+            // rest, gives the chord nothing to go by: bisect.)
+            Some(f) if fa > T::ZERO && fa - f > T::ZERO => {
+                let x = a + fa * ((b - a) / (fa - f));
+                // (Not too near an end: the chord's steps can crawl.)
+                let margin = (b - a) * T::from_f64(1.0 / 64.0);
+                x.max(a + margin).min(b - margin)
+            }
+            _ => mid,
+        };
+        match slack(x) {
+            Some(f) if f >= T::ZERO => {
+                a = x;
+                fa = f;
+                if kept == 1 {
+                    fb = fb.map(|v| v * T::HALF);
+                }
+                kept = 1;
+            }
+            f => {
+                b = x;
+                fb = f;
+                if kept == -1 {
+                    fa *= T::HALF;
+                }
+                kept = -1;
+            }
+        }
+    }
+    a
+}
+
 impl<T: Real> PairScalars<T> {
-    /// [`Node::interval`] from the scalars.
-    fn interval(&self, u: T) -> Option<(T, T)> {
+    /// The bounds of the `σ` admissible at `u` ([`Node::interval`] from the scalars), possibly
+    /// crossed (then none is), `None` where some limit admits no `σ` at all (or `u` exceeds a
+    /// velocity limit).
+    fn raw_interval(&self, u: T) -> Option<(T, T)> {
         let inf = T::from_f64(f64::INFINITY);
         let (mut lo, mut hi) = (-inf, inf);
-        self.p[..self.n]
-            .iter()
-            .all(|q| q.narrow(u, &mut lo, &mut hi))
-            .then_some((lo, hi))
+        for q in &self.p[..self.n] {
+            let (mut l, mut h) = (-inf, inf);
+            if !q.narrow(u, &mut l, &mut h) {
+                return None;
+            }
+            lo = lo.max(l);
+            hi = hi.min(h);
+        }
+        Some((lo, hi))
     }
 
-    /// [`Node::line_interval`] from the scalars: along the line `(u0 + slope σ, σ)` the
-    /// acceleration is `a u0 + (b + slope a) σ`, so `|d|² = |b|² + slope (2 a·b + slope |a|²)`,
-    /// `|c × d|² = u0² |a × b|²` and `c·d = u0 (a·b + slope |a|²)`.
-    fn line_interval(&self, u0: T, slope: T) -> Option<(T, T)> {
+    /// The bounds of the `σ` for which `(u0 + slope σ, σ)` is admissible ([`Node::line_interval`]
+    /// from the scalars, with `|d|²` expanded: along the line the acceleration is
+    /// `a u0 + (b + slope a) σ`, so `|d|² = |b|² + slope (2 a·b + slope |a|²)`,
+    /// `|c × d|² = u0² |a × b|²` and `c·d = u0 (a·b + slope |a|²)`), possibly crossed, `None`
+    /// where some limit admits no `σ` at all.
+    fn raw_line_interval(&self, u0: T, slope: T) -> Option<(T, T)> {
         let (mut lo, mut hi) = line_start(u0, slope);
         for q in &self.p[..self.n] {
             velocity_edge(q.vl, q.bb, u0, slope, &mut lo, &mut hi);
@@ -321,9 +382,6 @@ impl<T: Real> PairScalars<T> {
                     lo = lo.max(mid - half);
                     hi = hi.min(mid + half);
                 }
-            }
-            if !(lo <= hi) {
-                return None;
             }
         }
         Some((lo, hi))
@@ -438,21 +496,30 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
                 cap
             } else {
                 // (The same two nodes many times: their pairs as scalars where they fit.)
-                let fast = node.scalars(&l).zip(next.scalars(&l1));
-                let controllable = |u: T| match &fast {
-                    Some((p, q)) => within(p.interval(u), q.line_interval(u, two_h), u),
-                    None => controllable(u),
-                };
-                let (mut lo, mut hi) = (T::ZERO, cap);
-                for _ in 0..CONTROL_BISECTIONS {
-                    let mid = (lo + hi) * T::HALF;
-                    if controllable(mid) {
-                        lo = mid;
-                    } else {
-                        hi = mid;
+                match node.scalars(&l).zip(next.scalars(&l1)) {
+                    Some((p, q)) => {
+                        concave_edge(cap, T::from_f64(1.0 / (1u64 << 30) as f64), |u| {
+                            match (p.raw_interval(u), q.raw_line_interval(u, two_h)) {
+                                (Some((lo, hi)), Some((a, b))) => {
+                                    Some(hi.min(b).min((k1 - u) / two_h) - lo.max(a))
+                                }
+                                _ => None,
+                            }
+                        })
+                    }
+                    None => {
+                        let (mut lo, mut hi) = (T::ZERO, cap);
+                        for _ in 0..CONTROL_BISECTIONS {
+                            let mid = (lo + hi) * T::HALF;
+                            if controllable(mid) {
+                                lo = mid;
+                            } else {
+                                hi = mid;
+                            }
+                        }
+                        lo
                     }
                 }
-                lo
             }
         };
         same_next = !first && knots[k].ctl == ctl;
@@ -559,4 +626,36 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         return Err(Error::Overflow);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The edge of a concave slack is found from below, to its tolerance and in a few steps:
+    /// a smooth slack, one that is 0 wherever feasible (a node that must be reached at rest),
+    /// and one undefined past the edge (a limit with no `σ` at all).
+    #[test]
+    fn concave_edge_finds_the_edge_from_below() {
+        let tol = 1.0 / (1u64 << 30) as f64;
+        let cases: [(&dyn Fn(f64) -> Option<f64>, f64, usize); 3] = [
+            (&|u: f64| Some(1.0 - u * u), 1.0, 16),
+            (
+                &|u: f64| Some(if u <= 0.3 { 0.0 } else { 0.3 - u }),
+                0.3,
+                40,
+            ),
+            (&|u: f64| (u <= 0.7).then(|| (0.7 - u).sqrt()), 0.7, 40),
+        ];
+        for (slack, edge, most) in cases {
+            let steps = core::cell::Cell::new(0);
+            let got = concave_edge(4.0, tol, |u| {
+                steps.set(steps.get() + 1);
+                slack(u)
+            });
+            assert!(slack(got).is_some_and(|s| s >= 0.0), "{got} not feasible");
+            assert!(got <= edge && edge - got <= 4.0 * tol, "{got} {edge}");
+            assert!(steps.get() <= most, "{} steps", steps.get());
+        }
+    }
 }
