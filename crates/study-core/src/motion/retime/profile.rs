@@ -638,7 +638,8 @@ mod tests {
     #[test]
     fn concave_edge_finds_the_edge_from_below() {
         let tol = 1.0 / (1u64 << 30) as f64;
-        let cases: [(&dyn Fn(f64) -> Option<f64>, f64, usize); 3] = [
+        type Slack<'a> = &'a dyn Fn(f64) -> Option<f64>;
+        let cases: [(Slack, f64, usize); 3] = [
             (&|u: f64| Some(1.0 - u * u), 1.0, 16),
             (
                 &|u: f64| Some(if u <= 0.3 { 0.0 } else { 0.3 - u }),
