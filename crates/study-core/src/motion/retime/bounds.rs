@@ -3,14 +3,15 @@
 //! of the cell certificate ([`super::certify`]).
 //!
 //! # The path (eq. (7) as polynomials)
-//! With the piece's raw curve `c = p + ε d` (a quartic in the piece's parameter), eq. (7) gives
+//! With the carrier's raw curve `c = p + ε d` (a quartic in its parameter, or a cubic: the
+//! cubic construction's segment), eq. (7) gives
 //! the pose as `R = Q / D`, `P = 2 T / D`: `D = |p|²`, the nine entries of `Q` quadratic forms
 //! in `p`, the three of `T` bilinear in `p` and `d` (the vector part of the product of `d` and
 //! `p̄` that the kernel's `translation_part` forms; it is unchanged by the projection onto `M6`,
-//! ERRATA section 4, so the raw curve serves). On `[s0, s1]` all are polynomials of degree 8
-//! whose Bernstein coefficients are exact products of the restricted Bézier points; the `k`-th
-//! derivative of each lies in the convex hull of its `k`-th hodograph's coefficients
-//! (`8!/(8-k)! Δ^k`), so their largest norms bound `|D^(k)|`, `‖Q^(k)‖_F`, `|T^(k)|`, and the
+//! ERRATA section 4, so the raw curve serves). On `[s0, s1]` all are polynomials of degree
+//! `n = 8` (a cubic's: 6) whose Bernstein coefficients are exact products of the restricted
+//! Bézier points; the `k`-th derivative of each lies in the convex hull of its `k`-th
+//! hodograph's coefficients (`n!/(n-k)! Δ^k`), so their largest norms bound `|D^(k)|`, `‖Q^(k)‖_F`, `|T^(k)|`, and the
 //! smallest coefficient of `D` bounds `D` from below. Leibniz's rule on `D R = Q` gives
 //! `R^(k) = (Q^(k) - Σ_{j≥1} C(k, j) D^(j) R^(k-j)) / D`, so
 //! `r_k = (q_k + Σ C(k, j) δ_j r_{k-j}) / D_min` bounds `‖R^(k)‖_F` (`r_0 = √3`: `R` is a
@@ -20,11 +21,11 @@
 //! coarse: the triangle inequality at every step of Leibniz's rule loses the cancellations of
 //! a quotient whose denominator varies, and on the fast-turning pieces of Algorithm 1 they
 //! exceed the true third and fourth derivatives 5 to 500 times. They are cheap, and serve for
-//! a whole piece (where the cubic construction's cells settle with them).
+//! a whole carrier (where the cubic construction's cells settle with them).
 //!
 //! # Tight bounds on a part
 //! [`super::taylor`] splits off the Taylor polynomial of the part's middle and applies the
-//! coarse rule to the remainder only.
+//! coarse rule to the remainder only (a cubic's numerators raised to degree 8 first).
 //!
 //! Rounding is paid for as in the quality gate's certificate: every Bernstein coefficient
 //! carries an absolute allowance of `ROUNDING ε` times the sizes of the products it is made of

@@ -36,10 +36,14 @@
 //! speed), the *controllable* bound `K_k` of every node: the largest `u_k` (up to its cap)
 //! from which some admissible `σ` leads to a `u_{k+1}` in `[0, K_{k+1}]`. These `u_k` form
 //! an interval `[0, K_k]` (the projection of a convex set that holds `(0, 0)`), so `K_k` is
-//! the cap where the cap is controllable and else found by bisection (from below: what it
-//! returns is controllable). Forward, from the start condition, the largest `u_{k+1} ≤
-//! K_{k+1}` (a line through the convex admissible set of the next node, met in closed form:
-//! every limit is a quadratic inequality in `σ` along the line). Such a `σ` exists at every
+//! the cap where the cap is controllable and else the edge of that interval: the slack of the
+//! admissible `σ` (least upper bound less greatest lower bound) is concave in `u`, and regula
+//! falsi from below finds its edge (what it returns is controllable). Where the cap is
+//! controllable the pass also notes whether the `σ` that reaches `K_{k+1}` exactly is
+//! admissible. Forward, from the start condition, the largest `u_{k+1} ≤ K_{k+1}` (a line
+//! through the convex admissible set of the next node, met in closed form: every limit is a
+//! quadratic inequality in `σ` along the line; taken from the backward pass's note where the
+//! step starts at the cap). Such a `σ` exists at every
 //! step, so the profile never has to leave the admissible region at a node: the passes of
 //! the phase plane taken the other way round (forward the largest reachable `u`, then
 //! backward) can end on the boundary of the admissible region where the next cell admits no
@@ -91,20 +95,25 @@
 //! [`retime`]) computes them once a node into caller storage ([`NodeJets`], about 0.5 KB a
 //! node in f64) and the certificate of a cell takes those of its ends; [`retime_into`] (no
 //! such storage) computes them at every pass, to the same law. After the first round a pass
-//! of the profile computes again only the steps whose inputs a repair changed. The
-//! certificate costs a few polynomial products a part; a piece's numerators of eq. (7) and
-//! their coarse bounds are computed once, for the first cell of the piece that does not fail
-//! at its ends, and a part computes its own (tight) path bounds only where the law's hull
-//! leaves room for them. Most cells of the cubic construction settle at their first part;
-//! Algorithm 1's fast-turning pieces need about five. The certificates of a round do not
-//! depend on each other: with the feature `std`, [`retime_on_threads`] (which
-//! [`MotionSpline::retime`](crate::MotionSpline::retime) uses) computes them on all cores and
-//! applies the repairs in the order of the cells, so the law is the same bit for bit.
-//! Retiming the benchmark's 1,001-pose motion took about 12 ms on one thread for the cubic
-//! construction (27 times its construction; 9 ms on two cores) and about 57 ms for
-//! Algorithm 1 (38 times; 39 ms on two cores); BENCHMARKS.md, "Session 6". The certificate of
-//! a cell uses about 15 KB of stack in f64 (a fixed stack of 18 parts, their ends kept once;
-//! read from the release build's frame sizes).
+//! of the profile computes again only the steps whose inputs a repair changed.
+//!
+//! The path is evaluated on its *carrier* (`retime/jet.rs`): the curve its Bézier piece lies
+//! on, the whole segment for the cubic construction (its two pieces are the halves of one
+//! cubic: jets by de Casteljau at degree 3, numerators of eq. (7) of degree 6) and the piece
+//! itself for Algorithm 1. A carrier's numerators and their coarse bounds are computed once,
+//! for the first of its cells that does not fail at its ends. A part of a cell is tried first
+//! with the bound of its corners (`retime/part.rs`: no polynomial of the law), then with the
+//! hull of the law's polynomials, and computes its own (tight) path bounds only where the
+//! law's hull leaves room for them. Nearly every cell of the cubic construction settles at its
+//! corners as one part; Algorithm 1's fast-turning pieces need about five parts. The
+//! certificates of a round do not depend on each other: with the feature `std`,
+//! [`retime_on_threads`] (which [`MotionSpline::retime`](crate::MotionSpline::retime) uses)
+//! computes them on all cores and applies the repairs in the order of the cells, so the law is
+//! the same bit for bit. Retiming the benchmark's 1,001-pose motion took about 6 ms on one
+//! thread for the cubic construction (14 times its construction; 4 ms on two cores) and about
+//! 53 ms for Algorithm 1 (34 times; 32 ms on two cores); BENCHMARKS.md, "Session 7". The
+//! certificate of a cell uses about 14 KB of stack in f64 (a fixed stack of 18 parts, their
+//! ends kept once; read from the release build's frame sizes).
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
