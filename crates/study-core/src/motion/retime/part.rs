@@ -183,19 +183,24 @@ pub(super) fn part_range<T: Real>(
 /// part at a velocity limit, or far from the acceleration limits), the law's polynomials of
 /// degree 13 are not formed.
 pub(super) fn vertex_bound<T: Real>(
-    (j0, j1): (&PathJet<T>, &PathJet<T>),
+    ends: (&PathJet<T>, &PathJet<T>),
     range: &PartRange<T>,
     pv: &PartVelocity<T>,
     inv: &Inv<T>,
     limits: &RetimeLimits<'_, T>,
     law_allow: &[T; 3],
 ) -> [T; 4] {
-    let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
-    let (av, as_) = (law_allow[1], law_allow[2]);
-    let au = T::TWO * range.sup_v * av;
     let (u_lo, u_hi) = (range.v_lo * range.v_lo, range.sup_u);
-    let big = |x: &[T; 3], y: &[T; 3]| dot(x, x).max(dot(y, y)).sqrt();
-    let corners = |a: (&[T; 3], &[T; 3]), b: (&[T; 3], &[T; 3])| {
+    let velocity = |b0: &[T; 3], b1: &[T; 3]| {
+        let (n0, n1) = (dot(b0, b0).sqrt(), dot(b1, b1).sqrt());
+        let dn = n1 - n0;
+        let mut m = T::ZERO;
+        for (v, lv) in pv.v.iter().zip(pv.lv.iter()) {
+            m = m.max(n0 * *v + dn * *lv);
+        }
+        m
+    };
+    let acceleration = |a: (&[T; 3], &[T; 3]), b: (&[T; 3], &[T; 3])| {
         let mut m = T::ZERO;
         for (a, b) in [(a.0, b.0), (a.1, b.1)] {
             for u in [u_lo, u_hi] {
@@ -209,36 +214,48 @@ pub(super) fn vertex_bound<T: Real>(
         }
         m.sqrt()
     };
-    // (The rounding of the scalar coefficients is that of the vector ones of hull_velocity.)
-    let velocity = |b0: &[T; 3], b1: &[T; 3]| {
-        let (n0, n1) = (dot(b0, b0).sqrt(), dot(b1, b1).sqrt());
-        let dn = n1 - n0;
-        let mut m = T::ZERO;
-        for (v, lv) in pv.v.iter().zip(pv.lv.iter()) {
-            m = m.max(n0 * *v + dn * *lv);
-        }
-        (m * grow + n0.max(n1) * av) * grow
+    pair_ratios(ends, range, inv, limits, law_allow, velocity, acceleration)
+}
+
+/// The four ratios on a part with ends `(j0, j1)` over the limited pairs (the angular one and
+/// every limited point's), from bounds of a chord's velocity `velocity(b0, b1)` and
+/// acceleration `acceleration((a0, a1), (b0, b1))` (of the law as computed): with the
+/// rounding of the points (`POINT_ROUNDING`) and the law's allowances (`ṡ` and `σ` off by
+/// theirs, `u` by `2 sup ṡ` that of `ṡ`).
+fn pair_ratios<T: Real>(
+    (j0, j1): (&PathJet<T>, &PathJet<T>),
+    range: &PartRange<T>,
+    inv: &Inv<T>,
+    limits: &RetimeLimits<'_, T>,
+    law_allow: &[T; 3],
+    velocity: impl Fn(&[T; 3], &[T; 3]) -> T,
+    acceleration: impl Fn((&[T; 3], &[T; 3]), (&[T; 3], &[T; 3])) -> T,
+) -> [T; 4] {
+    let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
+    let (av, as_) = (law_allow[1], law_allow[2]);
+    let au = T::TWO * range.sup_v * av;
+    // (One root: the root of the larger square is the larger root.)
+    let big = |x: &[T; 3], y: &[T; 3]| dot(x, x).max(dot(y, y)).sqrt();
+    let vel = |b0: &[T; 3], b1: &[T; 3]| velocity(b0, b1) * grow + big(b0, b1) * av;
+    let acc = |a0: &[T; 3], a1: &[T; 3], b0: &[T; 3], b1: &[T; 3]| {
+        acceleration((a0, a1), (b0, b1)) * grow + big(a0, a1) * au + big(b0, b1) * as_
     };
     let mut out = [T::ZERO; 4];
     if inv.l[0] > T::ZERO {
-        out[0] = velocity(&j0.w, &j1.w) * inv.l[0];
+        out[0] = vel(&j0.w, &j1.w) * inv.l[0];
     }
     if inv.l[1] > T::ZERO {
-        let h = corners((&j0.dw, &j1.dw), (&j0.w, &j1.w)) * grow;
-        let e = big(&j0.dw, &j1.dw) * au + big(&j0.w, &j1.w) * as_;
-        out[1] = (h + e) * inv.l[1];
+        out[1] = acc(&j0.dw, &j1.dw, &j0.w, &j1.w) * inv.l[1];
     }
     if limits.has_points() && (inv.l[2] > T::ZERO || inv.l[3] > T::ZERO) {
         let mut each = |x: &[T; 3]| {
             let (b0, a0) = j0.point(x);
             let (b1, a1) = j1.point(x);
             if inv.l[2] > T::ZERO {
-                out[2] = out[2].max(velocity(&b0, &b1) * inv.l[2]);
+                out[2] = out[2].max(vel(&b0, &b1) * inv.l[2]);
             }
             if inv.l[3] > T::ZERO {
-                let h = corners((&a0, &a1), (&b0, &b1)) * grow;
-                let e = big(&a0, &a1) * au + big(&b0, &b1) * as_;
-                out[3] = out[3].max((h + e) * inv.l[3]);
+                out[3] = out[3].max(acc(&a0, &a1, &b0, &b1) * inv.l[3]);
             }
         };
         if limits.points.is_empty() {
@@ -286,51 +303,22 @@ fn hull_acceleration<T: Real>(pl: &PartLaw<T>, a: (&[T; 3], &[T; 3]), b: (&[T; 3
 /// with their rounding allowances. A part whose hull part alone exceeds a limit cannot be
 /// accepted with any path bounds: it is halved without computing its own.
 pub(super) fn hull_bound<T: Real>(
-    (j0, j1): (&PathJet<T>, &PathJet<T>),
+    ends: (&PathJet<T>, &PathJet<T>),
     pl: &PartLaw<T>,
     range: &PartRange<T>,
     inv: &Inv<T>,
     limits: &RetimeLimits<'_, T>,
     law_allow: &[T; 3],
 ) -> [T; 4] {
-    let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
-    // The law's rounding: ṡ and σ off by their allowances, u by 2 sup ṡ that of ṡ.
-    let (av, as_) = (law_allow[1], law_allow[2]);
-    let au = T::TWO * range.sup_v * av;
-    // (One root: the root of the larger square is the larger root.)
-    let big = |x: &[T; 3], y: &[T; 3]| dot(x, x).max(dot(y, y)).sqrt();
-    let mut out = [T::ZERO; 4];
-    if inv.l[0] > T::ZERO {
-        let h = hull_velocity(pl, &j0.w, &j1.w) * grow;
-        out[0] = (h + big(&j0.w, &j1.w) * av) * inv.l[0];
-    }
-    if inv.l[1] > T::ZERO {
-        let h = hull_acceleration(pl, (&j0.dw, &j1.dw), (&j0.w, &j1.w)) * grow;
-        let e = big(&j0.dw, &j1.dw) * au + big(&j0.w, &j1.w) * as_;
-        out[1] = (h + e) * inv.l[1];
-    }
-    if limits.has_points() && (inv.l[2] > T::ZERO || inv.l[3] > T::ZERO) {
-        let mut each = |x: &[T; 3]| {
-            let (b0, a0) = j0.point(x);
-            let (b1, a1) = j1.point(x);
-            if inv.l[2] > T::ZERO {
-                let h = hull_velocity(pl, &b0, &b1) * grow;
-                out[2] = out[2].max((h + big(&b0, &b1) * av) * inv.l[2]);
-            }
-            if inv.l[3] > T::ZERO {
-                let h = hull_acceleration(pl, (&a0, &a1), (&b0, &b1)) * grow;
-                let e = big(&a0, &a1) * au + big(&b0, &b1) * as_;
-                out[3] = out[3].max((h + e) * inv.l[3]);
-            }
-        };
-        if limits.points.is_empty() {
-            each(&[T::ZERO; 3]);
-        }
-        for x in limits.points {
-            each(x);
-        }
-    }
-    out
+    pair_ratios(
+        ends,
+        range,
+        inv,
+        limits,
+        law_allow,
+        |b0, b1| hull_velocity(pl, b0, b1),
+        |a, b| hull_acceleration(pl, a, b),
+    )
 }
 
 /// The bounds of the four ratios on a part with law `pl`: its [`hull_bound`] `hull` plus the
