@@ -4,7 +4,7 @@
 
 use super::*;
 
-/// One side of a node: the local parameter in its piece and the path's jet there.
+/// One side of a node: the local parameter in its piece's carrier and the path's jet there.
 pub(super) type Side<T> = Option<(T, PathJet<T>)>;
 
 /// The path's second-order jets at one node of a retiming's grid (both one-sided jets at a
@@ -14,7 +14,7 @@ pub(super) type Side<T> = Option<(T, PathJet<T>)>;
 /// [`NodeJets::placeholder`]; its content is working data of one retiming.
 #[derive(Clone, Copy, Debug)]
 pub struct NodeJets<T> {
-    /// Each side's local parameter in its piece and its jet there.
+    /// Each side's local parameter in its piece's carrier and its jet there.
     sides: [Side<T>; 2],
     /// Side 1 is side 0's jet (the node is not a joint of two curves).
     shared: bool,
@@ -44,7 +44,7 @@ impl<T: Real> NodeJets<T> {
         &mut self,
         grid: &Grid<'_, T, M>,
         k: usize,
-        memo: &mut PieceMemo<T>,
+        memo: &mut CarrierMemo<T>,
     ) -> bool {
         grid.sides(k, memo, self).is_ok()
     }
@@ -115,15 +115,15 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     }
 
     /// The path's jets at node `k` (both sides at a joint of pieces), each with the local
-    /// parameter in its piece it was computed at: that of the node's time `t_k`, as the
-    /// certificate of a cell ending there computes it (so that it can take these jets).
+    /// parameter in its piece's carrier it was computed at: that of the node's time `t_k`, as
+    /// the certificate of a cell ending there computes it (so that it can take these jets).
     ///
-    /// `memo` holds the Bézier points of the pieces last used (a pass visits the nodes in
-    /// order: each piece's points are computed once a pass).
+    /// `memo` holds the carriers last used (a pass visits the nodes in order: each carrier is
+    /// made once a pass).
     pub(super) fn sides(
         &self,
         k: usize,
-        memo: &mut PieceMemo<T>,
+        memo: &mut CarrierMemo<T>,
         out: &mut NodeJets<T>,
     ) -> Result<()> {
         let (q, j) = (k / self.g, k % self.g);
@@ -158,13 +158,12 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         Ok(())
     }
 
-    /// Cell `k` of the law `knots` for its certificate (the Bézier points of its piece from
-    /// `memo`).
+    /// Cell `k` of the law `knots` for its certificate (its piece's carrier from `memo`).
     pub(super) fn cell<'a>(
         &self,
         k: usize,
         knots: &'a [TimeKnot<T>],
-        memo: &'a mut PieceMemo<T>,
+        memo: &'a mut CarrierMemo<T>,
     ) -> CellData<'a, T> {
         let q = (k / self.g).min(self.pieces - 1);
         CellData {
@@ -186,13 +185,13 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
 
 /// The two carriers last asked for (a joint's node needs both of its pieces'), computed when
 /// first asked for.
-pub(super) struct PieceMemo<T> {
+pub(super) struct CarrierMemo<T> {
     carriers: [Carrier<T>; 2],
     /// The entry to replace next.
     next: usize,
 }
 
-impl<T: Real> PieceMemo<T> {
+impl<T: Real> CarrierMemo<T> {
     pub(super) fn new() -> Self {
         let empty = || Carrier {
             key: usize::MAX,
@@ -235,7 +234,7 @@ pub(super) struct Nodes<'c, 'p, T> {
     slots: [(usize, NodeJets<T>); 2],
     points: &'p [[T; 3]],
     use_points: bool,
-    memo: PieceMemo<T>,
+    memo: CarrierMemo<T>,
 }
 
 impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
@@ -246,7 +245,7 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
             slots: [(usize::MAX, NodeJets::placeholder()); 2],
             points: lim.points,
             use_points: lim.has_points(),
-            memo: PieceMemo::new(),
+            memo: CarrierMemo::new(),
         }
     }
 

@@ -47,7 +47,7 @@ fn same_law<T: Real>(k: &TimeKnot<T>) -> bool {
 pub(super) struct Certifier<T> {
     piece: PieceCache<T>,
     piece_q: usize,
-    memo: PieceMemo<T>,
+    memo: CarrierMemo<T>,
 }
 
 impl<T: Real> Certifier<T> {
@@ -55,7 +55,7 @@ impl<T: Real> Certifier<T> {
         Self {
             piece: PieceCache::empty(),
             piece_q: usize::MAX,
-            memo: PieceMemo::new(),
+            memo: CarrierMemo::new(),
         }
     }
 

@@ -91,7 +91,7 @@ fn prepare_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
     let run = RUN.div_ceil(grid.g) * grid.g;
     let queue = Mutex::new(knots.chunks_mut(run).zip(jets.chunks_mut(run)).enumerate());
     let work = || {
-        let mut memo = PieceMemo::new();
+        let mut memo = CarrierMemo::new();
         loop {
             let next = queue.lock().map(|mut q| q.next());
             let Ok(Some((i, (kn, js)))) = next else { break };
