@@ -156,6 +156,34 @@ fn dense_samples_never_exceed_a_limit() {
     }
 }
 
+/// Four limited body points at joints are ten pairs a node, more than the profile takes as
+/// scalars: its edges are then searched on the vectors (feasible or not, by bisection; the
+/// Algorithm 1 motions' caps here). The law is the one of a single point (the same
+/// constraints, four times) to rounding, and holds on dense samples.
+#[test]
+fn many_limited_points_give_the_law_of_one() {
+    let x = [0.1, -0.05, 0.2];
+    let one = [x];
+    let four = [x; 4];
+    for (name, m) in corpus() {
+        let lim1 = RetimeLimits {
+            points: &one,
+            ..robot_limits()
+        };
+        let lim4 = RetimeLimits {
+            points: &four,
+            ..robot_limits()
+        };
+        let (r1, r4) = (m.retime(&lim1).unwrap(), m.retime(&lim4).unwrap());
+        let rel = (r4.duration() / r1.duration() - 1.0).abs();
+        assert!(rel < 1e-6, "{name}: {} vs {}", r4.duration(), r1.duration());
+        let per_piece = if cfg!(debug_assertions) { 64 } else { 1024 };
+        for w in dense_ratios(&r4, &lim4, per_piece) {
+            assert!(w <= 1.0 + 1e-9, "{name}: {w}");
+        }
+    }
+}
+
 #[test]
 fn the_same_poses_in_the_same_order() {
     let lim = robot_limits();

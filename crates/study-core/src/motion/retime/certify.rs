@@ -97,8 +97,7 @@ fn jet_of<'h, T: Real>(
 ) -> Result<([T; 3], &'h PathJet<T>)> {
     let law = hermite(cell.k0, cell.k1, theta);
     let s = cell.carrier.local(law[0]);
-    if let Some((hs, jet)) = hint.filter(|(hs, _)| *hs == s) {
-        let _ = hs;
+    if let Some((_, jet)) = hint.filter(|(hs, _)| *hs == s) {
         return Ok((law, jet));
     }
     let jet = cell

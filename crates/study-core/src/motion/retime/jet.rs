@@ -93,8 +93,8 @@ pub(super) fn bezier_jet<T: Real, const P: usize>(b: &[[T; 8]; P], s: T) -> [[T;
 }
 
 /// The numerator `N = 2 (p'_0 p_v - p_0 p'_v + p_v × p'_v)` of the spatial angular velocity
-/// `ω = N / |p|²` of eq. (7) in the kernel's order of the coordinates (a test of
-/// [`super::bounds`] checks it against `vee(R' Rᵀ)`), bilinear in `p` and `p'`.
+/// `ω = N / |p|²` of eq. (7) in the kernel's order of the coordinates (the test below checks
+/// it against `vee(R' Rᵀ)`), bilinear in `p` and `p'`.
 #[inline(always)]
 pub(super) fn omega_numerator<T: Real>(p: &[T], dp: &[T]) -> [T; 3] {
     let two = T::TWO;
@@ -206,10 +206,11 @@ pub(super) fn piece_of<T: Real, M: MotionCurve<T> + ?Sized>(
     (p.bezier_points(), p.start, p.end)
 }
 
-/// The polynomial curve that Bézier piece `q` of a motion lies on, for the numerators of
-/// eq. (7) the certificate bounds ([`super::bounds`]): the whole segment for the cubic
-/// construction (its two pieces are the halves of one cubic, [`Segment::set_cubic`]), else the
-/// piece itself. The numerators are then computed once a carrier, not once a piece.
+/// The polynomial curve that Bézier piece `q` of a motion lies on, on which a retiming
+/// evaluates its jets and whose numerators of eq. (7) the certificate bounds
+/// ([`super::bounds`]): the whole segment for the cubic construction (its two pieces are the
+/// halves of one cubic, [`Segment::set_cubic`]), else the piece itself. The numerators are
+/// then computed once a carrier, not once a piece.
 ///
 /// [`Segment::set_cubic`]: crate::Segment
 pub(super) struct Carrier<T> {

@@ -180,27 +180,14 @@ impl<T: Real> Node<'_, '_, T> {
         }
         // (From below, to a relative 2^-40: what it returns is admissible; the pairs as
         // scalars, where they fit, for the many steps.)
+        let tol = T::from_f64(1.0 / (1u64 << 40) as f64);
         let lo = match self.scalars(l) {
             // The slack of the σ admitted (concave in u: the admissible set is convex).
-            Some(p) => concave_edge(hi, T::from_f64(1.0 / (1u64 << 40) as f64), |u| {
+            Some(p) => concave_edge(hi, tol, |u| {
                 p.raw_interval(u).map(|(lo, h)| h - lo.max(-u * brake))
             }),
-            None => {
-                let ok = |u: T| self.interval(l, u).is_some_and(|(_, hi)| hi >= -u * brake);
-                let mut lo = T::ZERO;
-                for _ in 0..40 {
-                    let mid = (lo + hi) * T::HALF;
-                    if !(mid > lo && mid < hi) {
-                        break;
-                    }
-                    if ok(mid) {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                lo
-            }
+            // (Only whether u is admissible: the search bisects.)
+            None => concave_edge(hi, tol, |u| ok(u).map(|_| T::ZERO)),
         };
         (lo, self.interval(l, lo))
     }
@@ -292,10 +279,11 @@ impl<T: Real> Node<'_, '_, T> {
 /// The largest `u` in `[0, hi]` found where `slack(u) ≥ 0`, for a `slack` concave in `u` with
 /// `slack(0) ≥ 0` and `slack(hi) < 0` or undefined (`None`: some limit admits no `σ` at all
 /// there), to a relative `tol` of `hi`: regula falsi with the Illinois rule (the end kept twice
-/// has its slack halved), a bisection where the slack is undefined or 0 at the feasible end. For a concave slack the
-/// chord from a feasible to an infeasible point meets 0 at a feasible point, so what it
-/// returns is always feasible (a lower bound of the edge, as the bisection's was) and it takes
-/// about half the steps of a bisection (the tests: 15 where it takes 32).
+/// has its slack halved), a bisection where the slack is undefined or 0 at the feasible end
+/// (a slack that is only `Some(0)` or `None`, feasible or not, is searched by bisection). For
+/// a concave slack the chord from a feasible to an infeasible point meets 0 at a feasible
+/// point, so what it returns is always feasible (a lower bound of the edge) and it takes about
+/// half the steps of a bisection (the tests: 15 where it takes 32).
 fn concave_edge<T: Real>(hi: T, tol: T, slack: impl Fn(T) -> Option<T>) -> T {
     let (mut a, mut b) = (T::ZERO, hi);
     let (mut fa, mut fb) = (slack(a).unwrap_or(T::ZERO).max(T::ZERO), slack(b));
@@ -434,9 +422,8 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
 ) -> Result<()> {
     let n = knots.len();
     let changed = |k: &TimeKnot<T>| first || k.proposal != [T::ONE; 2];
-    /// Bisections of a controllable bound not at the node's cap (a relative precision of
-    /// `2^-30`).
-    const CONTROL_BISECTIONS: usize = 30;
+    // The relative precision of a controllable bound not at the node's cap (`2^-30`).
+    let control_tol = T::from_f64(1.0 / (1u64 << 30) as f64);
     let own = |b: Boundary| match b {
         Boundary::Rest => T::ZERO,
         Boundary::OwnSpeed => T::ONE,
@@ -497,28 +484,16 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             } else {
                 // (The same two nodes many times: their pairs as scalars where they fit.)
                 match node.scalars(&l).zip(next.scalars(&l1)) {
-                    Some((p, q)) => {
-                        concave_edge(cap, T::from_f64(1.0 / (1u64 << 30) as f64), |u| {
-                            match (p.raw_interval(u), q.raw_line_interval(u, two_h)) {
-                                (Some((lo, hi)), Some((a, b))) => {
-                                    Some(hi.min(b).min((k1 - u) / two_h) - lo.max(a))
-                                }
-                                _ => None,
+                    Some((p, q)) => concave_edge(cap, control_tol, |u| {
+                        match (p.raw_interval(u), q.raw_line_interval(u, two_h)) {
+                            (Some((lo, hi)), Some((a, b))) => {
+                                Some(hi.min(b).min((k1 - u) / two_h) - lo.max(a))
                             }
-                        })
-                    }
-                    None => {
-                        let (mut lo, mut hi) = (T::ZERO, cap);
-                        for _ in 0..CONTROL_BISECTIONS {
-                            let mid = (lo + hi) * T::HALF;
-                            if controllable(mid) {
-                                lo = mid;
-                            } else {
-                                hi = mid;
-                            }
+                            _ => None,
                         }
-                        lo
-                    }
+                    }),
+                    // (Only whether u is controllable: the search bisects.)
+                    None => concave_edge(cap, control_tol, |u| controllable(u).then_some(T::ZERO)),
                 }
             }
         };
@@ -634,12 +609,13 @@ mod tests {
 
     /// The edge of a concave slack is found from below, to its tolerance and in a few steps:
     /// a smooth slack, one that is 0 wherever feasible (a node that must be reached at rest),
-    /// and one undefined past the edge (a limit with no `σ` at all).
+    /// one undefined past the edge (a limit with no `σ` at all), and one that only tells
+    /// feasible from not.
     #[test]
     fn concave_edge_finds_the_edge_from_below() {
         let tol = 1.0 / (1u64 << 30) as f64;
         type Slack<'a> = &'a dyn Fn(f64) -> Option<f64>;
-        let cases: [(Slack, f64, usize); 3] = [
+        let cases: [(Slack, f64, usize); 4] = [
             (&|u: f64| Some(1.0 - u * u), 1.0, 16),
             (
                 &|u: f64| Some(if u <= 0.3 { 0.0 } else { 0.3 - u }),
@@ -647,6 +623,8 @@ mod tests {
                 40,
             ),
             (&|u: f64| (u <= 0.7).then(|| (0.7 - u).sqrt()), 0.7, 40),
+            // Only whether u is feasible (the nodes' pairs as vectors).
+            (&|u: f64| (u <= 0.55).then_some(0.0), 0.55, 40),
         ];
         for (slack, edge, most) in cases {
             let steps = core::cell::Cell::new(0);
