@@ -121,6 +121,9 @@ fn max_norms<T: Real>(c: &[[T; 16]]) -> [T; 4] {
 pub(super) struct PiecePolys<T> {
     /// The numerators' degree: 8 for a quartic piece, 6 for a cubic.
     pub(super) degree: usize,
+    /// Whether `Q` is computed (else its entries are 0): what a body point other than the
+    /// origin needs. The bounds of `ω` then also take the smaller of two.
+    pub(super) rotation: bool,
     pub(super) hod: [[[T; 16]; 9]; 5],
     pub(super) allow: [[T; 2]; 5],
     /// The largest norms of each order's coefficients (`D`, `Q`, `T`, `N`).
@@ -131,15 +134,22 @@ pub(super) struct PiecePolys<T> {
 #[cfg(test)]
 pub(super) fn piece_polys<T: Real>(b: &[[T; 8]; 5]) -> PiecePolys<T> {
     let mut out = PiecePolys::empty();
-    fill_piece_polys(b, &mut out);
+    fill_piece_polys(b, true, &mut out);
     out
 }
 
 impl<T: Real> PiecePolys<T> {
+    /// Whether the numerators serve the body points `points` (`Q` is there, or they are all
+    /// the origin).
+    pub(super) fn covers(&self, points: &[[T; 3]]) -> bool {
+        self.rotation || points.iter().all(|p| p.iter().all(|v| *v == T::ZERO))
+    }
+
     /// Zeros, to be filled by [`fill_piece_polys`].
     pub(super) fn empty() -> Self {
         Self {
             degree: 8,
+            rotation: true,
             hod: [[[T::ZERO; 16]; 9]; 5],
             allow: [[T::ZERO; 2]; 5],
             sizes: [[T::ZERO; 4]; 5],
@@ -149,13 +159,18 @@ impl<T: Real> PiecePolys<T> {
 
 /// [`PiecePolys`] of the curve with the `P` Bézier points `b` (a quartic, `P = 5`: numerators
 /// of degree 8; a cubic, `P = 4`: of degree 6), written into `out` (in place: they are a few
-/// kilobytes).
-pub(super) fn fill_piece_polys<T: Real, const P: usize>(b: &[[T; 8]; P], out: &mut PiecePolys<T>) {
+/// kilobytes); `Q` only with `rotation` (the other numerators are the same either way).
+pub(super) fn fill_piece_polys<T: Real, const P: usize>(
+    b: &[[T; 8]; P],
+    rotation: bool,
+    out: &mut PiecePolys<T>,
+) {
     // (P is 4 or 5: the weights' tables are chosen at compile time.)
     let (m, n) = (P - 1, 2 * (P - 1));
     let wpp = |i: usize, j: usize| if P == 5 { W44[i][j] } else { W33[i][j] };
     let wph = |i: usize, j: usize| if P == 5 { W43[i][j] } else { W32[i][j] };
     out.degree = n;
+    out.rotation = rotation;
     let c = &mut out.hod[0];
     *c = [[T::ZERO; 16]; 9];
     let two = T::TWO;
@@ -184,8 +199,20 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(b: &[[T; 8]; P], out: &m
         for j in 0..P {
             let (x, y) = (&b[i], &b[j]);
             let w = T::from_f64(wpp(i, j));
-            let v: [T; 13] = [
-                x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3],
+            let row = &mut c[i + j];
+            row[0] += w * (x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3]);
+            let t: [T; 3] = [
+                (x[1] * y[4] - x[0] * y[5]) + (x[2] * y[7] - x[3] * y[6]),
+                (x[2] * y[4] - x[0] * y[6]) + (x[3] * y[5] - x[1] * y[7]),
+                (x[3] * y[4] - x[0] * y[7]) + (x[1] * y[6] - x[2] * y[5]),
+            ];
+            for (o, v) in row[10..13].iter_mut().zip(t) {
+                *o += w * v;
+            }
+            if !rotation {
+                continue;
+            }
+            let q: [T; 9] = [
                 x[0] * y[0] + x[1] * y[1] - x[2] * y[2] - x[3] * y[3],
                 two * (x[1] * y[2] + x[0] * y[3]),
                 two * (x[3] * y[1] - x[0] * y[2]),
@@ -195,11 +222,8 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(b: &[[T; 8]; P], out: &m
                 two * (x[3] * y[1] + x[0] * y[2]),
                 two * (x[2] * y[3] - x[0] * y[1]),
                 x[0] * y[0] - x[1] * y[1] - x[2] * y[2] + x[3] * y[3],
-                (x[1] * y[4] - x[0] * y[5]) + (x[2] * y[7] - x[3] * y[6]),
-                (x[2] * y[4] - x[0] * y[6]) + (x[3] * y[5] - x[1] * y[7]),
-                (x[3] * y[4] - x[0] * y[7]) + (x[1] * y[6] - x[2] * y[5]),
             ];
-            for (o, v) in c[i + j].iter_mut().zip(v) {
+            for (o, v) in row[1..10].iter_mut().zip(q) {
                 *o += w * v;
             }
         }
@@ -224,8 +248,10 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(b: &[[T; 8]; P], out: &m
         for k in 0..3 {
             ci[10 + k] -= half_pc[k] * ci[0];
         }
-        for k in 0..9 {
-            ci[1 + k] -= r_c[k] * ci[0];
+        if rotation {
+            for k in 0..9 {
+                ci[1 + k] -= r_c[k] * ci[0];
+            }
         }
     }
     let (pp, dd) = piece_sizes(b);
@@ -289,6 +315,9 @@ pub(super) fn leibniz_path_bounds<T: Real>(
     points: &[[T; 3]],
     origin: bool,
 ) -> Option<PathBounds<T>> {
+    if !polys.covers(points) {
+        return None;
+    }
     let unit = T::ONE / span;
     // Restriction rounds too: a few ε of the coefficients' own size.
     let tiny = T::EPSILON * T::from_f64(32.0);
@@ -403,7 +432,11 @@ pub(super) fn leibniz_path_bounds<T: Real>(
             sn += T::from_f64(BIN[k][j]) * delta[j] * wn[k - j];
         }
         wn[k] = sn / d_min;
-        w[k] = (s * T::HALF.sqrt()).min(wn[k]) * grow;
+        w[k] = if polys.rotation {
+            (s * T::HALF.sqrt()).min(wn[k])
+        } else {
+            wn[k]
+        } * grow;
     }
     let ok = x.iter().chain(w.iter()).all(|v| v.is_finite());
     ok.then_some(PathBounds { w, x })
@@ -565,8 +598,8 @@ mod tests {
         let cubic: [[f64; 8]; 4] = core::array::from_fn(|i| PIECE[i]);
         let quartic = crate::geometry::bezier::elevate_cubic(&cubic);
         let (mut p6, mut p8) = (PiecePolys::empty(), PiecePolys::empty());
-        fill_piece_polys(&cubic, &mut p6);
-        fill_piece_polys(&quartic, &mut p8);
+        fill_piece_polys(&cubic, true, &mut p6);
+        fill_piece_polys(&quartic, true, &mut p8);
         assert_eq!((p6.degree, p8.degree), (6, 8));
         let (span, x) = (0.7, [0.3, -0.2, 0.5]);
         let nrm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();

@@ -42,8 +42,6 @@ pub(super) struct CellData<'a, T> {
     pub(super) segment: usize,
     /// The curve the cell's piece lies on: its jets, and the numerators the bounds take.
     pub(super) carrier: &'a Carrier<T>,
-    /// Whether the jets need `R'`, `R''` ([`path_jet`]).
-    pub(super) rotation: bool,
 }
 
 /// The inverses of the limits (0 where none is given).
@@ -102,7 +100,7 @@ fn jet_of<'h, T: Real>(
     }
     let jet = cell
         .carrier
-        .jet(s, cell.rotation)
+        .jet(s)
         .ok_or(Error::CurveMeetsExceptionalSpace {
             segment: cell.segment,
         })?;
@@ -167,11 +165,12 @@ impl<T: Real> PieceCache<T> {
     pub(super) fn fill(&mut self, carrier: &Carrier<T>, limits: &RetimeLimits<'_, T>) {
         self.ready = true;
         let (b, span) = (&carrier.b, carrier.span);
+        let rotation = limits.needs_rotation();
         if carrier.cubic {
             let cubic: [[T; 8]; 4] = core::array::from_fn(|i| b[i]);
-            fill_piece_polys(&cubic, &mut self.polys);
+            fill_piece_polys(&cubic, rotation, &mut self.polys);
         } else {
-            fill_piece_polys(b, &mut self.polys);
+            fill_piece_polys(b, rotation, &mut self.polys);
         }
         let (points, origin) = limited_points(limits);
         self.whole = leibniz_path_bounds(&self.polys, T::ZERO, T::ONE, span, points, origin);

@@ -84,8 +84,6 @@ pub(super) struct Grid<'m, T, M: ?Sized> {
     pub(super) motion: &'m M,
     pub(super) g: usize,
     pub(super) pieces: usize,
-    /// Whether the jets need `R'`, `R''` (a limited body point other than the origin).
-    pub(super) rotation: bool,
     pub(super) _t: PhantomData<T>,
 }
 
@@ -136,7 +134,7 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
             let carrier = memo.carrier(self.motion, q);
             let s = carrier.local(tk);
             let jet = carrier
-                .jet(s, self.rotation)
+                .jet(s)
                 .ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
             *slot = Some((s, jet));
             Ok(())
@@ -168,7 +166,6 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         let q = (k / self.g).min(self.pieces - 1);
         CellData {
             carrier: memo.carrier(self.motion, q),
-            rotation: self.rotation,
             k0: &knots[k],
             k1: &knots[k + 1],
             segment: q / 2,

@@ -45,26 +45,67 @@ pub(super) struct PathJet<T> {
     /// `ω`, `ω'`.
     pub(super) w: [T; 3],
     pub(super) dw: [T; 3],
-    /// `R'`, `R''`, `p'`, `p''`.
-    pub(super) dr: [[T; 3]; 3],
-    pub(super) ddr: [[T; 3]; 3],
+    /// `p'`, `p''` (the path of the moving frame's origin).
     pub(super) dp: [T; 3],
     pub(super) ddp: [T; 3],
+    /// The point's primal part `p` and `1 / |p|²`: its rotation `R = Q(p) / |p|²` (eq. (7)),
+    /// which a body point other than the origin needs.
+    pub(super) p: [T; 4],
+    pub(super) iv: T,
 }
 
 impl<T: Real> PathJet<T> {
-    /// `X'`, `X''` of the body point `x`.
+    /// `R x` (eq. (7) in the kernel's order of the coordinates).
+    #[inline]
+    pub(super) fn rotate(&self, x: &[T; 3]) -> [T; 3] {
+        let [p0, p1, p2, p3] = self.p;
+        let two = T::TWO;
+        let (a, b, c, d) = (p0 * p0, p1 * p1, p2 * p2, p3 * p3);
+        let r = [
+            [
+                a + b - c - d,
+                two * (p1 * p2 + p0 * p3),
+                two * (p3 * p1 - p0 * p2),
+            ],
+            [
+                two * (p1 * p2 - p0 * p3),
+                a - b + c - d,
+                two * (p2 * p3 + p0 * p1),
+            ],
+            [
+                two * (p3 * p1 + p0 * p2),
+                two * (p2 * p3 - p0 * p1),
+                a - b - c + d,
+            ],
+        ];
+        r.map(|row| (row[0] * x[0] + row[1] * x[1] + row[2] * x[2]) * self.iv)
+    }
+
+    /// `X'`, `X''` of the body point `x`: with `y = R x`, `R' = [ω] R` and
+    /// `R'' = ([ω'] + [ω]²) R`, `X' = ω × y + p'` and `X'' = ω' × y + ω × (ω × y) + p''`.
     #[inline]
     pub(super) fn point(&self, x: &[T; 3]) -> ([T; 3], [T; 3]) {
-        // The origin (the default point): `p'`, `p''` (what the products below give there).
+        // The origin (the default point): `p'`, `p''`.
         if x.iter().all(|v| *v == T::ZERO) {
             return (self.dp, self.ddp);
         }
-        let f = |m: &[[T; 3]; 3], o: &[T; 3]| {
-            [0, 1, 2].map(|i| m[i][0] * x[0] + m[i][1] * x[1] + m[i][2] * x[2] + o[i])
-        };
-        (f(&self.dr, &self.dp), f(&self.ddr, &self.ddp))
+        let y = self.rotate(x);
+        let wy = cross(&self.w, &y);
+        let (a, b) = (cross(&self.dw, &y), cross(&self.w, &wy));
+        (
+            [0, 1, 2].map(|i| wy[i] + self.dp[i]),
+            [0, 1, 2].map(|i| (a[i] + b[i]) + self.ddp[i]),
+        )
     }
+}
+
+#[inline(always)]
+fn cross<T: Real>(a: &[T; 3], b: &[T; 3]) -> [T; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// `c`, `dc/ds`, `d²c/ds²` of the curve of degree `m = P - 1` (a quartic or a cubic) with
@@ -106,13 +147,12 @@ pub(super) fn omega_numerator<T: Real>(p: &[T], dp: &[T]) -> [T; 3] {
 }
 
 /// The path jet of eq. (7) along the curve with the given value and derivatives (in `t`);
-/// `None` on (numerically at) `G^u`. With `rotation`, `R'` and `R''` too (what a body point
-/// other than the origin needs); else they are left zero.
+/// `None` on (numerically at) `G^u`.
 ///
 /// `ω = N / D` with `N` bilinear in `p`, `p'` ([`omega_numerator`]) and `D = |p|²`; as
 /// `N(p', p') = 0`, `N' = N(p, p'')`, so `ω' = (N(p, p'') - ω D') / D` (`= vee(skew(R'' Rᵀ))`:
 /// `R'' Rᵀ = [ω'] + [ω]²`).
-pub(super) fn path_jet<T: Real>(c: &[[T; 8]; 3], rotation: bool) -> Option<PathJet<T>> {
+pub(super) fn path_jet<T: Real>(c: &[[T; 8]; 3]) -> Option<PathJet<T>> {
     let a: [Jet<T>; 8] = core::array::from_fn(|i| Jet {
         v: c[0][i],
         d: c[1][i],
@@ -153,44 +193,17 @@ pub(super) fn path_jet<T: Real>(c: &[[T; 8]; 3], rotation: bool) -> Option<PathJ
     let n2 = omega_numerator(&c[0][..4], &c[2][..4]);
     let w = n1.map(|v| v * iv);
     let dw: [T; 3] = core::array::from_fn(|k| (n2[k] - w[k] * m00.d) * iv);
-    let (mut dr, mut ddr) = ([[T::ZERO; 3]; 3], [[T::ZERO; 3]; 3]);
-    if rotation {
-        let sq = |x: Jet<T>| x.mul(x);
-        let r = [
-            [
-                sq(a0).add(sq(a1)).sub(sq(a2)).sub(sq(a3)).mul(s),
-                a1.mul(a2).add(a0.mul(a3)).mul(t),
-                a3.mul(a1).sub(a0.mul(a2)).mul(t),
-            ],
-            [
-                a1.mul(a2).sub(a0.mul(a3)).mul(t),
-                sq(a0).sub(sq(a1)).add(sq(a2)).sub(sq(a3)).mul(s),
-                a2.mul(a3).add(a0.mul(a1)).mul(t),
-            ],
-            [
-                a3.mul(a1).add(a0.mul(a2)).mul(t),
-                a2.mul(a3).sub(a0.mul(a1)).mul(t),
-                sq(a0).sub(sq(a1)).sub(sq(a2)).add(sq(a3)).mul(s),
-            ],
-        ];
-        dr = r.map(|row| row.map(|j| j.d));
-        ddr = r.map(|row| row.map(|j| j.e));
-    }
     let jet = PathJet {
         w,
         dw,
-        dr,
-        ddr,
         dp: p.map(|j| j.d),
         ddp: p.map(|j| j.e),
+        p: [c[0][0], c[0][1], c[0][2], c[0][3]],
+        iv,
     };
     // (Without short cuts: the tests are independent, not a chain.)
     let mut finite = true;
-    for v in [jet.w, jet.dw, jet.dp, jet.ddp]
-        .iter()
-        .chain(&jet.dr)
-        .chain(&jet.ddr)
-    {
+    for v in [jet.w, jet.dw, jet.dp, jet.ddp] {
         finite &= v[0].is_finite() & v[1].is_finite() & v[2].is_finite();
     }
     finite.then_some(jet)
@@ -227,8 +240,7 @@ pub(super) struct Carrier<T> {
 
 impl<T: Real> Carrier<T> {
     /// The path jet at the carrier's own parameter `s` (derivatives in `t`).
-    /// With `rotation`, `R'` and `R''` too ([`path_jet`]).
-    pub(super) fn jet(&self, s: T, rotation: bool) -> Option<PathJet<T>> {
+    pub(super) fn jet(&self, s: T) -> Option<PathJet<T>> {
         let [v, d, dd] = if self.cubic {
             let cubic: [[T; 8]; 4] = core::array::from_fn(|i| self.b[i]);
             bezier_jet(&cubic, s)
@@ -236,7 +248,7 @@ impl<T: Real> Carrier<T> {
             bezier_jet(&self.b, s)
         };
         let is = T::ONE / self.span;
-        path_jet(&[v, d.map(|x| x * is), dd.map(|x| x * is * is)], rotation)
+        path_jet(&[v, d.map(|x| x * is), dd.map(|x| x * is * is)])
     }
 
     /// The carrier's own parameter at the motion's parameter `t`.
@@ -301,7 +313,7 @@ pub(super) fn jet_at<T: Real>(b: &[[T; 8]; 5], span: T, s: T) -> Option<PathJet<
     let is = T::ONE / span;
     let d = d.map(|x| x * is);
     let dd = dd.map(|x| x * is * is);
-    path_jet(&[v, d, dd], true)
+    path_jet(&[v, d, dd])
 }
 
 #[cfg(test)]
@@ -309,14 +321,14 @@ mod tests {
     use super::*;
 
     /// `ω` and `ω'` from the quaternion (`N / D`, `(N(p, p'') - ω D') / D`) are `vee(R' Rᵀ)`
-    /// and `vee(skew(R'' Rᵀ))` of the rotation's own jets, and `ω'` is the derivative of `ω`
-    /// (central differences); without `rotation` the same, with `R'`, `R''` left zero.
+    /// and the derivative of `ω`, and a body point's `X'`, `X''` (from `R x` and the cross
+    /// products) those of `R x + p`: against central differences of eq. (7) itself, within
+    /// `1e-7` (a flipped sign or a missing term is off by the size of the term).
     #[test]
-    fn angular_velocity_and_acceleration_are_those_of_the_rotation() {
+    fn angular_velocity_and_body_points_are_those_of_the_rotation() {
         let (b, span) = (super::super::bounds::PIECE, 0.7);
-        for s in [0.1, 0.35, 0.8] {
-            let j = jet_at(&b, span, s).unwrap();
-            // R itself: eq. (7) at the point.
+        // R and p of eq. (7) at the piece's own parameter s.
+        let pose = |s: f64| {
             let [c, _, _] = bezier_jet(&b, s);
             let (p0, p1, p2, p3) = (c[0], c[1], c[2], c[3]);
             let d = p0 * p0 + p1 * p1 + p2 * p2 + p3 * p3;
@@ -338,43 +350,56 @@ mod tests {
                 ],
             ]
             .map(|row| row.map(|v| v / d));
-            let vee = |m: &[[f64; 3]; 3]| {
-                let x = |i: usize, k: usize| (0..3).map(|l| m[i][l] * r[k][l]).sum::<f64>();
-                [
-                    (x(2, 1) - x(1, 2)) / 2.0,
-                    (x(0, 2) - x(2, 0)) / 2.0,
-                    (x(1, 0) - x(0, 1)) / 2.0,
-                ]
-            };
-            let (w, dw) = (vee(&j.dr), vee(&j.ddr));
-            let h = 1e-5;
-            let (jm, jp) = (
-                jet_at(&b, span, s - h).unwrap(),
-                jet_at(&b, span, s + h).unwrap(),
-            );
+            let j = jet_at(&b, span, s).unwrap();
+            (r, j)
+        };
+        let x = [0.3, -0.8, 0.5];
+        let body = |s: f64| {
+            let (r, _) = pose(s);
+            let [c, _, _] = bezier_jet(&b, s);
+            // The translation of eq. (7): 2 (the kernel's T) / D.
+            let (p, dd) = (&c[..4], &c[4..]);
+            let d = p.iter().map(|v| v * v).sum::<f64>();
+            let t = [
+                (p[1] * dd[0] - p[0] * dd[1]) + (p[2] * dd[3] - p[3] * dd[2]),
+                (p[2] * dd[0] - p[0] * dd[2]) + (p[3] * dd[1] - p[1] * dd[3]),
+                (p[3] * dd[0] - p[0] * dd[3]) + (p[1] * dd[2] - p[2] * dd[1]),
+            ];
+            [0, 1, 2].map(|i| (0..3).map(|l| r[i][l] * x[l]).sum::<f64>() + 2.0 * t[i] / d)
+        };
+        let h = 1e-4;
+        for s in [0.1, 0.35, 0.8] {
+            let (r, j) = pose(s);
+            let (rm, jm) = pose(s - h);
+            let (rp, jp) = pose(s + h);
+            // [ω] = R' Rᵀ.
+            let dr = |i: usize, l: usize| (rp[i][l] - rm[i][l]) / (2.0 * h * span);
+            let x_rt = |i: usize, k: usize| (0..3).map(|l| dr(i, l) * r[k][l]).sum::<f64>();
+            let w = [
+                (x_rt(2, 1) - x_rt(1, 2)) / 2.0,
+                (x_rt(0, 2) - x_rt(2, 0)) / 2.0,
+                (x_rt(1, 0) - x_rt(0, 1)) / 2.0,
+            ];
+            let (xm, x0, xp) = (body(s - h), body(s), body(s + h));
+            let (d1, d2) = j.point(&x);
+            let (d1m, d1p) = (jm.point(&x).0, jp.point(&x).0);
+            // The jet's own dp is the origin's velocity.
+            assert_eq!(j.point(&[0.0; 3]), (j.dp, j.ddp));
             for k in 0..3 {
-                assert!((j.w[k] - w[k]).abs() < 1e-12, "{:?} {w:?}", j.w);
-                assert!((j.dw[k] - dw[k]).abs() < 1e-11, "{:?} {dw:?}", j.dw);
-                let fd = (jp.w[k] - jm.w[k]) / (2.0 * h * span);
+                let fd_w = (jp.w[k] - jm.w[k]) / (2.0 * h * span);
+                let fd_x1 = (xp[k] - xm[k]) / (2.0 * h * span);
+                let fd_x2 = (xp[k] - 2.0 * x0[k] + xm[k]) / (h * span).powi(2);
+                let fd_x2b = (d1p[k] - d1m[k]) / (2.0 * h * span);
+                let near = |a: f64, b: f64| (a - b).abs() < 1e-7 * (1.0 + b.abs());
+                assert!(near(j.w[k], w[k]), "{:?} {w:?}", j.w);
+                assert!(near(j.dw[k], fd_w), "{:?} {fd_w}", j.dw);
+                assert!(near(d1[k], fd_x1), "{d1:?} {fd_x1}");
+                assert!(near(d2[k], fd_x2b), "{d2:?} {fd_x2b}");
                 assert!(
-                    (j.dw[k] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
-                    "{:?} {fd}",
-                    j.dw
+                    (d2[k] - fd_x2).abs() < 1e-4 * (1.0 + fd_x2.abs()),
+                    "{d2:?} {fd_x2}"
                 );
             }
-            let carrier = Carrier {
-                key: 0,
-                b,
-                cubic: false,
-                a: 0.0,
-                span,
-            };
-            let lean = carrier.jet(s, false).unwrap();
-            assert_eq!(
-                (lean.w, lean.dw, lean.dp, lean.ddp),
-                (j.w, j.dw, j.dp, j.ddp)
-            );
-            assert_eq!((lean.dr, lean.ddr), ([[0.0; 3]; 3], [[0.0; 3]; 3]));
         }
     }
 }

@@ -556,7 +556,6 @@ fn retime_cached_with<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         motion,
         g: cells_per_piece(motion, limits),
         pieces,
-        rotation: limits.needs_rotation(),
         _t: PhantomData,
     };
     for (k, kn) in knots.iter_mut().enumerate() {

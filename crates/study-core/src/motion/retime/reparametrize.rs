@@ -69,7 +69,6 @@ pub fn reparametrize_into<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         motion,
         g: cells_per_piece,
         pieces,
-        rotation: true,
         _t: PhantomData,
     };
     // Gauss–Legendre nodes and weights on [0, 1].

@@ -285,7 +285,6 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
         let carrier = carrier_of(&self.motion, q);
         let data = CellData {
             carrier: &carrier,
-            rotation: limits.needs_rotation(),
             k0: &ks[cell],
             k1: &ks[cell + 1],
             segment: q / 2,

@@ -204,6 +204,9 @@ pub(super) fn taylor_path_bounds<T: Real>(
     points: &[[T; 3]],
     origin: bool,
 ) -> Option<PathBounds<T>> {
+    if !polys.covers(points) {
+        return None;
+    }
     // Restriction rounds too: a few ε of the coefficients' own size.
     let tiny = T::EPSILON * T::from_f64(32.0);
     let mut c = polys.hod[0];
