@@ -444,6 +444,13 @@ pub(super) fn cross<T: Real>(a: &[T; 3], b: &[T; 3]) -> [T; 3] {
 /// `s(1) = t_1`, `ṡ = 0` where the data say so).
 #[inline]
 fn hermite<T: Real>(k0: &TimeKnot<T>, k1: &TimeKnot<T>, theta: T) -> [T; 3] {
+    // (The formulas below give exactly these there: every other term is a product with 0.)
+    if theta == T::ZERO {
+        return [k0.t, k0.rate, k0.accel];
+    }
+    if theta == T::ONE {
+        return [k1.t, k1.rate, k1.accel_left];
+    }
     let h = k1.tau - k0.tau;
     let x = theta;
     let y = T::ONE - x;
@@ -599,6 +606,20 @@ mod tests {
         }
         assert_eq!(hermite(&k0, &k1, 1.0)[0], k1.t);
         assert_eq!(hermite(&k0, &k1, 0.0)[0], k0.t);
+        // The ends are the data (the one-sided s̈ at the right end), and the formulas tend
+        // to them.
+        let k1 = TimeKnot {
+            accel_left: -2.0,
+            ..k1
+        };
+        assert_eq!(hermite(&k0, &k1, 0.0), [k0.t, k0.rate, k0.accel]);
+        assert_eq!(hermite(&k0, &k1, 1.0), [k1.t, k1.rate, -2.0]);
+        for (th, end) in [(1e-9, hermite(&k0, &k1, 0.0)), (1.0 - 1e-9, hermite(&k0, &k1, 1.0))] {
+            let near = hermite(&k0, &k1, th);
+            for c in 0..3 {
+                assert!((near[c] - end[c]).abs() < 1e-6, "{th} {c} {near:?} {end:?}");
+            }
+        }
     }
 
     #[test]
