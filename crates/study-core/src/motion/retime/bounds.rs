@@ -93,10 +93,18 @@ pub(super) fn restrict<T: Real, const M: usize>(c: &mut [[T; M]], u0: T, u1: T) 
     }
 }
 
+/// Where the numerators of eq. (7) lie in a row of [`PiecePolys::hod`]: `D` at `0`, `T` at
+/// `TN..TN + 3`, `N` at `NN..NN + 3`, the nine entries of `Q` at `QN..QN + 9` (last: without
+/// `rotation` only the first [`LEAN`] components are computed).
+pub(super) const TN: usize = 1;
+pub(super) const NN: usize = 4;
+pub(super) const QN: usize = 7;
+pub(super) const LEAN: usize = 7;
+
 /// The largest Euclidean norms of the coefficients of the numerators of eq. (7), `[D, Q, T,
-/// N]` (components `0`, `1..10`, `10..13`, `13..16`).
+/// N]` (`Q` only with `rotation`, else 0).
 #[inline]
-fn max_norms<T: Real>(c: &[[T; 16]]) -> [T; 4] {
+fn max_norms<T: Real>(c: &[[T; 16]], rotation: bool) -> [T; 4] {
     let mut out = [T::ZERO; 4];
     for row in c {
         let sq = |a: usize, b: usize| {
@@ -107,14 +115,16 @@ fn max_norms<T: Real>(c: &[[T; 16]]) -> [T; 4] {
             s
         };
         out[0] = out[0].max(sq(0, 1));
-        out[1] = out[1].max(sq(1, 10));
-        out[2] = out[2].max(sq(10, 13));
-        out[3] = out[3].max(sq(13, 16));
+        if rotation {
+            out[1] = out[1].max(sq(QN, QN + 9));
+        }
+        out[2] = out[2].max(sq(TN, TN + 3));
+        out[3] = out[3].max(sq(NN, NN + 3));
     }
     out.map(|v| v.sqrt())
 }
 
-/// The numerators of eq. (7) on one piece, `[D, Q00..Q22, T0..T2]`, and their derivatives
+/// The numerators of eq. (7) on one piece (a row: `D`, `T`, `N`, `Q`: [`TN`]), and their derivatives
 /// in the piece's parameter: `hod[k]` holds the `n + 1 - k` Bernstein coefficients of the
 /// `k`-th derivative (`n!/(n-k)! Δ^k`; `n` = [`Self::degree`]), `allow[k]` the absolute
 /// rounding allowances of one of them (for `D` and the entries of `Q`, and for those of `T`).
@@ -192,7 +202,7 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(
         for k in 0..3 {
             let lo = if i > 0 { nw[i - 1][k] } else { T::ZERO };
             let hi = if i < n { nw[i][k] } else { T::ZERO };
-            ci[13 + k] = f * lo + (T::ONE - f) * hi;
+            ci[NN + k] = f * lo + (T::ONE - f) * hi;
         }
     }
     for i in 0..P {
@@ -206,7 +216,7 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(
                 (x[2] * y[4] - x[0] * y[6]) + (x[3] * y[5] - x[1] * y[7]),
                 (x[3] * y[4] - x[0] * y[7]) + (x[1] * y[6] - x[2] * y[5]),
             ];
-            for (o, v) in row[10..13].iter_mut().zip(t) {
+            for (o, v) in row[TN..TN + 3].iter_mut().zip(t) {
                 *o += w * v;
             }
             if !rotation {
@@ -223,7 +233,7 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(
                 two * (x[2] * y[3] - x[0] * y[1]),
                 x[0] * y[0] - x[1] * y[1] - x[2] * y[2] + x[3] * y[3],
             ];
-            for (o, v) in row[1..10].iter_mut().zip(q) {
+            for (o, v) in row[QN..QN + 9].iter_mut().zip(q) {
                 *o += w * v;
             }
         }
@@ -233,24 +243,24 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(
     // in the bounds of Leibniz's rule. P_c / 2 = T / D of the middle coefficients.
     let mid = &c[n / 2];
     let half_pc: [T; 3] = if mid[0] > T::ZERO {
-        core::array::from_fn(|k| mid[10 + k] / mid[0])
+        core::array::from_fn(|k| mid[TN + k] / mid[0])
     } else {
         [T::ZERO; 3]
     };
     // Likewise R - R_c (R_c = Q / D of the middle coefficients), so that a body point's
     // numerator D (X - X_c) = (Q - R_c D) x + 2 (T - P_c D / 2) is as small as its motion.
     let r_c: [T; 9] = if mid[0] > T::ZERO {
-        core::array::from_fn(|k| mid[1 + k] / mid[0])
+        core::array::from_fn(|k| mid[QN + k] / mid[0])
     } else {
         [T::ZERO; 9]
     };
     for ci in c.iter_mut().take(n + 1) {
         for k in 0..3 {
-            ci[10 + k] -= half_pc[k] * ci[0];
+            ci[TN + k] -= half_pc[k] * ci[0];
         }
         if rotation {
             for k in 0..9 {
-                ci[1 + k] -= r_c[k] * ci[0];
+                ci[QN + k] -= r_c[k] * ci[0];
             }
         }
     }
@@ -264,10 +274,12 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(
     );
     out.allow[0] = [e_q, e_t];
     let falling = if n == 8 { FALLING8 } else { FALLING6 };
+    let width = if rotation { 16 } else { LEAN };
     let mut diff = out.hod[0];
     for k in 1..5 {
         for i in 0..=n - k {
-            for m in 0..16 {
+            // (Without rotation Q stays 0.)
+            for m in 0..width {
                 diff[i][m] = diff[i + 1][m] - diff[i][m];
             }
         }
@@ -279,7 +291,7 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(
         out.allow[k] = [g * e_q, g * e_t];
     }
     for k in 0..5 {
-        out.sizes[k] = max_norms(&out.hod[k][..=n - k]);
+        out.sizes[k] = max_norms(&out.hod[k][..=n - k], rotation);
     }
 }
 
@@ -357,7 +369,11 @@ pub(super) fn leibniz_path_bounds<T: Real>(
                 &polys.hod[k][..=n]
             };
             let full = polys.sizes[k];
-            let m = if restricted { max_norms(c) } else { full };
+            let m = if restricted {
+                max_norms(c, polys.rotation)
+            } else {
+                full
+            };
             let [eq, et] = polys.allow[k];
             let (ad, aq, at) = (
                 eq + tiny * full[0],
@@ -385,10 +401,10 @@ pub(super) fn leibniz_path_bounds<T: Real>(
                 let mut top = T::ZERO;
                 for row in c {
                     let y: [T; 3] = core::array::from_fn(|i| {
-                        row[1 + 3 * i] * p[0]
-                            + row[2 + 3 * i] * p[1]
-                            + row[3 + 3 * i] * p[2]
-                            + T::TWO * row[10 + i]
+                        row[QN + 3 * i] * p[0]
+                            + row[QN + 1 + 3 * i] * p[1]
+                            + row[QN + 2 + 3 * i] * p[2]
+                            + T::TWO * row[TN + i]
                     });
                     top = top.max(dot(&y, &y));
                 }

@@ -614,7 +614,10 @@ mod tests {
         };
         assert_eq!(hermite(&k0, &k1, 0.0), [k0.t, k0.rate, k0.accel]);
         assert_eq!(hermite(&k0, &k1, 1.0), [k1.t, k1.rate, -2.0]);
-        for (th, end) in [(1e-9, hermite(&k0, &k1, 0.0)), (1.0 - 1e-9, hermite(&k0, &k1, 1.0))] {
+        for (th, end) in [
+            (1e-9, hermite(&k0, &k1, 0.0)),
+            (1.0 - 1e-9, hermite(&k0, &k1, 1.0)),
+        ] {
             let near = hermite(&k0, &k1, th);
             for c in 0..3 {
                 assert!((near[c] - end[c]).abs() < 1e-6, "{th} {c} {near:?} {end:?}");

@@ -92,10 +92,35 @@ fn monomial_sups<T: Real>(norms: &[T]) -> [T; 5] {
     })
 }
 
+/// `D`'s Taylor coefficients around `u = 1/2` (from its Bernstein coefficients `d` of degree 8)
+/// and the absolute errors of their computation: what [`quotient_sups`] takes, the same for
+/// every quotient by `D` on a part.
+struct TaylorOfD<T> {
+    dt: [T; 9],
+    dt_err: [T; 9],
+}
+
+impl<T: Real> TaylorOfD<T> {
+    fn of(d: &[T; 9]) -> Self {
+        let eps16 = T::EPSILON * T::from_f64(16.0);
+        let mut dt = [T::ZERO; 9];
+        let mut dt_err = [T::ZERO; 9];
+        for n in 0..9 {
+            for i in 0..9 {
+                let m = T::from_f64(TAYLOR8[n][i]);
+                dt[n] += m * d[i];
+                dt_err[n] += (m * d[i]).abs();
+            }
+            dt_err[n] *= eps16;
+        }
+        Self { dt, dt_err }
+    }
+}
+
 /// Bounds `[sup |(F/D)^(k)|]_{k ≤ 4}` over `u ∈ [0, 1]` (derivatives in `u`) of the quotient
 /// of the vector polynomial `F` (3 components) by `D`, both of degree 8 with the Bernstein
-/// coefficients `f`, `d` over `[0, 1]` (each carrying the absolute allowances `af`, `ad`),
-/// given `d_min ≤ D` and `delta[j] ≥ sup |D^(j)|`.
+/// coefficients `f` and those of `D` behind `taylor_d` over `[0, 1]` (each carrying the
+/// absolute allowances `af`, `ad`), given `d_min ≤ D` and `delta[j] ≥ sup |D^(j)|`.
 ///
 /// `F/D = X_K + ρ/D` exactly for any polynomial `X_K`, with `ρ = F - D X_K`. With `X_K` the
 /// Taylor polynomial of order [`TAYLOR`] of `F/D` at `u = 1/2` (computed in floating point: any
@@ -104,31 +129,28 @@ fn monomial_sups<T: Real>(norms: &[T]) -> [T; 5] {
 /// the coarse part only multiplies what `X_K` leaves, not the derivatives themselves.
 fn quotient_sups<T: Real>(
     f: &[[T; 3]; 9],
-    d: &[T; 9],
+    taylor_d: &TaylorOfD<T>,
     af: T,
     ad: T,
     d_min: T,
     delta: &[T; 5],
 ) -> [T; 5] {
     let eps16 = T::EPSILON * T::from_f64(16.0);
-    // Taylor coefficients around 1/2, and the absolute errors of their computation.
-    let mut dt = [T::ZERO; 9];
-    let mut dt_err = [T::ZERO; 9];
+    let (dt, dt_err) = (&taylor_d.dt, &taylor_d.dt_err);
+    // Taylor coefficients around 1/2, and the absolute errors of their computation (the
+    // largest |m f_c| of a term is |m| times the largest |f_c|: the same numbers).
+    let f_max: [T; 9] =
+        core::array::from_fn(|i| f[i][0].abs().max(f[i][1].abs()).max(f[i][2].abs()));
     let mut ft = [[T::ZERO; 3]; 9];
     let mut ft_err = [T::ZERO; 9];
     for n in 0..9 {
         for i in 0..9 {
             let m = T::from_f64(TAYLOR8[n][i]);
-            dt[n] += m * d[i];
-            dt_err[n] += (m * d[i]).abs();
-            let mut size = T::ZERO;
             for c in 0..3 {
                 ft[n][c] += m * f[i][c];
-                size = size.max((m * f[i][c]).abs());
             }
-            ft_err[n] += size;
+            ft_err[n] += m.abs() * f_max[i];
         }
-        dt_err[n] *= eps16;
         ft_err[n] *= eps16;
     }
     // X_K by the division of the series (d_0 = D(1/2) > 0).
@@ -207,16 +229,58 @@ pub(super) fn taylor_path_bounds<T: Real>(
     if !polys.covers(points) {
         return None;
     }
+    let part = Part {
+        s0,
+        s1,
+        span,
+        points,
+        origin,
+    };
+    let c = &polys.hod[0];
+    if polys.rotation {
+        bounds_of::<T, 16>(polys, *c, &part)
+    } else {
+        // (Without Q: its columns are not restricted.)
+        bounds_of::<T, LEAN>(
+            polys,
+            core::array::from_fn(|i| core::array::from_fn(|m| c[i][m])),
+            &part,
+        )
+    }
+}
+
+/// What [`taylor_path_bounds`] is asked for.
+struct Part<'p, T> {
+    s0: T,
+    s1: T,
+    span: T,
+    points: &'p [[T; 3]],
+    origin: bool,
+}
+
+/// [`taylor_path_bounds`] with the first `W` columns of the numerators' coefficients `c`
+/// (16: all; [`LEAN`]: without `Q`, where every point is the origin).
+fn bounds_of<T: Real, const W: usize>(
+    polys: &PiecePolys<T>,
+    mut c: [[T; W]; 9],
+    part: &Part<'_, T>,
+) -> Option<PathBounds<T>> {
+    let Part {
+        s0,
+        s1,
+        span,
+        points,
+        origin,
+    } = *part;
     // Restriction rounds too: a few ε of the coefficients' own size.
     let tiny = T::EPSILON * T::from_f64(32.0);
-    let mut c = polys.hod[0];
     // A cubic's numerators (degree 6) raised to degree 8, the tables' (exact but for the
     // rounding of convex combinations, within the allowances' `tiny`).
     for d in polys.degree..8 {
         let e = T::from_usize(d + 1);
         for i in (1..=d + 1).rev() {
             let f = T::from_usize(i) / e;
-            for m in 0..16 {
+            for m in 0..W {
                 c[i][m] = f * c[i - 1][m] + (T::ONE - f) * c[i][m];
             }
         }
@@ -261,8 +325,9 @@ pub(super) fn taylor_path_bounds<T: Real>(
             out
         })
     };
-    let nw: [[T; 3]; 9] = core::array::from_fn(|i| [c[i][13], c[i][14], c[i][15]]);
-    let qw = scale(quotient_sups(&nw, &d, an, ad, d_min, &delta));
+    let taylor_d = TaylorOfD::of(&d);
+    let nw: [[T; 3]; 9] = core::array::from_fn(|i| [c[i][NN], c[i][NN + 1], c[i][NN + 2]]);
+    let qw = scale(quotient_sups(&nw, &taylor_d, an, ad, d_min, &delta));
     let w: [T; 4] = core::array::from_fn(|k| qw[k] / span);
     let count = usize::from(origin) + points.len();
     let mut x = [T::ZERO; 5];
@@ -274,16 +339,15 @@ pub(super) fn taylor_path_bounds<T: Real>(
         };
         let y: [[T; 3]; 9] = core::array::from_fn(|r| {
             let row = &c[r];
+            // (Q's columns, where there are any: without them every point is the origin.)
+            let q = |k: usize| if QN + k < W { row[QN + k] } else { T::ZERO };
             core::array::from_fn(|i| {
-                row[1 + 3 * i] * p[0]
-                    + row[2 + 3 * i] * p[1]
-                    + row[3 + 3 * i] * p[2]
-                    + T::TWO * row[10 + i]
+                q(3 * i) * p[0] + q(1 + 3 * i) * p[1] + q(2 + 3 * i) * p[2] + T::TWO * row[TN + i]
             })
         });
         let n1 = p[0].abs() + p[1].abs() + p[2].abs();
         let ay = n1 * aq + T::TWO * at + tiny * (n1 * full[1] + T::TWO * full[2]);
-        let qx = scale(quotient_sups(&y, &d, ay, ad, d_min, &delta));
+        let qx = scale(quotient_sups(&y, &taylor_d, ay, ad, d_min, &delta));
         for k in 0..5 {
             x[k] = x[k].max(qx[k]);
         }
