@@ -71,6 +71,7 @@ const FALLING6: [f64; 5] = [1.0, 6.0, 30.0, 120.0, 360.0];
 /// The Bernstein coefficients `c[..=n]` (degree `n`, over `[0, 1]`, `M` components)
 /// restricted to `[u0, u1]` in place: de Casteljau at `u1` (the left part), then at `u0 / u1`
 /// (the right part of that).
+#[inline(always)]
 pub(super) fn restrict<T: Real, const M: usize>(c: &mut [[T; M]], u0: T, u1: T) {
     let n = c.len() - 1;
     // Left part at u1: l_k = the first point of level k (nothing to do at u1 = 1, nor for the

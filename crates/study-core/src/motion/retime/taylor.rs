@@ -153,42 +153,48 @@ fn quotient_sups<T: Real>(
         }
         ft_err[n] *= eps16;
     }
-    // X_K by the division of the series (d_0 = D(1/2) > 0).
-    let mut x = [[T::ZERO; 3]; TAYLOR + 1];
+    // X_K by the division of the series (d_0 = D(1/2) > 0); x[n] at xp[n + 8], after zeros
+    // (the terms past the start are products with 0: the loops have fixed lengths).
+    let mut xp = [[T::ZERO; 3]; TAYLOR + 9];
     for n in 0..=TAYLOR {
         for c in 0..3 {
             let mut s = if n < 9 { ft[n][c] } else { T::ZERO };
-            for j in 1..=n.min(8) {
-                s -= dt[j] * x[n - j][c];
+            for j in 1..9 {
+                s -= dt[j] * xp[n + 8 - j][c];
             }
-            x[n][c] = s / dt[0];
+            xp[n + 8][c] = s / dt[0];
         }
     }
+    let x: [[T; 3]; TAYLOR + 1] = core::array::from_fn(|n| xp[n + 8]);
     let xn: [T; TAYLOR + 1] = core::array::from_fn(|n| norm(x[n]));
-    // ρ = F - D X_K (monomial coefficients with their rounding, and the conversion's errors).
-    let mut rho = [T::ZERO; RESIDUAL];
-    for (m, r) in rho.iter_mut().enumerate() {
-        let mut v = if m < 9 { ft[m] } else { [T::ZERO; 3] };
-        let mut size = if m < 9 {
-            norm(ft[m]) + ft_err[m]
-        } else {
-            T::ZERO
-        };
-        let mut err = if m < 9 { ft_err[m] } else { T::ZERO };
-        for j in m.saturating_sub(TAYLOR)..=m.min(8) {
-            let xm = x[m - j];
-            for c in 0..3 {
-                v[c] -= dt[j] * xm[c];
-            }
-            let nx = xn[m - j];
-            size += dt[j].abs() * nx;
-            err += dt_err[j] * nx;
-        }
-        // Each component rounds at most at every one of its ≤ 10 operations. (The 1-norm, at
-        // least the length and without a root: these terms are small.)
-        *r =
-            v[0].abs() + v[1].abs() + v[2].abs() + T::from_f64(3.0) * (err + T::TWO * eps16 * size);
+    // ρ = F - D X_K (monomial coefficients with their rounding, and the conversion's errors):
+    // each coefficient's terms in the order of j.
+    let mut v = [[T::ZERO; 3]; RESIDUAL];
+    let mut size = [T::ZERO; RESIDUAL];
+    let mut err = [T::ZERO; RESIDUAL];
+    for m in 0..9 {
+        v[m] = ft[m];
+        size[m] = norm(ft[m]) + ft_err[m];
+        err[m] = ft_err[m];
     }
+    for j in 0..9 {
+        let (dj, aj, ej) = (dt[j], dt[j].abs(), dt_err[j]);
+        for n in 0..=TAYLOR {
+            for c in 0..3 {
+                v[j + n][c] -= dj * x[n][c];
+            }
+            size[j + n] += aj * xn[n];
+            err[j + n] += ej * xn[n];
+        }
+    }
+    // Each component rounds at most at every one of its ≤ 10 operations. (The 1-norm, at
+    // least the length and without a root: these terms are small.)
+    let rho: [T; RESIDUAL] = core::array::from_fn(|m| {
+        v[m][0].abs()
+            + v[m][1].abs()
+            + v[m][2].abs()
+            + T::from_f64(3.0) * (err[m] + T::TWO * eps16 * size[m])
+    });
     let xk = monomial_sups(&xn);
     let rk = monomial_sups(&rho);
     // The Bernstein coefficients' allowances: a polynomial of degree 8 whose coefficients are
