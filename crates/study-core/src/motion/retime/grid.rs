@@ -105,10 +105,11 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     /// The shorter of the cells at node `k` of the `n` nodes (what the profile's brake rule
     /// at the node takes).
     pub(super) fn shorter_cell(&self, k: usize, n: usize) -> T {
+        let tk = self.t(k);
         match (k.checked_sub(1), k + 1 < n) {
-            (Some(p), true) => (self.t(k) - self.t(p)).min(self.t(k + 1) - self.t(k)),
-            (Some(p), false) => self.t(k) - self.t(p),
-            (None, _) => self.t(1) - self.t(0),
+            (Some(p), true) => (tk - self.t(p)).min(self.t(k + 1) - tk),
+            (Some(p), false) => tk - self.t(p),
+            (None, _) => self.t(1) - tk,
         }
     }
 
