@@ -294,8 +294,9 @@ struct Scaled<T> {
 
 /// One node of the time law: the time `τ_k`, the motion's parameter `t_k = s(τ_k)`, and
 /// `ṡ_k`, `s̈_k`. Between nodes `k` and `k + 1` the law is the quintic Hermite interpolant of
-/// these data.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// these data. Two knots are equal when these five numbers are (the working values of a
+/// retiming that a knot also holds are not compared).
+#[derive(Clone, Copy, Debug, Default)]
 #[cfg_attr(
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
@@ -343,6 +344,21 @@ pub struct TimeKnot<T> {
     /// The admissible `σ` at the cap (found with it), if it is finite.
     #[cfg_attr(feature = "serde", serde(skip))]
     cap_sigma: Option<(T, T)>,
+    /// The `σ` admissible at the next node along the line from the cap (`None` inside: none),
+    /// with the next node's fractions it was found for: the backward pass's first test at the
+    /// cap, computed beforehand with the caps where they are computed on several threads.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    cap_line: Option<([T; 2], Option<(T, T)>)>,
+}
+
+impl<T: PartialEq> PartialEq for TimeKnot<T> {
+    fn eq(&self, o: &Self) -> bool {
+        self.tau == o.tau
+            && self.t == o.t
+            && self.rate == o.rate
+            && self.accel == o.accel
+            && self.accel_left == o.accel_left
+    }
 }
 
 impl<T: Real> TimeKnot<T> {

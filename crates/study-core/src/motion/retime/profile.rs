@@ -390,7 +390,25 @@ pub(super) fn node_cap<T: Real, M: MotionCurve<T> + ?Sized>(
     let (c, sigma) = node.cap(&limits.scaled(knot.kappa), brake);
     knot.cap = [c, knot.kappa[0], knot.kappa[1]];
     knot.cap_sigma = sigma;
+    knot.cap_line = None;
     (c, sigma)
+}
+
+/// Note in `knot` the `σ` admissible at the next node `next` (whose knot is `knot1`) along the
+/// line from `knot`'s cap, as the backward pass would compute it (for its first test, in
+/// [`profile`]).
+pub(super) fn note_cap_line<T: Real>(
+    next: &Node<'_, '_, T>,
+    limits: &RetimeLimits<'_, T>,
+    knot: &mut TimeKnot<T>,
+    knot1: &TimeKnot<T>,
+) {
+    let cap = knot.cap[0];
+    if cap.is_finite() {
+        let two_h = T::TWO * (knot1.t - knot.t);
+        let line = next.line_interval(&limits.scaled(knot1.kappa), cap, two_h);
+        knot.cap_line = Some((knot1.kappa, line));
+    }
 }
 
 /// `s̈` at a node between cells with the accelerations `a` and `b`: their harmonic mean
@@ -461,27 +479,34 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             let l1 = limits.scaled(knots[k + 1].kappa);
             let k1 = knots[k + 1].ctl;
             let two_h = T::TWO * (knots[k + 1].t - knots[k].t);
-            let [node, next] = nodes.pair(grid, k)?;
-            let within = |w0: Option<(T, T)>, w1: Option<(T, T)>, u: T| match (w0, w1) {
-                (Some((lo, hi)), Some((a, b))) => lo.max(a) <= hi.min(b).min((k1 - u) / two_h),
-                _ => false,
+            // (At the cap: the σ that reaches K_{k+1} too, for the forward pass; the line's
+            // interval at the next node noted beforehand where it was.)
+            let at_cap = if cap.is_finite() {
+                let line = match knots[k].cap_line {
+                    Some((kappa, line)) if kappa == knots[k + 1].kappa => line,
+                    _ => nodes.pair(grid, k)?[1].line_interval(&l1, cap, two_h),
+                };
+                Some(match (cap_sigma, line) {
+                    (Some((lo, hi)), Some((a, b))) => {
+                        let (lo, hi, to) = (lo.max(a), hi.min(b), (k1 - cap) / two_h);
+                        reach = lo <= to && to <= hi;
+                        lo <= hi.min(to)
+                    }
+                    _ => false,
+                })
+            } else {
+                None
             };
-            let controllable =
-                |u: T| within(node.interval(&l, u), next.line_interval(&l1, u, two_h), u);
-            // (At the cap: the σ that reaches K_{k+1} too, for the forward pass.)
-            let at_cap =
-                cap.is_finite()
-                    .then(|| match (cap_sigma, next.line_interval(&l1, cap, two_h)) {
-                        (Some((lo, hi)), Some((a, b))) => {
-                            let (lo, hi, to) = (lo.max(a), hi.min(b), (k1 - cap) / two_h);
-                            reach = lo <= to && to <= hi;
-                            lo <= hi.min(to)
-                        }
-                        _ => false,
-                    });
             if at_cap.is_none_or(|c| c) {
                 cap
             } else {
+                let [node, next] = nodes.pair(grid, k)?;
+                let within = |w0: Option<(T, T)>, w1: Option<(T, T)>, u: T| match (w0, w1) {
+                    (Some((lo, hi)), Some((a, b))) => lo.max(a) <= hi.min(b).min((k1 - u) / two_h),
+                    _ => false,
+                };
+                let controllable =
+                    |u: T| within(node.interval(&l, u), next.line_interval(&l1, u, two_h), u);
                 // (The same two nodes many times: their pairs as scalars where they fit.)
                 match node.scalars(&l).zip(next.scalars(&l1)) {
                     Some((p, q)) => concave_edge(cap, control_tol, |u| {

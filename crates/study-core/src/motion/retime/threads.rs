@@ -29,6 +29,9 @@ fn certify_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
     threads: usize,
 ) -> Result<()> {
     let run = RUN.div_ceil(grid.g) * grid.g;
+    // (A round of a few repairs is not worth a thread.)
+    let pending_cells = (0..certs.len()).filter(|k| pending(knots, *k)).count();
+    let threads = threads.min((pending_cells / MIN_CELLS_PER_THREAD).max(1));
     let queue = Mutex::new(certs.chunks_mut(run).enumerate());
     let first_error: Mutex<Option<(usize, Error)>> = Mutex::new(None);
     let work = || {
@@ -95,12 +98,20 @@ fn prepare_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
         loop {
             let next = queue.lock().map(|mut q| q.next());
             let Ok(Some((i, (kn, js)))) = next else { break };
-            for (j, (kn, jet)) in kn.iter_mut().zip(js.iter_mut()).enumerate() {
+            let mut before = false;
+            for j in 0..kn.len() {
                 let k = i * run + j;
-                if jet.fill_at(grid, k, &mut memo) {
-                    let node = jet.node(limits.points, limits.has_points());
-                    node_cap(&node, grid, limits, kn, k, n);
+                let filled = js[j].fill_at(grid, k, &mut memo);
+                if filled {
+                    let node = js[j].node(limits.points, limits.has_points());
+                    node_cap(&node, grid, limits, &mut kn[j], k, n);
+                    if before {
+                        // (The node before in the run: its line to this one.)
+                        let (head, tail) = kn.split_at_mut(j);
+                        note_cap_line(&node, limits, &mut head[j - 1], &tail[0]);
+                    }
                 }
+                before = filled;
             }
         }
     };
