@@ -348,7 +348,15 @@ pub struct TimeKnot<T> {
     /// with the next node's fractions it was found for: the backward pass's first test at the
     /// cap, computed beforehand with the caps where they are computed on several threads.
     #[cfg_attr(feature = "serde", serde(skip))]
-    cap_line: Option<([T; 2], Option<(T, T)>)>,
+    cap_line: Option<CapLine<T>>,
+}
+
+/// [`TimeKnot`]'s note of the line from its cap: the `σ` admissible at the next node along it
+/// (`None`: none) and the next node's fractions it was found for.
+#[derive(Clone, Copy, Debug, Default)]
+struct CapLine<T> {
+    kappa: [T; 2],
+    line: Option<(T, T)>,
 }
 
 impl<T: PartialEq> PartialEq for TimeKnot<T> {

@@ -407,7 +407,10 @@ pub(super) fn note_cap_line<T: Real>(
     if cap.is_finite() {
         let two_h = T::TWO * (knot1.t - knot.t);
         let line = next.line_interval(&limits.scaled(knot1.kappa), cap, two_h);
-        knot.cap_line = Some((knot1.kappa, line));
+        knot.cap_line = Some(CapLine {
+            kappa: knot1.kappa,
+            line,
+        });
     }
 }
 
@@ -483,7 +486,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             // interval at the next node noted beforehand where it was.)
             let at_cap = if cap.is_finite() {
                 let line = match knots[k].cap_line {
-                    Some((kappa, line)) if kappa == knots[k + 1].kappa => line,
+                    Some(CapLine { kappa, line }) if kappa == knots[k + 1].kappa => line,
                     _ => nodes.pair(grid, k)?[1].line_interval(&l1, cap, two_h),
                 };
                 Some(match (cap_sigma, line) {
