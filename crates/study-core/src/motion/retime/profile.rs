@@ -396,7 +396,8 @@ pub(super) fn node_cap<T: Real, M: MotionCurve<T> + ?Sized>(
 
 /// Note in `knot` the `σ` admissible at the next node `next` (whose knot is `knot1`) along the
 /// line from `knot`'s cap, as the backward pass would compute it (for its first test, in
-/// [`profile`]).
+/// [`profile`]). For the threads' first round (feature `std`).
+#[cfg(feature = "std")]
 pub(super) fn note_cap_line<T: Real>(
     next: &Node<'_, '_, T>,
     limits: &RetimeLimits<'_, T>,
