@@ -102,15 +102,10 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         }
     }
 
-    /// The shorter of the cells at node `k` of the `n` nodes (what the profile's brake rule
-    /// at the node takes).
-    pub(super) fn shorter_cell(&self, k: usize, n: usize) -> T {
-        let tk = self.t(k);
-        match (k.checked_sub(1), k + 1 < n) {
-            (Some(p), true) => (tk - self.t(p)).min(self.t(k + 1) - tk),
-            (Some(p), false) => tk - self.t(p),
-            (None, _) => self.t(1) - tk,
-        }
+    /// The parameter of node `k` of the `n` nodes, if there is one (for the threads' runs).
+    #[cfg(feature = "std")]
+    pub(super) fn t_of(&self, k: Option<usize>, n: usize) -> Option<T> {
+        k.filter(|k| *k < n).map(|k| self.t(k))
     }
 
     /// The path's jets at node `k` (both sides at a joint of pieces), each with the local
@@ -178,6 +173,17 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         let q = (k / self.g).min(self.pieces - 1);
         let (b, a, e) = piece_of(self.motion, q);
         (q, b, a, e)
+    }
+}
+
+/// The shorter of the cells at a node at `tk` between the nodes at `prev` and `next` (what
+/// the profile's brake rule at the node takes).
+pub(super) fn shorter_cell<T: Real>(prev: Option<T>, tk: T, next: Option<T>) -> T {
+    match (prev, next) {
+        (Some(a), Some(b)) => (tk - a).min(b - tk),
+        (Some(a), None) => tk - a,
+        (None, Some(b)) => b - tk,
+        (None, None) => T::ZERO,
     }
 }
 

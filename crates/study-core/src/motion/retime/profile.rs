@@ -376,17 +376,16 @@ impl<T: Real> PairScalars<T> {
     }
 }
 
-/// The cap of node `k` (of `n`) of `grid` under its knot's fractions, the brake rule taking the
-/// shorter of its cells: computed, and kept in the knot ([`TimeKnot::cached_cap`]).
-pub(super) fn node_cap<T: Real, M: MotionCurve<T> + ?Sized>(
+/// The cap of the node `node` under its knot's fractions, the brake rule taking the shorter
+/// of its cells `cell` ([`shorter_cell`]): computed, and kept in the knot
+/// ([`TimeKnot::cached_cap`]).
+pub(super) fn node_cap<T: Real>(
     node: &Node<'_, '_, T>,
-    grid: &Grid<'_, T, M>,
     limits: &RetimeLimits<'_, T>,
     knot: &mut TimeKnot<T>,
-    k: usize,
-    n: usize,
+    cell: T,
 ) -> (T, Option<(T, T)>) {
-    let brake = T::ONE / (T::from_f64(4.0) * grid.shorter_cell(k, n));
+    let brake = T::ONE / (T::from_f64(4.0) * cell);
     let (c, sigma) = node.cap(&limits.scaled(knot.kappa), brake);
     knot.cap = [c, knot.kappa[0], knot.kappa[1]];
     knot.cap_sigma = sigma;
@@ -468,7 +467,14 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         let l = limits.scaled(knots[k].kappa);
         let (cap, cap_sigma) = match knots[k].cached_cap() {
             Some(c) => c,
-            None => node_cap(&nodes.get(grid, k)?, grid, limits, &mut knots[k], k, n),
+            None => {
+                let cell = shorter_cell(
+                    k.checked_sub(1).map(|p| knots[p].t),
+                    knots[k].t,
+                    knots.get(k + 1).map(|x| x.t),
+                );
+                node_cap(&nodes.get(grid, k)?, limits, &mut knots[k], cell)
+            }
         };
         let mut reach = false;
         let ctl = if k + 1 == n {

@@ -104,7 +104,17 @@ fn prepare_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
                 let filled = js[j].fill_at(grid, k, &mut memo);
                 if filled {
                     let node = js[j].node(limits.points, limits.has_points());
-                    node_cap(&node, grid, limits, &mut kn[j], k, n);
+                    // (The neighbours' parameters from their knots, or the grid past the run.)
+                    let prev = match j {
+                        0 => grid.t_of(k.checked_sub(1), n),
+                        _ => Some(kn[j - 1].t),
+                    };
+                    let next = match kn.get(j + 1) {
+                        Some(x) => Some(x.t),
+                        None => grid.t_of(Some(k + 1), n),
+                    };
+                    let cell = shorter_cell(prev, kn[j].t, next);
+                    node_cap(&node, limits, &mut kn[j], cell);
                     if before {
                         // (The node before in the run: its line to this one.)
                         let (head, tail) = kn.split_at_mut(j);
