@@ -50,11 +50,11 @@ pub(super) struct Inv<T> {
 }
 
 impl<T: Real> Inv<T> {
-    pub(super) fn new(full: &Scaled<T>, limits: &RetimeLimits<'_, T>) -> Self {
+    /// The inverses of the full limits `full`.
+    pub(super) fn new(full: &Scaled<T>) -> Self {
         let inv = |v: T| {
             if v.is_finite() { T::ONE / v } else { T::ZERO }
         };
-        let _ = limits;
         Self {
             l: [inv(full.w), inv(full.aw), inv(full.v), inv(full.a)],
         }
@@ -202,12 +202,11 @@ pub(super) fn certify_cell<T: Real>(
     cell: &CellData<'_, T>,
     piece: &mut PieceCache<T>,
     limits: &RetimeLimits<'_, T>,
-    full: &Scaled<T>,
+    inv: &Inv<T>,
     accept: T,
     stop_at_point: bool,
     hints: [Option<&(T, PathJet<T>)>; 2],
 ) -> Result<CellCertificate<T>> {
-    let inv = Inv::new(full, limits);
     let inf = T::from_f64(f64::INFINITY);
     let h = cell.k1.tau - cell.k0.tau;
     if !(h > T::ZERO && h.is_finite()) {
@@ -227,10 +226,7 @@ pub(super) fn certify_cell<T: Real>(
     let (mut slot0, mut slot1) = (None, None);
     let (law0, j0) = jet_of(cell, T::ZERO, hints[0], &mut slot0)?;
     let (law1, j1) = jet_of(cell, T::ONE, hints[1], &mut slot1)?;
-    let (r0, r1) = (
-        ratios(j0, law0, limits, &inv),
-        ratios(j1, law1, limits, &inv),
-    );
+    let (r0, r1) = (ratios(j0, law0, limits, inv), ratios(j1, law1, limits, inv));
     if stop_at_point {
         // The first step of the loop below where it stops there (without the piece's cache).
         let at_ends: [T; 4] = core::array::from_fn(|i| r0[i].max(r1[i]) * grow);
@@ -253,10 +249,10 @@ pub(super) fn certify_cell<T: Real>(
         let range = part_range(&o, &d1, &d2, &allow);
         let pv = part_velocity(&o, &d1);
         let b = chord_bound(
-            &vertex_bound((j0, j1), &range, &pv, &inv, limits, &allow),
+            &vertex_bound((j0, j1), &range, &pv, inv, limits, &allow),
             &range,
             pb,
-            &inv,
+            inv,
         );
         if range.increasing && b.iter().all(|v| *v <= accept) {
             return Ok(CellCertificate {
@@ -310,8 +306,8 @@ pub(super) fn certify_cell<T: Real>(
         // law's polynomials are not needed.
         let pv = part_velocity(&o, &d1);
         if let Some(pb) = part.parent.as_ref() {
-            let corner = vertex_bound((&p0.jet, &p1.jet), &range, &pv, &inv, limits, &allow);
-            let b = chord_bound(&corner, &range, pb, &inv);
+            let corner = vertex_bound((&p0.jet, &p1.jet), &range, &pv, inv, limits, &allow);
+            let b = chord_bound(&corner, &range, pb, inv);
             if fits(&b) {
                 for i in 0..4 {
                     best[i] = best[i].max(b[i]);
@@ -320,8 +316,8 @@ pub(super) fn certify_cell<T: Real>(
             }
         }
         let pl = part_law(pv, &d1, &d2);
-        let hull = hull_bound((&p0.jet, &p1.jet), &pl, &range, &inv, limits, &allow);
-        let bound_with = |pb: &PathBounds<T>| chord_bound(&hull, &range, pb, &inv);
+        let hull = hull_bound((&p0.jet, &p1.jet), &pl, &range, inv, limits, &allow);
+        let bound_with = |pb: &PathBounds<T>| chord_bound(&hull, &range, pb, inv);
         // The parent's path bounds hold on this part's range too; the part's own are tighter,
         // and worth computing only if the hull leaves room for them.
         let mut bound = part.parent.as_ref().map(bound_with);
@@ -359,7 +355,7 @@ pub(super) fn certify_cell<T: Real>(
         let split = !fits(&b) && can_split;
         if split {
             let mid = (part.th[0] + part.th[1]) * T::HALF;
-            let pm = at(cell, limits, &inv, mid, None)?;
+            let pm = at(cell, limits, inv, mid, None)?;
             let parent = own.or(part.parent);
             // The right half on top of the left end's slot, the left half above it.
             ends[top + 2] = ends[top + 1].take();

@@ -363,7 +363,7 @@ mod tests {
             acceleration: Some(1.0),
             ..RetimeLimits::default()
         };
-        let inv = Inv::new(&limits.scaled([1.0; 2]), &limits);
+        let inv = Inv::new(&limits.scaled([1.0; 2]));
         let (s0, s1) = (0.2, 0.45);
         let point = |s: f64| jet_at(&b, span, s).expect("off G^u");
         let (j0, j1) = (point(s0), point(s1));

@@ -48,14 +48,17 @@ pub(super) struct Certifier<T> {
     piece: PieceCache<T>,
     piece_q: usize,
     memo: CarrierMemo<T>,
+    /// The inverses of the limits (full, not the profile's fractions).
+    inv: Inv<T>,
 }
 
 impl<T: Real> Certifier<T> {
-    pub(super) fn new() -> Self {
+    pub(super) fn new(limits: &RetimeLimits<'_, T>) -> Self {
         Self {
             piece: PieceCache::empty(),
             piece_q: usize::MAX,
             memo: CarrierMemo::new(),
+            inv: Inv::new(&limits.scaled([T::ONE; 2])),
         }
     }
 
@@ -68,7 +71,6 @@ impl<T: Real> Certifier<T> {
         limits: &RetimeLimits<'_, T>,
         k: usize,
     ) -> Result<CellCertificate<T>> {
-        let full = limits.scaled([T::ONE; 2]);
         let accept = T::from_f64(ACCEPT_FRACTION);
         let cell = grid.cell(k, knots, &mut self.memo);
         if self.piece_q != cell.carrier.key {
@@ -80,7 +82,15 @@ impl<T: Real> Certifier<T> {
             jets.get(k).and_then(|c| c.side(0)),
             jets.get(k + 1).and_then(|c| c.side(end_side)),
         ];
-        certify_cell(&cell, &mut self.piece, limits, &full, accept, true, hints)
+        certify_cell(
+            &cell,
+            &mut self.piece,
+            limits,
+            &self.inv,
+            accept,
+            true,
+            hints,
+        )
     }
 }
 
@@ -125,7 +135,7 @@ pub(super) fn rounds<T: Real, M: MotionCurve<T> + ?Sized>(
                 }
             }
         } else {
-            let mut certifier = Certifier::new();
+            let mut certifier = Certifier::new(limits);
             for k in 0..n - 1 {
                 if pending(knots, k) {
                     let cert = certifier.certify(grid, knots, jets, limits, k)?;

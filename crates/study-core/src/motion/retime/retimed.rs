@@ -289,10 +289,10 @@ impl<T: Real, M: MotionCurve<T>, K: AsRef<[TimeKnot<T>]>> Retimed<T, M, K> {
             k1: &ks[cell + 1],
             segment: q / 2,
         };
-        let full = limits.scaled([T::ONE; 2]);
+        let inv = Inv::new(&limits.scaled([T::ONE; 2]));
         let accept = T::from_f64(ACCEPT_FRACTION);
         let mut piece = PieceCache::empty();
-        Ok(certify_cell(&data, &mut piece, limits, &full, accept, false, [None; 2])?.ratio)
+        Ok(certify_cell(&data, &mut piece, limits, &inv, accept, false, [None; 2])?.ratio)
     }
 
     /// The poses at the times `taus` into `out`.

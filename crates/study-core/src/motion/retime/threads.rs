@@ -35,7 +35,7 @@ fn certify_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
     let queue = Mutex::new(certs.chunks_mut(run).enumerate());
     let first_error: Mutex<Option<(usize, Error)>> = Mutex::new(None);
     let work = || {
-        let mut certifier = Certifier::new();
+        let mut certifier = Certifier::new(limits);
         loop {
             let next = queue.lock().map(|mut q| q.next());
             let Ok(Some((i, out))) = next else { break };
