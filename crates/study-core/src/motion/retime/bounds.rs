@@ -188,11 +188,20 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(
     // N (degree n - 1: p times its hodograph), elevated to degree n.
     let mut nw = [[T::ZERO; 3]; 8];
     let dm = T::from_usize(m);
+    // The hodograph's points (primal parts).
+    let hod: [[T; 4]; 4] = core::array::from_fn(|j| {
+        core::array::from_fn(|k| {
+            if j < m {
+                dm * (b[j + 1][k] - b[j][k])
+            } else {
+                T::ZERO
+            }
+        })
+    });
     for i in 0..P {
-        for j in 0..m {
-            let h: [T; 4] = core::array::from_fn(|k| dm * (b[j + 1][k] - b[j][k]));
+        for (j, h) in hod.iter().enumerate().take(m) {
             let w = T::from_f64(wph(i, j));
-            let v = omega_numerator(&b[i][..4], &h);
+            let v = omega_numerator(&b[i][..4], h);
             for k in 0..3 {
                 nw[i + j][k] += w * v[k];
             }
@@ -286,7 +295,10 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(
         }
         let f = T::from_f64(falling[k]);
         for i in 0..=n - k {
-            out.hod[k][i] = diff[i].map(|v| v * f);
+            // (Q's columns, without rotation, stay as they are: zeros, never read.)
+            for m in 0..width {
+                out.hod[k][i][m] = diff[i][m] * f;
+            }
         }
         let g = T::from_f64(falling[k] * (1u32 << k) as f64);
         out.allow[k] = [g * e_q, g * e_t];
@@ -401,10 +413,12 @@ pub(super) fn leibniz_path_bounds<T: Real>(
                 let nx = dot(&p, &p).sqrt();
                 let mut top = T::ZERO;
                 for row in c {
+                    // (Without Q every point is the origin: `covers`.)
+                    let q = |k: usize| if polys.rotation { row[QN + k] } else { T::ZERO };
                     let y: [T; 3] = core::array::from_fn(|i| {
-                        row[QN + 3 * i] * p[0]
-                            + row[QN + 1 + 3 * i] * p[1]
-                            + row[QN + 2 + 3 * i] * p[2]
+                        q(3 * i) * p[0]
+                            + q(1 + 3 * i) * p[1]
+                            + q(2 + 3 * i) * p[2]
                             + T::TWO * row[TN + i]
                     });
                     top = top.max(dot(&y, &y));
