@@ -206,7 +206,7 @@ fn main() {
     if bench_mode {
         summary(&[1_001, 100_001], 5);
         gate_cost(&[1_001, 100_001], 5);
-        retime_cost(1_001, 3);
+        retime_cost(1_001, 10);
     } else {
         summary(&[101, 1_001], 1);
         gate_cost(&[101], 1);

@@ -122,7 +122,7 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     ) -> Result<()> {
         let (q, j) = (k / self.g, k % self.g);
         let tk = self.t(k);
-        // (In place: a node's jets are half a kilobyte.)
+        // (In place: a node's jets are 312 bytes in f64.)
         out.filled = false;
         out.shared = false;
         out.sides = [None, None];

@@ -92,7 +92,7 @@
 //! cells to stay within a few per cent of time-optimal (the corpus tests: at most +0.63 % for
 //! the cubic construction and +1.71 % for Algorithm 1). The path's second-order jets at the
 //! grid's nodes are the same in every pass and every round: [`retime_into_cached`] (and
-//! [`retime`]) computes them once a node into caller storage ([`NodeJets`], about 0.5 KB a
+//! [`retime`]) computes them once a node into caller storage ([`NodeJets`], 312 bytes a
 //! node in f64) and the certificate of a cell takes those of its ends; [`retime_into`] (no
 //! such storage) computes them at every pass, to the same law. After the first round a pass
 //! of the profile computes again only the steps whose inputs a repair changed.
@@ -109,11 +109,12 @@
 //! certificates of a round do not depend on each other: with the feature `std`,
 //! [`retime_on_threads`] (which [`MotionSpline::retime`](crate::MotionSpline::retime) uses)
 //! computes them on all cores and applies the repairs in the order of the cells, so the law is
-//! the same bit for bit. Retiming the benchmark's 1,001-pose motion took about 6 ms on one
-//! thread for the cubic construction (14 times its construction; 4 ms on two cores) and about
-//! 53 ms for Algorithm 1 (34 times; 32 ms on two cores); BENCHMARKS.md, "Session 7". The
-//! certificate of a cell uses about 14 KB of stack in f64 (a fixed stack of 18 parts, their
-//! ends kept once; read from the release build's frame sizes).
+//! the same bit for bit. Retiming the benchmark's 1,001-pose motion took about 4.8 ms on one
+//! thread for the cubic construction (10 to 11 times its construction; 3.2 to 3.9 ms on two
+//! cores) and about 45 ms for Algorithm 1 (26 to 31 times; 28 ms on two cores); BENCHMARKS.md,
+//! "Session 8". The certificate of a cell uses about 14 KB of stack in f64 (a fixed stack of 18
+//! parts, their ends kept once; read from the release build's frame sizes: 11.0 KB for the cell,
+//! 2.8 KB for the carrier's numerators or 2.3 KB for a tight bound below it).
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
