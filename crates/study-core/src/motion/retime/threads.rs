@@ -1,5 +1,6 @@
-//! The certificates of a round, and the nodes' jets and caps before the first, on several
-//! threads (feature `std`): [`retime_on_threads`].
+//! The certificates of a round, and the nodes' jets, caps and caps' lines before the first, on
+//! several threads (feature `std`): [`retime_on_threads`]. A round with fewer pending cells
+//! than [`MIN_CELLS_PER_THREAD`] stays on the calling thread.
 //!
 //! The cells are cut into runs of whole pieces that the threads take in turn from a shared
 //! queue (so that a thread slowed down by other work does less of it); each run keeps its own
@@ -78,8 +79,9 @@ fn certify_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
 }
 
 /// The first round's work that does not depend on the order of the nodes, on up to `threads`
-/// threads: the nodes' jets (into `jets`, if given) and their caps under the first fractions
-/// (into the knots' cache of them), computed as the profile would compute them.
+/// threads: the nodes' jets (into `jets`, if given), their caps under the first fractions
+/// (into the knots' cache of them) and, within a run, each cap's line to the next node (the
+/// backward pass's first test there), computed as the profile would compute them.
 fn prepare_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
     grid: &Grid<'_, T, M>,
     limits: &RetimeLimits<'_, T>,
