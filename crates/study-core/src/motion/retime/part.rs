@@ -191,8 +191,7 @@ pub(super) fn vertex_bound<T: Real>(
     law_allow: &[T; 3],
 ) -> [T; 4] {
     let (u_lo, u_hi) = (range.v_lo * range.v_lo, range.sup_u);
-    let velocity = |b0: &[T; 3], b1: &[T; 3]| {
-        let (n0, n1) = (dot(b0, b0).sqrt(), dot(b1, b1).sqrt());
+    let velocity = |_: &[T; 3], _: &[T; 3], [n0, n1]: [T; 2]| {
         let dn = n1 - n0;
         let mut m = T::ZERO;
         for (v, lv) in pv.v.iter().zip(pv.lv.iter()) {
@@ -218,8 +217,8 @@ pub(super) fn vertex_bound<T: Real>(
 }
 
 /// The four ratios on a part with ends `(j0, j1)` over the limited pairs (the angular one and
-/// every limited point's), from bounds of a chord's velocity `velocity(b0, b1)` and
-/// acceleration `acceleration((a0, a1), (b0, b1))` (of the law as computed): with the
+/// every limited point's), from bounds of a chord's velocity `velocity(b0, b1, [|b0|, |b1|])`
+/// and acceleration `acceleration((a0, a1), (b0, b1))` (of the law as computed): with the
 /// rounding of the points (`POINT_ROUNDING`) and the law's allowances (`ṡ` and `σ` off by
 /// theirs, `u` by `2 sup ṡ` that of `ṡ`).
 fn pair_ratios<T: Real>(
@@ -228,34 +227,39 @@ fn pair_ratios<T: Real>(
     inv: &Inv<T>,
     limits: &RetimeLimits<'_, T>,
     law_allow: &[T; 3],
-    velocity: impl Fn(&[T; 3], &[T; 3]) -> T,
+    velocity: impl Fn(&[T; 3], &[T; 3], [T; 2]) -> T,
     acceleration: impl Fn((&[T; 3], &[T; 3]), (&[T; 3], &[T; 3])) -> T,
 ) -> [T; 4] {
     let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
     let (av, as_) = (law_allow[1], law_allow[2]);
     let au = T::TWO * range.sup_v * av;
-    // (One root: the root of the larger square is the larger root.)
-    let big = |x: &[T; 3], y: &[T; 3]| dot(x, x).max(dot(y, y)).sqrt();
-    let vel = |b0: &[T; 3], b1: &[T; 3]| velocity(b0, b1) * grow + big(b0, b1) * av;
-    let acc = |a0: &[T; 3], a1: &[T; 3], b0: &[T; 3], b1: &[T; 3]| {
-        acceleration((a0, a1), (b0, b1)) * grow + big(a0, a1) * au + big(b0, b1) * as_
+    // The ends' lengths, once a pair (the root of the larger square is the larger root).
+    let norms = |x: &[T; 3], y: &[T; 3]| [dot(x, x).sqrt(), dot(y, y).sqrt()];
+    let big = |n: [T; 2]| n[0].max(n[1]);
+    let vel = |b0: &[T; 3], b1: &[T; 3], nb: [T; 2]| velocity(b0, b1, nb) * grow + big(nb) * av;
+    let acc = |a0: &[T; 3], a1: &[T; 3], b0: &[T; 3], b1: &[T; 3], nb: [T; 2]| {
+        acceleration((a0, a1), (b0, b1)) * grow + big(norms(a0, a1)) * au + big(nb) * as_
     };
     let mut out = [T::ZERO; 4];
-    if inv.l[0] > T::ZERO {
-        out[0] = vel(&j0.w, &j1.w) * inv.l[0];
-    }
-    if inv.l[1] > T::ZERO {
-        out[1] = acc(&j0.dw, &j1.dw, &j0.w, &j1.w) * inv.l[1];
+    if inv.l[0] > T::ZERO || inv.l[1] > T::ZERO {
+        let nw = norms(&j0.w, &j1.w);
+        if inv.l[0] > T::ZERO {
+            out[0] = vel(&j0.w, &j1.w, nw) * inv.l[0];
+        }
+        if inv.l[1] > T::ZERO {
+            out[1] = acc(&j0.dw, &j1.dw, &j0.w, &j1.w, nw) * inv.l[1];
+        }
     }
     if limits.has_points() && (inv.l[2] > T::ZERO || inv.l[3] > T::ZERO) {
         let mut each = |x: &[T; 3]| {
             let (b0, a0) = j0.point(x);
             let (b1, a1) = j1.point(x);
+            let nb = norms(&b0, &b1);
             if inv.l[2] > T::ZERO {
-                out[2] = out[2].max(vel(&b0, &b1) * inv.l[2]);
+                out[2] = out[2].max(vel(&b0, &b1, nb) * inv.l[2]);
             }
             if inv.l[3] > T::ZERO {
-                out[3] = out[3].max(acc(&a0, &a1, &b0, &b1) * inv.l[3]);
+                out[3] = out[3].max(acc(&a0, &a1, &b0, &b1, nb) * inv.l[3]);
             }
         };
         if limits.points.is_empty() {
@@ -316,7 +320,7 @@ pub(super) fn hull_bound<T: Real>(
         inv,
         limits,
         law_allow,
-        |b0, b1| hull_velocity(pl, b0, b1),
+        |b0, b1, _| hull_velocity(pl, b0, b1),
         |a, b| hull_acceleration(pl, a, b),
     )
 }
