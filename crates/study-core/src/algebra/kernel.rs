@@ -36,32 +36,42 @@ pub(crate) fn matrix_into<T: Real>(c: &[T; 8], out: &mut [[T; 4]; 4]) -> Result<
         return Err(Error::CurveVanishes);
     }
     let s = T::ONE / m00;
-    let t = s + s;
-    let p = translation_part(c, t);
+    let p = translation_part(c, s + s);
+    let r = rotation_part(&[a0, a1, a2, a3], s);
     let (o, z) = (T::ONE, T::ZERO);
     // eq. (7) with m31 corrected, divided by m00 and rearranged to [[R, p], [0, 1]].
     *out = [
+        [r[0][0], r[0][1], r[0][2], p[0]],
+        [r[1][0], r[1][1], r[1][2], p[1]],
+        [r[2][0], r[2][1], r[2][2], p[2]],
+        [z, z, z, o],
+    ];
+    Ok(())
+}
+
+/// The rotation `R` of eq. (7) (with m31 corrected) from the primal part `p = (a0, a1, a2, a3)`
+/// of a Study point and `s = 1 / |p|²`.
+#[inline(always)]
+pub(crate) fn rotation_part<T: Real>(p: &[T; 4], s: T) -> [[T; 3]; 3] {
+    let [a0, a1, a2, a3] = *p;
+    let t = s + s;
+    [
         [
             (a0 * a0 + a1 * a1 - a2 * a2 - a3 * a3) * s,
             t * (a1 * a2 + a0 * a3),
             t * (a3 * a1 - a0 * a2),
-            p[0],
         ],
         [
             t * (a1 * a2 - a0 * a3),
             (a0 * a0 - a1 * a1 + a2 * a2 - a3 * a3) * s,
             t * (a2 * a3 + a0 * a1),
-            p[1],
         ],
         [
             t * (a3 * a1 + a0 * a2),
             t * (a2 * a3 - a0 * a1),
             (a0 * a0 - a1 * a1 - a2 * a2 + a3 * a3) * s,
-            p[2],
         ],
-        [z, z, z, o],
-    ];
-    Ok(())
+    ]
 }
 
 /// `true` if a Study point with `|p|² = pp`, `|d|² = dd` is clearly off `G^u` (`p = 0`):

@@ -11,9 +11,9 @@
 //! ERRATA section 4, so the raw curve serves). On `[s0, s1]` all are polynomials of degree
 //! `n = 8` (a cubic's: 6) whose Bernstein coefficients are exact products of the restricted
 //! Bézier points; the `k`-th derivative of each lies in the convex hull of its `k`-th
-//! hodograph's coefficients (`n!/(n-k)! Δ^k`), so their largest norms bound `|D^(k)|`, `‖Q^(k)‖_F`, `|T^(k)|`, and the
-//! smallest coefficient of `D` bounds `D` from below. Leibniz's rule on `D R = Q` gives
-//! `R^(k) = (Q^(k) - Σ_{j≥1} C(k, j) D^(j) R^(k-j)) / D`, so
+//! hodograph's coefficients (`n!/(n-k)! Δ^k`), so their largest norms bound `|D^(k)|`,
+//! `‖Q^(k)‖_F`, `|T^(k)|`, and the smallest coefficient of `D` bounds `D` from below.
+//! Leibniz's rule on `D R = Q` gives `R^(k) = (Q^(k) - Σ_{j≥1} C(k, j) D^(j) R^(k-j)) / D`, so
 //! `r_k = (q_k + Σ C(k, j) δ_j r_{k-j}) / D_min` bounds `‖R^(k)‖_F` (`r_0 = √3`: `R` is a
 //! rotation), and likewise `p_k` bounds `|P^(k)|`; a body point moves by
 //! `|X^(k)| ≤ r_k |x| + p_k`, and with `[ω] = R' Rᵀ` (`‖[ω]‖_F = √2 |ω|`),
@@ -125,8 +125,8 @@ fn max_norms<T: Real>(c: &[[T; 16]], rotation: bool) -> [T; 4] {
     out.map(|v| v.sqrt())
 }
 
-/// The numerators of eq. (7) on one piece (a row: `D`, `T`, `N`, `Q`: [`TN`]), and their derivatives
-/// in the piece's parameter: `hod[k]` holds the `n + 1 - k` Bernstein coefficients of the
+/// The numerators of eq. (7) on one piece (a row: `D`, `T`, `N`, `Q`: [`TN`]), and their
+/// derivatives in the piece's parameter: `hod[k]` holds the `n + 1 - k` Bernstein coefficients of the
 /// `k`-th derivative (`n!/(n-k)! Δ^k`; `n` = [`Self::degree`]), `allow[k]` the absolute
 /// rounding allowances of one of them (for `D` and the entries of `Q`, and for those of `T`).
 pub(super) struct PiecePolys<T> {

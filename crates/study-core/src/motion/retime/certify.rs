@@ -277,11 +277,7 @@ pub(super) fn certify_cell<T: Real>(
     });
     let mut top = 1;
     let mut used = 0;
-    let to_local = |t: T| {
-        ((t - cell.carrier.a) / cell.carrier.span)
-            .max(T::ZERO)
-            .min(T::ONE)
-    };
+    let to_local = |t: T| cell.carrier.local(t).max(T::ZERO).min(T::ONE);
     while top > 0 {
         top -= 1;
         let (Some(part), Some(p0), Some(p1)) = (stack[top].take(), &ends[top + 1], &ends[top])

@@ -2,6 +2,7 @@
 //! path parameter, which the limits are written in.
 
 use super::*;
+use crate::algebra::kernel::rotation_part;
 use crate::geometry::quartic::unit_scale;
 
 /// `(f, f', f'')` along the path.
@@ -55,30 +56,10 @@ pub(super) struct PathJet<T> {
 }
 
 impl<T: Real> PathJet<T> {
-    /// `R x` (eq. (7) in the kernel's order of the coordinates).
+    /// `R x` (eq. (7), the kernel's [`rotation_part`]).
     #[inline]
     pub(super) fn rotate(&self, x: &[T; 3]) -> [T; 3] {
-        let [p0, p1, p2, p3] = self.p;
-        let two = T::TWO;
-        let (a, b, c, d) = (p0 * p0, p1 * p1, p2 * p2, p3 * p3);
-        let r = [
-            [
-                a + b - c - d,
-                two * (p1 * p2 + p0 * p3),
-                two * (p3 * p1 - p0 * p2),
-            ],
-            [
-                two * (p1 * p2 - p0 * p3),
-                a - b + c - d,
-                two * (p2 * p3 + p0 * p1),
-            ],
-            [
-                two * (p3 * p1 + p0 * p2),
-                two * (p2 * p3 - p0 * p1),
-                a - b - c + d,
-            ],
-        ];
-        r.map(|row| (row[0] * x[0] + row[1] * x[1] + row[2] * x[2]) * self.iv)
+        rotation_part(&self.p, self.iv).map(|row| row[0] * x[0] + row[1] * x[1] + row[2] * x[2])
     }
 
     /// `X'`, `X''` of the body point `x`: with `y = R x`, `R' = [ω] R` and
@@ -97,15 +78,6 @@ impl<T: Real> PathJet<T> {
             [0, 1, 2].map(|i| (a[i] + b[i]) + self.ddp[i]),
         )
     }
-}
-
-#[inline(always)]
-fn cross<T: Real>(a: &[T; 3], b: &[T; 3]) -> [T; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// `c`, `dc/ds`, `d²c/ds²` of the curve of degree `m = P - 1` (a quartic or a cubic) with

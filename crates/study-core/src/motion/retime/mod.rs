@@ -267,7 +267,8 @@ impl<T: Real> RetimeLimits<'_, T> {
         self.speed.is_some() || self.acceleration.is_some()
     }
 
-    /// Whether a limited body point other than the origin needs `R'`, `R''` ([`path_jet`]).
+    /// Whether a limited body point other than the origin needs the rotation's numerators `Q`
+    /// in the bounds of the path ([`bounds`]).
     fn needs_rotation(&self) -> bool {
         self.has_points() && !self.points.is_empty()
     }
