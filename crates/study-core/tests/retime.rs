@@ -511,6 +511,46 @@ fn within_five_percent_of_an_independent_time_optimal_reference() {
     }
 }
 
+/// Long motions (512 segments or more) take one cell a piece, with the larger margin of the
+/// profile at that resolution: they still never exceed a limit on dense samples and stay within
+/// 5 % of the independent reference.
+#[test]
+fn long_motions_at_one_cell_a_piece() {
+    let lim = robot_limits();
+    let wandering: Vec<Displacement<f64>> = (0..530)
+        .map(|i| {
+            let s = i as f64;
+            Displacement::from_axis_angle(
+                [(0.03 * s).sin(), (0.021 * s).cos(), 1.0],
+                0.9 * (0.013 * s).sin(),
+                [0.5 * (0.011 * s).sin(), 0.4 * (0.017 * s).cos(), 0.002 * s],
+            )
+            .unwrap()
+        })
+        .collect();
+    for (name, poses) in [
+        ("rifled", common::rifled_poses::<f64>(520)),
+        ("wandering", wandering),
+    ] {
+        let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+        let segments = m.segments().len();
+        assert_eq!(time_knot_count(&m, &lim), 2 * segments + 1, "{name}");
+        let r = m.retime(&lim).unwrap();
+        let worst = dense_ratios(&r, &lim, 64);
+        assert!(worst.iter().all(|w| *w <= 1.0 + 1e-9), "{name}: {worst:?}");
+        // Some limit binds: the law is not merely slow.
+        assert!(worst.iter().any(|w| *w > 0.97), "{name}: {worst:?}");
+        let reference = reference_duration(&m, &lim, if cfg!(debug_assertions) { 8 } else { 32 });
+        let rel = r.duration() / reference - 1.0;
+        println!(
+            "{name} ({segments} segments): duration {:.5}, reference {reference:.5} ({:+.2} %)",
+            r.duration(),
+            100.0 * rel
+        );
+        assert!(rel.abs() < 0.05, "{name}: {} vs {reference}", r.duration());
+    }
+}
+
 #[test]
 fn ends_at_the_motions_own_speed() {
     let poses = pick_and_place::<f64>();

@@ -72,7 +72,8 @@
 //! own fraction, and the profile is computed again (cells whose law did not change are not
 //! certified again); a cell whose certificate does not settle within its budget (2,048 parts,
 //! 16 halvings) is lowered as well, by at least 3 %. The profile is computed with `1 - 2^-8`
-//! of the limits to begin with, so the certified law keeps a margin.
+//! of the limits to begin with (`1 - 2^-6` at one cell a piece, whose cells are twice as
+//! long), so the certified law keeps a margin.
 //!
 //! **What holds**: every accepted cell's certified upper bounds are within `1 - 2^-12` of
 //! their limits, and its law is proved non-decreasing: the limits hold everywhere on the
@@ -156,8 +157,22 @@ pub use retimed::{OwnedRetimed, RetimedSpline, retime};
 #[cfg(feature = "std")]
 pub use threads::{MIN_CELLS_PER_THREAD, retime_on_threads};
 
-/// The profile is computed with this fraction of every limit (`1 - 2^-8`).
+/// The profile is computed with this fraction of every limit (`1 - 2^-8`) at two cells a
+/// piece or more ...
 const PROFILE_FRACTION: f64 = 1.0 - 1.0 / 256.0;
+/// ... and with this one (`1 - 2^-6`) at one cell a piece: the law's excess between the
+/// nodes, and the chord's error of its certificate, grow with the square of a cell's width, so
+/// cells twice as long need four times the margin to settle in the first round.
+const PROFILE_FRACTION_ONE_CELL: f64 = 1.0 - 1.0 / 64.0;
+
+/// The fraction of every limit the profile is computed with at `g` cells a piece.
+fn profile_fraction<T: Real>(g: usize) -> T {
+    T::from_f64(if g == 1 {
+        PROFILE_FRACTION_ONE_CELL
+    } else {
+        PROFILE_FRACTION
+    })
+}
 /// A cell is accepted while the certified upper bound of every quantity stays within this
 /// fraction of its limit (`1 - 2^-12`).
 const ACCEPT_FRACTION: f64 = 1.0 - 1.0 / 4096.0;
@@ -165,7 +180,7 @@ const ACCEPT_FRACTION: f64 = 1.0 - 1.0 / 4096.0;
 const MAX_ROUNDS: usize = 48;
 /// The automatic resolution ([`RetimeLimits::cells_per_piece`] 0): at least this many cells a
 /// Bézier piece ...
-pub const AUTO_MIN_CELLS_PER_PIECE: usize = 2;
+pub const AUTO_MIN_CELLS_PER_PIECE: usize = 1;
 /// ... and at least this many cells in all (up to [`AUTO_MAX_CELLS_PER_PIECE`] a piece).
 pub const AUTO_MIN_CELLS: usize = 1024;
 /// The most cells a piece the automatic resolution takes.
@@ -408,8 +423,8 @@ impl<T: Real> TimeKnot<T> {
 
 /// The cells a Bézier piece of a retiming of `motion` under `limits` takes: `cells_per_piece`
 /// if given, else `max(AUTO_MIN_CELLS_PER_PIECE, ⌈AUTO_MIN_CELLS / pieces⌉)`, at most
-/// `AUTO_MAX_CELLS_PER_PIECE` (2 a piece for a motion of 128 pieces or more, 32 a piece for
-/// one of 8 pieces or fewer).
+/// `AUTO_MAX_CELLS_PER_PIECE` (1 a piece for a motion of 1,024 pieces or more, that is 512
+/// segments, 2 a piece from 512 pieces, 32 a piece for one of 32 pieces or fewer).
 #[must_use]
 pub fn cells_per_piece<T: Real, M: MotionCurve<T> + ?Sized>(
     motion: &M,
@@ -594,7 +609,7 @@ fn retime_cached_with<'k, T: Real, M: MotionCurve<T> + ?Sized>(
     for (k, kn) in knots.iter_mut().enumerate() {
         *kn = TimeKnot {
             t: grid.t(k),
-            kappa: [T::from_f64(PROFILE_FRACTION); 2],
+            kappa: [profile_fraction(grid.g); 2],
             ..TimeKnot::default()
         };
     }

@@ -105,6 +105,7 @@ pub(super) fn rounds<T: Real, M: MotionCurve<T> + ?Sized>(
     batch: Batched<'_, '_, T, M>,
 ) -> Result<()> {
     let n = knots.len();
+    let fraction = profile_fraction(grid.g);
     let mut worst = (T::ZERO, 0usize);
     let mut batch = batch;
     if let Some((_, prepare, _)) = batch.as_ref() {
@@ -131,7 +132,7 @@ pub(super) fn rounds<T: Real, M: MotionCurve<T> + ?Sized>(
             run(grid, knots, jets, certs)?;
             for k in 0..n - 1 {
                 if let Some(cert) = certs[k].take() {
-                    repair(knots, k, &cert, &mut failed, &mut worst);
+                    repair(knots, k, &cert, fraction, &mut failed, &mut worst);
                 }
             }
         } else {
@@ -139,7 +140,7 @@ pub(super) fn rounds<T: Real, M: MotionCurve<T> + ?Sized>(
             for k in 0..n - 1 {
                 if pending(knots, k) {
                     let cert = certifier.certify(grid, knots, jets, limits, k)?;
-                    repair(knots, k, &cert, &mut failed, &mut worst);
+                    repair(knots, k, &cert, fraction, &mut failed, &mut worst);
                 }
             }
         }
@@ -157,11 +158,13 @@ pub(super) fn rounds<T: Real, M: MotionCurve<T> + ?Sized>(
 }
 
 /// Take cell `k`'s certificate `cert` into the round: mark whether it passed, and where it
-/// failed, propose lower fractions of the limits for its nodes (and neighbours).
+/// failed, propose lower fractions of the limits for its nodes (and neighbours), to bring the
+/// excess below the profile's own fraction `fraction`.
 fn repair<T: Real>(
     knots: &mut [TimeKnot<T>],
     k: usize,
     cert: &CellCertificate<T>,
+    fraction: T,
     failed: &mut bool,
     worst: &mut (T, usize),
 ) {
@@ -202,11 +205,7 @@ fn repair<T: Real>(
         // the C² law cannot follow).
         // (To the profile's own fraction of the limit, so that the next certificate
         // has room and settles at a shallow depth.)
-        let f = if r.is_finite() {
-            T::from_f64(PROFILE_FRACTION) / r
-        } else {
-            T::HALF
-        };
+        let f = if r.is_finite() { fraction / r } else { T::HALF };
         let f = (f * f.sqrt()).min(T::from_f64(0.999)).max(T::HALF);
         let mut propose = |i: usize, v: T| {
             if let Some(kn) = knots.get_mut(i) {
