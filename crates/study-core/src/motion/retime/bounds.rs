@@ -104,7 +104,7 @@ pub(super) const LEAN: usize = 7;
 
 /// The largest Euclidean norms of the coefficients of the numerators of eq. (7), `[D, Q, T,
 /// N]` (`Q` only with `rotation`, else 0).
-#[inline]
+#[inline(always)]
 fn max_norms<T: Real>(c: &[[T; 16]], rotation: bool) -> [T; 4] {
     let mut out = [T::ZERO; 4];
     for row in c {
@@ -176,6 +176,20 @@ pub(super) fn fill_piece_polys<T: Real, const P: usize>(
     rotation: bool,
     out: &mut PiecePolys<T>,
 ) {
+    // (Compiled for each case: the loops over the rows and columns then have fixed lengths.)
+    if rotation {
+        fill_piece_polys_as::<T, P, true>(b, out);
+    } else {
+        fill_piece_polys_as::<T, P, false>(b, out);
+    }
+}
+
+/// [`fill_piece_polys`] with `ROTATION` known at compile time.
+fn fill_piece_polys_as<T: Real, const P: usize, const ROTATION: bool>(
+    b: &[[T; 8]; P],
+    out: &mut PiecePolys<T>,
+) {
+    let rotation = ROTATION;
     // (P is 4 or 5: the weights' tables are chosen at compile time.)
     let (m, n) = (P - 1, 2 * (P - 1));
     let wpp = |i: usize, j: usize| if P == 5 { W44[i][j] } else { W33[i][j] };
@@ -411,19 +425,26 @@ pub(super) fn leibniz_path_bounds<T: Real>(
             for (xs, i) in xs.iter_mut().zip(start..end) {
                 let p = point(i);
                 let nx = dot(&p, &p).sqrt();
-                let mut top = T::ZERO;
-                for row in c {
-                    // (Without Q every point is the origin: `covers`.)
-                    let q = |k: usize| if polys.rotation { row[QN + k] } else { T::ZERO };
-                    let y: [T; 3] = core::array::from_fn(|i| {
-                        q(3 * i) * p[0]
-                            + q(1 + 3 * i) * p[1]
-                            + q(2 + 3 * i) * p[2]
-                            + T::TWO * row[TN + i]
-                    });
-                    top = top.max(dot(&y, &y));
-                }
-                let mut s = (top.sqrt() + allow_y[0] * nx + allow_y[1]) * scale;
+                // The origin's `Y` is `2 T`: its largest norm is twice `T`'s, exactly (a
+                // factor 2 rounds nothing).
+                let top = if p.iter().all(|v| *v == T::ZERO) {
+                    T::TWO * m[2]
+                } else {
+                    let mut top = T::ZERO;
+                    for row in c {
+                        // (Without Q every point is the origin: `covers`.)
+                        let q = |k: usize| if polys.rotation { row[QN + k] } else { T::ZERO };
+                        let y: [T; 3] = core::array::from_fn(|i| {
+                            q(3 * i) * p[0]
+                                + q(1 + 3 * i) * p[1]
+                                + q(2 + 3 * i) * p[2]
+                                + T::TWO * row[TN + i]
+                        });
+                        top = top.max(dot(&y, &y));
+                    }
+                    top.sqrt()
+                };
+                let mut s = (top + allow_y[0] * nx + allow_y[1]) * scale;
                 for j in 1..=k {
                     s += T::from_f64(BIN[k][j]) * delta[j] * xs[k - j];
                 }
