@@ -144,9 +144,11 @@ fn summary(sizes: &[usize], rounds: usize) {
 }
 
 /// Retiming (issue 14): the time to retime a motion of `n` poses (both constructions, f64,
-/// the default, automatic time-law resolution; every cell certified) on one thread and on all
-/// the machine's cores, against the time to construct it, best of `rounds`, with the law's
-/// cell count.
+/// the default, automatic time-law resolution; every cell certified) against the time to
+/// construct it, best of `rounds`, with the law's cell count: a borrowed view of the motion
+/// ([`MotionSpline::as_motion`]) on one thread (`study_core::retime`) and on all the machine's
+/// cores (`retime_on_threads`), and `MotionSpline::retime` (all cores, the result owning a copy
+/// of the motion).
 fn retime_cost(n: usize, rounds: usize) {
     let data = poses::<f64>(n, SEED);
     let limits = study_core::RetimeLimits {
@@ -160,37 +162,44 @@ fn retime_cost(n: usize, rounds: usize) {
     println!("## Retiming a {n}-pose motion (best of {rounds})");
     println!();
     println!(
-        "| construction | construct ms | retime ms, one thread | ratio | retime ms, all cores | ratio | duration | cells |"
+        "| construction | construct ms | retime ms, one thread | ratio | all cores | ratio | `MotionSpline::retime` | ratio | duration | cells |"
     );
-    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     for (name, options) in [
         ("cubic", MotionOptions::default()),
         ("qb", MotionOptions::algorithm1()),
     ] {
-        let (mut build, mut one, mut all) = (f64::MAX, f64::MAX, f64::MAX);
+        let (mut build, mut one, mut all, mut owned) = (f64::MAX, f64::MAX, f64::MAX, f64::MAX);
         let (mut duration, mut cells) = (0.0, 0);
         for _ in 0..rounds {
             let start = Instant::now();
             let m = black_box(MotionSpline::new(&data, None, &options).expect("builds"));
             build = build.min(start.elapsed().as_secs_f64());
             let start = Instant::now();
-            let r = black_box(study_core::retime(m.clone(), &limits).expect("retimes"));
+            let r = black_box(study_core::retime(m.as_motion(), &limits).expect("retimes"));
             one = one.min(start.elapsed().as_secs_f64());
-            // `MotionSpline::retime`: the certificates on all the machine's cores.
             let start = Instant::now();
-            let r2 = black_box(m.retime(&limits).expect("retimes"));
+            let r2 = black_box(
+                study_core::retime_on_threads(m.as_motion(), &limits, 0).expect("retimes"),
+            );
             all = all.min(start.elapsed().as_secs_f64());
+            let start = Instant::now();
+            let r3 = black_box(m.retime(&limits).expect("retimes"));
+            owned = owned.min(start.elapsed().as_secs_f64());
             assert_eq!(r.knots(), r2.knots(), "threads change nothing");
+            assert_eq!(r.knots(), r3.knots(), "a copy changes nothing");
             duration = r.duration();
             cells = r.knots().len() - 1;
         }
         println!(
-            "| {name} | {:.3} | {:.3} | {:.0} | {:.3} | {:.0} | {duration:.3} | {cells} |",
+            "| {name} | {:.3} | {:.3} | {:.1} | {:.3} | {:.1} | {:.3} | {:.1} | {duration:.3} | {cells} |",
             build * 1e3,
             one * 1e3,
             one / build,
             all * 1e3,
-            all / build
+            all / build,
+            owned * 1e3,
+            owned / build
         );
     }
 }

@@ -7,6 +7,7 @@
 //! target/release/examples/retime_loop cubic 20        # or qb; repetitions
 //! target/release/examples/retime_loop qb 5 8          # 8 cells a piece (0: automatic)
 //! SINGLE=1 target/release/examples/retime_loop cubic  # on one thread
+//! VIEW=1 target/release/examples/retime_loop cubic    # a borrowed view (no copy of the motion)
 //! ```
 
 use std::time::Instant;
@@ -18,6 +19,7 @@ fn main() {
     let reps: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(20);
     let cells: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(0);
     let single = std::env::var_os("SINGLE").is_some();
+    let view = std::env::var_os("VIEW").is_some();
     let data = study_benches::poses::<f64>(1001, study_benches::SEED);
     let options = if which == "qb" {
         MotionOptions::algorithm1()
@@ -37,17 +39,29 @@ fn main() {
     let (mut best, mut duration, mut hash) = (f64::MAX, 0.0, 0u64);
     for _ in 0..reps.max(1) {
         let start = Instant::now();
-        let r = if single {
-            study_core::retime(m.clone(), &limits)
-        } else {
-            m.retime(&limits)
+        let hash_of = |knots: &[study_core::TimeKnot<f64>]| {
+            knots.iter().fold(0, |h: u64, k| {
+                h.rotate_left(5)
+                    ^ k.rate().to_bits()
+                    ^ k.time().to_bits()
+                    ^ k.acceleration().to_bits()
+            })
+        };
+        let (d, h) = match (single, view) {
+            (true, false) => {
+                study_core::retime(m.clone(), &limits).map(|r| (r.duration(), hash_of(r.knots())))
+            }
+            (false, false) => m
+                .retime(&limits)
+                .map(|r| (r.duration(), hash_of(r.knots()))),
+            (true, true) => study_core::retime(m.as_motion(), &limits)
+                .map(|r| (r.duration(), hash_of(r.knots()))),
+            (false, true) => study_core::retime_on_threads(m.as_motion(), &limits, 0)
+                .map(|r| (r.duration(), hash_of(r.knots()))),
         }
         .expect("retimes");
         best = best.min(start.elapsed().as_secs_f64());
-        duration = r.duration();
-        hash = r.knots().iter().fold(0, |h: u64, k| {
-            h.rotate_left(5) ^ k.rate().to_bits() ^ k.time().to_bits() ^ k.acceleration().to_bits()
-        });
+        (duration, hash) = (d, h);
     }
     println!(
         "{which}: best {:.3} ms, duration {duration:.6}, law hash {hash:016x}",

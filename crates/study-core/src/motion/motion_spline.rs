@@ -4,7 +4,8 @@ use crate::construct::build_motion_to;
 use crate::construct::parameters::fill_parameters;
 use crate::{
     Construction, Continuity, CubicNode, CubicOptions, Displacement, ImageChoice, ImageKind,
-    Method, MotionCurve, MotionOptions, ParameterRule, QbOptions, Quality, Real, Result, Segment,
+    Method, Motion, MotionCurve, MotionOptions, ParameterRule, QbOptions, Quality, Real, Result,
+    Segment,
 };
 use alloc::vec::Vec;
 
@@ -257,6 +258,29 @@ impl<T: Real> MotionSpline<T> {
             samples,
             self.length_scale(),
         )
+    }
+}
+
+impl<T: Real> MotionSpline<T> {
+    /// A borrowed view of the motion's segments: a [`MotionCurve`] that is not a copy of them,
+    /// for what takes a motion by value (e.g. [`retime`](crate::retime) or
+    /// [`retime_on_threads`](crate::retime_on_threads), whose result then borrows this motion
+    /// instead of owning a copy).
+    ///
+    /// ```
+    /// use study_core::{Displacement, MotionCurve, MotionOptions, MotionSpline, RetimeLimits};
+    ///
+    /// let poses: Vec<Displacement<f64>> = (0..4)
+    ///     .map(|i| Displacement::from_axis_angle([0.0, 0.0, 1.0], 0.3 * i as f64, [0.1 * i as f64, 0.0, 0.0]).unwrap())
+    ///     .collect();
+    /// let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+    /// let limits = RetimeLimits { angular_speed: Some(1.0), speed: Some(0.5), ..RetimeLimits::default() };
+    /// let retimed = study_core::retime(m.as_motion(), &limits).unwrap();
+    /// assert_eq!(retimed.motion().segments().len(), m.segments().len());
+    /// ```
+    #[must_use]
+    pub fn as_motion(&self) -> Motion<'_, T> {
+        Motion::from_segments(&self.segments, self.image)
     }
 }
 
