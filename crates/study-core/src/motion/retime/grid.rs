@@ -37,16 +37,18 @@ impl<T: Real> NodeJets<T> {
         self.filled = false;
     }
 
-    /// Fill the entry with node `k` of `grid`; `false` (left empty) where the jets cannot be
-    /// computed (the pass that needs them then finds the error). For the threads' first round.
+    /// Fill the entry with node `k` of `grid` (at the parameter `tk` of its knot); `false`
+    /// (left empty) where the jets cannot be computed (the pass that needs them then finds the
+    /// error). For the threads' first round.
     #[cfg(feature = "std")]
     pub(super) fn fill_at<M: MotionCurve<T> + ?Sized>(
         &mut self,
         grid: &Grid<'_, T, M>,
         k: usize,
+        tk: T,
         memo: &mut CarrierMemo<T>,
     ) -> bool {
-        grid.sides(k, memo, self).is_ok()
+        grid.sides(k, tk, memo, self).is_ok()
     }
 
     /// The node's path data, with the limited body `points` (if `use_points`).
@@ -109,19 +111,20 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
     }
 
     /// The path's jets at node `k` (both sides at a joint of pieces), each with the local
-    /// parameter in its piece's carrier it was computed at: that of the node's time `t_k`, as
-    /// the certificate of a cell ending there computes it (so that it can take these jets).
+    /// parameter in its piece's carrier it was computed at: that of the node's parameter
+    /// `tk = t_k` (its knot's: [`Grid::t`], not computed again), as the certificate of a cell
+    /// ending there computes it (so that it can take these jets).
     ///
     /// `memo` holds the carriers last used (a pass visits the nodes in order: each carrier is
     /// made once a pass).
     pub(super) fn sides(
         &self,
         k: usize,
+        tk: T,
         memo: &mut CarrierMemo<T>,
         out: &mut NodeJets<T>,
     ) -> Result<()> {
         let (q, j) = (k / self.g, k % self.g);
-        let tk = self.t(k);
         // (In place: a node's jets are 312 bytes in f64.)
         out.filled = false;
         out.shared = false;
@@ -253,13 +256,14 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
         }
     }
 
-    /// Node `k` of `grid`.
+    /// Node `k` of `grid` (the parameter of its knot `knots[k]`).
     pub(super) fn get<M: MotionCurve<T> + ?Sized>(
         &mut self,
         grid: &Grid<'_, T, M>,
+        knots: &[TimeKnot<T>],
         k: usize,
     ) -> Result<Node<'_, 'p, T>> {
-        let at = self.fill(grid, k)?;
+        let at = self.fill(grid, k, knots[k].t)?;
         Ok(self.node(at))
     }
 
@@ -267,10 +271,11 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
     pub(super) fn pair<M: MotionCurve<T> + ?Sized>(
         &mut self,
         grid: &Grid<'_, T, M>,
+        knots: &[TimeKnot<T>],
         k: usize,
     ) -> Result<[Node<'_, 'p, T>; 2]> {
-        let at0 = self.fill(grid, k)?;
-        let at1 = self.fill(grid, k + 1)?;
+        let at0 = self.fill(grid, k, knots[k].t)?;
+        let at1 = self.fill(grid, k + 1, knots[k + 1].t)?;
         Ok([self.node(at0), self.node(at1)])
     }
 
@@ -280,11 +285,12 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
         &mut self,
         grid: &Grid<'_, T, M>,
         k: usize,
+        tk: T,
     ) -> Result<core::result::Result<usize, usize>> {
         if k < self.cache.len() {
             let c = &mut self.cache[k];
             if !c.filled {
-                grid.sides(k, &mut self.memo, c)?;
+                grid.sides(k, tk, &mut self.memo, c)?;
             }
             return Ok(Ok(k));
         }
@@ -294,7 +300,7 @@ impl<'c, 'p, T: Real> Nodes<'c, 'p, T> {
         // The slot that does not hold the neighbour just visited.
         let i = usize::from(self.slots[0].0.abs_diff(k) == 1);
         self.slots[i].0 = usize::MAX;
-        grid.sides(k, &mut self.memo, &mut self.slots[i].1)?;
+        grid.sides(k, tk, &mut self.memo, &mut self.slots[i].1)?;
         self.slots[i].0 = k;
         Ok(Err(i))
     }

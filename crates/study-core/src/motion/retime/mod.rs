@@ -87,11 +87,13 @@
 //!
 //! # Resolution and cost
 //! [`RetimeLimits::cells_per_piece`] 0 (the default) takes at least
-//! [`AUTO_MIN_CELLS_PER_PIECE`] (2) cells a piece and at least [`AUTO_MIN_CELLS`] (1,024) in
-//! all, up to [`AUTO_MAX_CELLS_PER_PIECE`] (32) a piece: long motions get 2 cells a piece
-//! (their pieces are short against the variation of their quantities), short ones enough
-//! cells to stay within a few per cent of time-optimal (the corpus tests: at most +0.63 % for
-//! the cubic construction and +1.71 % for Algorithm 1). The path's second-order jets at the
+//! [`AUTO_MIN_CELLS_PER_PIECE`] (1) cell a piece and at least [`AUTO_MIN_CELLS`] (1,024) in
+//! all, up to [`AUTO_MAX_CELLS_PER_PIECE`] (32) a piece: long motions (512 segments or more)
+//! get 1 cell a piece (their pieces are short against the variation of their quantities; the
+//! profile then keeps the larger margin `2^-6`, and the tests' long motions stay within
+//! +1.62 % of the independent time-optimal reference), short ones enough cells to stay within a
+//! few per cent of time-optimal (the corpus tests: at most +0.63 % for the cubic construction
+//! and +1.71 % for Algorithm 1). The path's second-order jets at the
 //! grid's nodes are the same in every pass and every round: [`retime_into_cached`] (and
 //! [`retime`]) computes them once a node into caller storage ([`NodeJets`], 312 bytes a
 //! node in f64) and the certificate of a cell takes those of its ends; [`retime_into`] (no

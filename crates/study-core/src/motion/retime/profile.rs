@@ -473,7 +473,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
                     knots[k].t,
                     knots.get(k + 1).map(|x| x.t),
                 );
-                node_cap(&nodes.get(grid, k)?, limits, &mut knots[k], cell)
+                node_cap(&nodes.get(grid, knots, k)?, limits, &mut knots[k], cell)
             }
         };
         let mut reach = false;
@@ -494,7 +494,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             let at_cap = if cap.is_finite() {
                 let line = match knots[k].cap_line {
                     Some(CapLine { kappa, line }) if kappa == knots[k + 1].kappa => line,
-                    _ => nodes.pair(grid, k)?[1].line_interval(&l1, cap, two_h),
+                    _ => nodes.pair(grid, knots, k)?[1].line_interval(&l1, cap, two_h),
                 };
                 Some(match (cap_sigma, line) {
                     (Some((lo, hi)), Some((a, b))) => {
@@ -510,7 +510,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             if at_cap.is_none_or(|c| c) {
                 cap
             } else {
-                let [node, next] = nodes.pair(grid, k)?;
+                let [node, next] = nodes.pair(grid, knots, k)?;
                 let within = |w0: Option<(T, T)>, w1: Option<(T, T)>, u: T| match (w0, w1) {
                     (Some((lo, hi)), Some((a, b))) => lo.max(a) <= hi.min(b).min((k1 - u) / two_h),
                     _ => false,
@@ -574,7 +574,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             knots[k].u = u;
             continue;
         }
-        let [prev, node] = nodes.pair(grid, k - 1)?;
+        let [prev, node] = nodes.pair(grid, knots, k - 1)?;
         let (lo0, hi0) = prev.interval(&lp, u0).unwrap_or((T::ZERO, T::ZERO));
         let s_hi = hi0.min((ctl - u0) / two_h);
         let explicit = (u0 + two_h * hi0).max(T::ZERO).min(ctl);

@@ -103,7 +103,7 @@ fn prepare_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
             let mut before = false;
             for j in 0..kn.len() {
                 let k = i * run + j;
-                let filled = js[j].fill_at(grid, k, &mut memo);
+                let filled = js[j].fill_at(grid, k, kn[j].t, &mut memo);
                 if filled {
                     let node = js[j].node(limits.points, limits.has_points());
                     // (The neighbours' parameters from their knots, or the grid past the run.)
