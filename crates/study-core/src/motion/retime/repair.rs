@@ -8,27 +8,45 @@
 
 use super::*;
 
-/// The certificates of the cells of one round that need one (`None` for the others), in
-/// caller storage: how a retiming on several threads computes them ([`rounds`]).
-pub(super) type Batch<'b, T, M> = &'b dyn Fn(
-    &Grid<'_, T, M>,
-    &[TimeKnot<T>],
-    &[NodeJets<T>],
-    &mut [Option<CellCertificate<T>>],
-) -> Result<()>;
+/// The certificates of the cells of one round that need one, of which only those that do not
+/// pass ([`passes`]) are kept, in the order of the cells ([`Failed`]): how a retiming on
+/// several threads computes them ([`rounds`]).
+pub(super) type Batch<'b, T, M> =
+    &'b dyn Fn(&Grid<'_, T, M>, &[TimeKnot<T>], &[NodeJets<T>], &mut dyn Failed<T>) -> Result<()>;
+
+/// Storage for the certificates of a round's cells that did not pass (a [`Batch`]'s result):
+/// a few, as a rule, so that the storage of one a cell is neither needed nor touched.
+pub(super) trait Failed<T> {
+    /// Forget the round before.
+    fn clear(&mut self);
+    /// Keep the certificate `cert` of cell `k` (in increasing `k`).
+    fn push(&mut self, k: usize, cert: CellCertificate<T>);
+    /// The certificates kept, in the order they were pushed.
+    fn cells(&self) -> &[(usize, CellCertificate<T>)];
+}
+
+#[cfg(feature = "alloc")]
+impl<T> Failed<T> for alloc::vec::Vec<(usize, CellCertificate<T>)> {
+    fn clear(&mut self) {
+        alloc::vec::Vec::clear(self);
+    }
+    fn push(&mut self, k: usize, cert: CellCertificate<T>) {
+        alloc::vec::Vec::push(self, (k, cert));
+    }
+    fn cells(&self) -> &[(usize, CellCertificate<T>)] {
+        self
+    }
+}
 
 /// Work of the first round done beforehand, e.g. on several threads: the nodes' jets (into
 /// the cache) and caps (into the knots), which the profile then finds computed.
 pub(super) type Prepare<'b, T, M> =
     &'b dyn Fn(&Grid<'_, T, M>, &mut [TimeKnot<T>], &mut [NodeJets<T>]);
 
-/// A [`Batch`] with its storage (one entry a cell) and a [`Prepare`], or none: everything in
-/// order on the calling thread.
-pub(super) type Batched<'b, 'c, T, M> = Option<(
-    Batch<'b, T, M>,
-    Prepare<'b, T, M>,
-    &'c mut [Option<CellCertificate<T>>],
-)>;
+/// A [`Batch`] with its storage and a [`Prepare`], or none: everything in order on the calling
+/// thread.
+pub(super) type Batched<'b, 'c, T, M> =
+    Option<(Batch<'b, T, M>, Prepare<'b, T, M>, &'c mut dyn Failed<T>)>;
 
 /// Whether cell `k` must be certified: it did not pass, or its law changed since it did.
 pub(super) fn pending<T: Real>(knots: &[TimeKnot<T>], k: usize) -> bool {
@@ -128,11 +146,19 @@ pub(super) fn rounds<T: Real, M: MotionCurve<T> + ?Sized>(
         for kn in knots.iter_mut() {
             kn.proposal = [T::ONE; 2];
         }
-        if let Some((run, _, certs)) = batch.as_mut() {
-            run(grid, knots, jets, certs)?;
+        if let Some((run, _, store)) = batch.as_mut() {
+            store.clear();
+            run(grid, knots, jets, &mut **store)?;
+            // The cells certified are the pending ones; those without a certificate kept
+            // passed (what `repair` would note from theirs: nothing else).
+            let mut kept = store.cells().iter().peekable();
             for k in 0..n - 1 {
-                if let Some(cert) = certs[k].take() {
-                    repair(knots, k, &cert, fraction, &mut failed, &mut worst);
+                if !pending(knots, k) {
+                    continue;
+                }
+                match kept.next_if(|(at, _)| *at == k) {
+                    Some((_, cert)) => repair(knots, k, cert, fraction, &mut failed, &mut worst),
+                    None => knots[k].passed = true,
                 }
             }
         } else {
@@ -169,23 +195,7 @@ fn repair<T: Real>(
     worst: &mut (T, usize),
 ) {
     let accept = T::from_f64(ACCEPT_FRACTION);
-    // A violation at a point is repaired by its size; a bound that did not settle
-    // within the budget by what was seen, with room for the next certificate.
-    let c = if cert.at_point {
-        cert.ratio
-    } else {
-        // (A slower law has smaller derivatives, and so smaller remainders.)
-        let room = T::ONE - T::from_f64(1.0 / 1024.0);
-        let least = accept * T::from_f64(1.02);
-        core::array::from_fn(|i| {
-            if cert.ratio[i] > accept {
-                (cert.seen[i] / room).max(least)
-            } else {
-                cert.ratio[i]
-            }
-        })
-    };
-    let r = [c[0].max(c[2]), c[1].max(c[3])];
+    let r = excess(cert);
     // A cell that failed before and whose law the repair did not change (the nodes'
     // speeds were held by something else than the fraction lowered: a brake cap, a
     // neighbour) is repaired more widely: both fractions, the neighbours too.
@@ -229,4 +239,34 @@ fn repair<T: Real>(
             }
         }
     }
+}
+
+/// The excess of cell `cert`'s certificate over the velocity and the acceleration limits, as
+/// ratios (passing: both within the accepted fraction): a violation at a point is repaired by
+/// its size; a bound that did not settle within the budget by what was seen, with room for the
+/// next certificate.
+fn excess<T: Real>(cert: &CellCertificate<T>) -> [T; 2] {
+    let accept = T::from_f64(ACCEPT_FRACTION);
+    let c = if cert.at_point {
+        cert.ratio
+    } else {
+        // (A slower law has smaller derivatives, and so smaller remainders.)
+        let room = T::ONE - T::from_f64(1.0 / 1024.0);
+        let least = accept * T::from_f64(1.02);
+        core::array::from_fn(|i| {
+            if cert.ratio[i] > accept {
+                (cert.seen[i] / room).max(least)
+            } else {
+                cert.ratio[i]
+            }
+        })
+    };
+    [c[0].max(c[2]), c[1].max(c[3])]
+}
+
+/// Whether the cell with certificate `cert` passes (what [`repair`] notes for it).
+pub(super) fn passes<T: Real>(cert: &CellCertificate<T>) -> bool {
+    let accept = T::from_f64(ACCEPT_FRACTION);
+    let r = excess(cert);
+    r[0] <= accept && r[1] <= accept
 }

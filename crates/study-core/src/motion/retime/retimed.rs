@@ -494,15 +494,10 @@ pub(super) fn retime_with<T: Real, M: MotionCurve<T>>(
     if jets.try_reserve_exact(n).is_ok() {
         jets.resize_with(n, NodeJets::placeholder);
     }
-    let mut certs = alloc::vec::Vec::new();
-    let batch = match batch {
-        // (One a cell.)
-        Some((b, p)) if certs.try_reserve_exact(n.saturating_sub(1)).is_ok() => {
-            certs.resize_with(n.saturating_sub(1), || None);
-            Some((b, p, &mut certs[..]))
-        }
-        _ => None,
-    };
+    // The certificates of the cells that do not pass in a round (a few, as a rule).
+    let mut failed: alloc::vec::Vec<(usize, super::certify::CellCertificate<T>)> =
+        alloc::vec::Vec::new();
+    let batch = batch.map(|(b, p)| (b, p, &mut failed as &mut dyn super::repair::Failed<T>));
     retime_cached_with(&motion, limits, &mut knots, &mut jets, batch)?;
     Ok(Retimed {
         motion,

@@ -8,7 +8,7 @@
 //! ([`super::repair`]), so the law is the same, bit for bit, as [`retime`]'s on one thread,
 //! and so is an error (that of the first failing cell).
 
-use super::repair::{Certifier, pending};
+use super::repair::{Certifier, Failed, passes, pending};
 use super::retimed::retime_with;
 use super::*;
 use std::sync::Mutex;
@@ -19,36 +19,40 @@ pub const MIN_CELLS_PER_THREAD: usize = 256;
 /// Cells per run of work (rounded up to whole pieces).
 const RUN: usize = 32;
 
-/// The certificates of the pending cells of the law `knots` into `certs`, on up to `threads`
-/// threads.
+/// The certificates of the pending cells of the law `knots`, on up to `threads` threads: those
+/// that do not pass into `failed`, in the order of the cells.
 fn certify_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
     grid: &Grid<'_, T, M>,
     limits: &RetimeLimits<'_, T>,
     knots: &[TimeKnot<T>],
     jets: &[NodeJets<T>],
-    certs: &mut [Option<CellCertificate<T>>],
+    failed: &mut dyn Failed<T>,
     threads: usize,
 ) -> Result<()> {
+    let cells = knots.len().saturating_sub(1);
     let run = RUN.div_ceil(grid.g) * grid.g;
     // (A round of a few repairs is not worth a thread.)
-    let pending_cells = (0..certs.len()).filter(|k| pending(knots, *k)).count();
+    let pending_cells = (0..cells).filter(|k| pending(knots, *k)).count();
     let threads = threads.min((pending_cells / MIN_CELLS_PER_THREAD).max(1));
-    let queue = Mutex::new(certs.chunks_mut(run).enumerate());
+    let queue = Mutex::new((0..cells).step_by(run));
+    let kept: Mutex<Vec<(usize, CellCertificate<T>)>> = Mutex::new(Vec::new());
     let first_error: Mutex<Option<(usize, Error)>> = Mutex::new(None);
     let work = || {
         let mut certifier = Certifier::new(limits);
         loop {
             let next = queue.lock().map(|mut q| q.next());
-            let Ok(Some((i, out))) = next else { break };
-            let start = i * run;
-            for (j, slot) in out.iter_mut().enumerate() {
-                let k = start + j;
-                *slot = None;
+            let Ok(Some(start)) = next else { break };
+            for k in start..(start + run).min(cells) {
                 if !pending(knots, k) {
                     continue;
                 }
                 match certifier.certify(grid, knots, jets, limits, k) {
-                    Ok(c) => *slot = Some(c),
+                    Ok(c) if passes(&c) => {}
+                    Ok(c) => {
+                        if let Ok(mut v) = kept.lock() {
+                            v.push((k, c));
+                        }
+                    }
                     Err(e) => {
                         if let Ok(mut f) = first_error.lock()
                             && f.as_ref().is_none_or(|(at, _)| *at > k)
@@ -69,13 +73,21 @@ fn certify_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
         work();
     });
     match first_error.into_inner() {
-        Ok(None) => Ok(()),
-        Ok(Some((_, e))) => Err(e),
-        Err(_) => Err(Error::RetimeInfeasible {
-            reason: "a thread of the retiming failed",
-            parameter: f64::NAN,
-        }),
+        Ok(None) => {}
+        Ok(Some((_, e))) => return Err(e),
+        Err(_) => {
+            return Err(Error::RetimeInfeasible {
+                reason: "a thread of the retiming failed",
+                parameter: f64::NAN,
+            });
+        }
     }
+    let mut kept = kept.into_inner().unwrap_or_default();
+    kept.sort_unstable_by_key(|(k, _)| *k);
+    for (k, c) in kept {
+        failed.push(k, c);
+    }
+    Ok(())
 }
 
 /// The first round's work that does not depend on the order of the nodes, on up to `threads`
@@ -155,8 +167,8 @@ pub fn retime_on_threads<T: Real, M: MotionCurve<T> + Sync>(
     let batch = |grid: &Grid<'_, T, M>,
                  knots: &[TimeKnot<T>],
                  jets: &[NodeJets<T>],
-                 certs: &mut [Option<CellCertificate<T>>]| {
-        certify_on_threads(grid, limits, knots, jets, certs, threads)
+                 failed: &mut dyn Failed<T>| {
+        certify_on_threads(grid, limits, knots, jets, failed, threads)
     };
     let prepare = |grid: &Grid<'_, T, M>, knots: &mut [TimeKnot<T>], jets: &mut [NodeJets<T>]| {
         prepare_on_threads(grid, limits, knots, jets, threads);
