@@ -20,6 +20,8 @@ pub(super) trait Failed<T> {
     /// Forget the round before.
     fn clear(&mut self);
     /// Keep the certificate `cert` of cell `k` (in increasing `k`).
+    // (Only a retiming on threads, feature `std`, keeps any.)
+    #[cfg_attr(not(feature = "std"), allow(dead_code))]
     fn push(&mut self, k: usize, cert: CellCertificate<T>);
     /// The certificates kept, in the order they were pushed.
     fn cells(&self) -> &[(usize, CellCertificate<T>)];
@@ -265,6 +267,7 @@ fn excess<T: Real>(cert: &CellCertificate<T>) -> [T; 2] {
 }
 
 /// Whether the cell with certificate `cert` passes (what [`repair`] notes for it).
+#[cfg(feature = "std")]
 pub(super) fn passes<T: Real>(cert: &CellCertificate<T>) -> bool {
     let accept = T::from_f64(ACCEPT_FRACTION);
     let r = excess(cert);
