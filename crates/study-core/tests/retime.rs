@@ -6,7 +6,7 @@
 use crate::common;
 
 use study_core::{
-    Boundary, Displacement, Error, Motion, MotionCurve, MotionOptions, MotionSpline, Real,
+    Boundary, Displacement, Error, Method, Motion, MotionCurve, MotionOptions, MotionSpline, Real,
     RetimeLimits, TimeKnot, retime, retime_into, time_knot_count,
 };
 
@@ -511,9 +511,11 @@ fn within_five_percent_of_an_independent_time_optimal_reference() {
     }
 }
 
-/// Long motions (512 segments or more) take one cell a piece, with the larger margin of the
-/// profile at that resolution: they still never exceed a limit on dense samples and stay within
-/// 5 % of the independent reference.
+/// Long motions (512 segments or more) of the cubic construction take one cell a piece, with
+/// the larger margin of the profile at that resolution, and Algorithm 1's
+/// `AUTO_MIN_CELLS_PER_PIECE_QB`: they still never exceed a limit on dense samples and stay
+/// within 5 % of the independent reference (at 2 cells a piece the long Algorithm 1 motion
+/// here was 9.7 % slower than the reference).
 #[test]
 fn long_motions_at_one_cell_a_piece() {
     let lim = robot_limits();
@@ -528,13 +530,33 @@ fn long_motions_at_one_cell_a_piece() {
             .unwrap()
         })
         .collect();
-    for (name, poses) in [
-        ("rifled", common::rifled_poses::<f64>(520)),
-        ("wandering", wandering),
+    for (name, poses, options) in [
+        (
+            "rifled",
+            common::rifled_poses::<f64>(520),
+            MotionOptions::default(),
+        ),
+        ("wandering", wandering, MotionOptions::default()),
+        // (Algorithm 1's segments span two knot intervals.)
+        (
+            "rifled, Algorithm 1",
+            common::rifled_poses::<f64>(1031),
+            MotionOptions::algorithm1(),
+        ),
     ] {
-        let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
+        let m = MotionSpline::new(&poses, None, &options).unwrap();
         let segments = m.segments().len();
-        assert_eq!(time_knot_count(&m, &lim), 2 * segments + 1, "{name}");
+        assert!(segments >= 512, "{name}: {segments}");
+        let per_piece = if m.method() == Method::Cubic {
+            1
+        } else {
+            study_core::motion::retime::AUTO_MIN_CELLS_PER_PIECE_QB
+        };
+        assert_eq!(
+            time_knot_count(&m, &lim),
+            2 * segments * per_piece + 1,
+            "{name}"
+        );
         let r = m.retime(&lim).unwrap();
         let worst = dense_ratios(&r, &lim, 64);
         assert!(worst.iter().all(|w| *w <= 1.0 + 1e-9), "{name}: {worst:?}");

@@ -88,12 +88,15 @@
 //! # Resolution and cost
 //! [`RetimeLimits::cells_per_piece`] 0 (the default) takes at least
 //! [`AUTO_MIN_CELLS_PER_PIECE`] (1) cell a piece and at least [`AUTO_MIN_CELLS`] (1,024) in
-//! all, up to [`AUTO_MAX_CELLS_PER_PIECE`] (32) a piece: long motions (512 segments or more)
-//! get 1 cell a piece (their pieces are short against the variation of their quantities; the
-//! profile then keeps the larger margin `2^-6`, and the tests' long motions stay within
-//! +1.62 % of the independent time-optimal reference), short ones enough cells to stay within a
-//! few per cent of time-optimal (the corpus tests: at most +0.63 % for the cubic construction
-//! and +1.71 % for Algorithm 1). The path's second-order jets at the
+//! all, up to [`AUTO_MAX_CELLS_PER_PIECE`] (32) a piece: long motions of the cubic construction
+//! (512 segments or more) get 1 cell a piece (their pieces are short against the variation of
+//! their quantities; the profile then keeps the larger margin `2^-6`, and the tests' long
+//! motions stay within +1.62 % of the independent time-optimal reference), short ones enough
+//! cells to stay within a few per cent of time-optimal (the corpus tests: at most +0.63 % for
+//! the cubic construction and +1.71 % for Algorithm 1). Algorithm 1's motions take at least
+//! [`AUTO_MIN_CELLS_PER_PIECE_QB`] (8) a piece: at its GC¹ joints the parametric speed jumps,
+//! and at 2 cells a piece a long motion was 6–10 % slower than time-optimal (the repairs of
+//! the cells next to the joints slow the whole motion), at 8 within 2.5 %. The path's second-order jets at the
 //! grid's nodes are the same in every pass and every round: [`retime_into_cached`] (and
 //! [`retime`]) computes them once a node into caller storage ([`NodeJets`], 312 bytes a
 //! node in f64) and the certificate of a cell takes those of its ends; [`retime_into`] (no
@@ -181,8 +184,13 @@ const ACCEPT_FRACTION: f64 = 1.0 - 1.0 / 4096.0;
 /// Rounds of certification and repair before the retiming gives up.
 const MAX_ROUNDS: usize = 48;
 /// The automatic resolution ([`RetimeLimits::cells_per_piece`] 0): at least this many cells a
-/// Bézier piece ...
+/// Bézier piece of the cubic construction ...
 pub const AUTO_MIN_CELLS_PER_PIECE: usize = 1;
+/// ... and of Algorithm 1 (a motion with any segment that is not the cubic construction's):
+/// near its GC¹ joints, where the parametric speed jumps and varies fast within a piece, the
+/// law exceeds the limits between coarser nodes and the repairs slow the whole motion (on long
+/// motions at 2 cells a piece 6–10 % above time-optimal, at 8 within 2.5 %) ...
+pub const AUTO_MIN_CELLS_PER_PIECE_QB: usize = 8;
 /// ... and at least this many cells in all (up to [`AUTO_MAX_CELLS_PER_PIECE`] a piece).
 pub const AUTO_MIN_CELLS: usize = 1024;
 /// The most cells a piece the automatic resolution takes.
@@ -224,7 +232,8 @@ pub struct RetimeLimits<'a, T> {
     pub end: Boundary,
     /// Grid cells (and time-law pieces) in every Bézier piece of the motion, at most
     /// [`MAX_CELLS_PER_PIECE`]; 0 (the default): automatic, at least
-    /// [`AUTO_MIN_CELLS_PER_PIECE`] a piece and at least [`AUTO_MIN_CELLS`] in all, up to
+    /// [`AUTO_MIN_CELLS_PER_PIECE`] a piece ([`AUTO_MIN_CELLS_PER_PIECE_QB`] for Algorithm 1)
+    /// and at least [`AUTO_MIN_CELLS`] in all, up to
     /// [`AUTO_MAX_CELLS_PER_PIECE`] a piece ([`cells_per_piece`]). More cells are closer to
     /// time-optimal and slower.
     pub cells_per_piece: usize,
@@ -426,7 +435,9 @@ impl<T: Real> TimeKnot<T> {
 /// The cells a Bézier piece of a retiming of `motion` under `limits` takes: `cells_per_piece`
 /// if given, else `max(AUTO_MIN_CELLS_PER_PIECE, ⌈AUTO_MIN_CELLS / pieces⌉)`, at most
 /// `AUTO_MAX_CELLS_PER_PIECE` (1 a piece for a motion of 1,024 pieces or more, that is 512
-/// segments, 2 a piece from 512 pieces, 32 a piece for one of 32 pieces or fewer).
+/// segments, 2 a piece from 512 pieces, 32 a piece for one of 32 pieces or fewer);
+/// [`AUTO_MIN_CELLS_PER_PIECE_QB`] instead of [`AUTO_MIN_CELLS_PER_PIECE`] where a segment is
+/// not the cubic construction's.
 #[must_use]
 pub fn cells_per_piece<T: Real, M: MotionCurve<T> + ?Sized>(
     motion: &M,
@@ -435,10 +446,16 @@ pub fn cells_per_piece<T: Real, M: MotionCurve<T> + ?Sized>(
     if limits.cells_per_piece > 0 {
         return limits.cells_per_piece;
     }
-    let pieces = (2 * motion.segments().len()).max(1);
+    let segments = motion.segments();
+    let pieces = (2 * segments.len()).max(1);
+    let least = if segments.iter().all(|s| s.method() == crate::Method::Cubic) {
+        AUTO_MIN_CELLS_PER_PIECE
+    } else {
+        AUTO_MIN_CELLS_PER_PIECE_QB
+    };
     AUTO_MIN_CELLS
         .div_ceil(pieces)
-        .clamp(AUTO_MIN_CELLS_PER_PIECE, AUTO_MAX_CELLS_PER_PIECE)
+        .clamp(least, AUTO_MAX_CELLS_PER_PIECE)
 }
 
 /// The number of [`TimeKnot`]s a retiming of `motion` writes: [`cells_per_piece`] for every
