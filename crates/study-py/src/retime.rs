@@ -364,7 +364,8 @@ fn positive(name: &str, v: Option<f64>) -> PyResult<Option<f64>> {
 /// ``angular_acceleration`` of the body, ``speed``, ``acceleration`` of each of ``points``
 /// (``(K, 3)`` body points, default the moving frame's origin); ``start``/``end``: ``"rest"``
 /// (default) or ``"own-speed"``; ``cells_per_piece``: cells of the time law in every Bézier
-/// piece (0, the default: automatic, at least 1 a piece and 1,024 in all, at most 32 a piece).
+/// piece (0, the default: automatic, at least 1 a piece (8 for Algorithm 1) and 1,024 in all, at
+/// most 32 a piece).
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 #[pyo3(signature = (motion, *, angular_speed = None, angular_acceleration = None, speed = None, acceleration = None, points = None, start = "rest", end = "rest", cells_per_piece = 0))]

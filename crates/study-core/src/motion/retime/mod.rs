@@ -111,14 +111,16 @@
 //! with the bound of its corners (`retime/part.rs`: no polynomial of the law), then with the
 //! hull of the law's polynomials, and computes its own (tight) path bounds only where the
 //! law's hull leaves room for them. Nearly every cell of the cubic construction settles at its
-//! corners as one part; Algorithm 1's fast-turning pieces need about five parts. The
-//! certificates of a round do not depend on each other: with the feature `std`,
-//! [`retime_on_threads`] (which [`MotionSpline::retime`](crate::MotionSpline::retime) uses)
-//! computes them on all cores and applies the repairs in the order of the cells, so the law is
-//! the same bit for bit. Retiming the benchmark's 1,001-pose motion took about 4.8 ms on one
-//! thread for the cubic construction (10 to 11 times its construction; 3.2 to 3.9 ms on two
-//! cores) and about 45 ms for Algorithm 1 (26 to 31 times; 28 ms on two cores); BENCHMARKS.md,
-//! "Session 8". The certificate of a cell uses about 14 KB of stack in f64 (a fixed stack of 18
+//! corners as one part; Algorithm 1's fast-turning pieces need several. The certificates of a
+//! round do not depend on each other: with the feature `std`, [`retime_on_threads`] (which
+//! [`MotionSpline::retime`](crate::MotionSpline::retime) uses) computes them on all cores,
+//! keeps those of the cells that do not pass, and applies the repairs in the order of the
+//! cells, so the law is the same bit for bit. Retiming the benchmark's 1,001-pose motion (a
+//! borrowed view of it, [`MotionSpline::as_motion`](crate::MotionSpline::as_motion)) took
+//! about 1.7 ms on one thread for the cubic construction (5 to 7 times its construction; 1.3 to
+//! 1.9 ms on two cores, which vary most on the shared machine) and about 80 ms for Algorithm 1
+//! at its 8 cells a piece (75 to 85 times; 50 to 60 ms on two cores); BENCHMARKS.md, "Session
+//! 9". The certificate of a cell uses about 14 KB of stack in f64 (a fixed stack of 18
 //! parts, their ends kept once; read from the release build's frame sizes: 11.0 KB for the cell,
 //! 2.8 KB for the carrier's numerators or 2.3 KB for a tight bound below it).
 //!
