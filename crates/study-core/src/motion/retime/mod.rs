@@ -72,8 +72,10 @@
 //! own fraction, and the profile is computed again (cells whose law did not change are not
 //! certified again); a cell whose certificate does not settle within its budget (2,048 parts,
 //! 16 halvings) is lowered as well, by at least 3 %. The profile is computed with `1 - 2^-8`
-//! of the limits to begin with (`1 - 2^-6` at one cell a piece, whose cells are twice as
-//! long), so the certified law keeps a margin.
+//! of the limits to begin with (`1 - 2^-6` at the coarsest automatic resolution: the cubic
+//! construction's 1 cell a piece, whose cells are twice as long as at 2, and Algorithm 1's 8,
+//! whose parametric speed varies fast near its GC¹ joints), so the certified law keeps a
+//! margin.
 //!
 //! **What holds**: every accepted cell's certified upper bounds are within `1 - 2^-12` of
 //! their limits, and its law is proved non-decreasing: the limits hold everywhere on the
@@ -164,18 +166,39 @@ pub use retimed::{OwnedRetimed, RetimedSpline, retime};
 #[cfg(feature = "std")]
 pub use threads::{MIN_CELLS_PER_THREAD, retime_on_threads};
 
-/// The profile is computed with this fraction of every limit (`1 - 2^-8`) at two cells a
-/// piece or more ...
+/// The profile is computed with this fraction of every limit (`1 - 2^-8`) ...
 const PROFILE_FRACTION: f64 = 1.0 - 1.0 / 256.0;
-/// ... and with this one (`1 - 2^-6`) at one cell a piece: the law's excess between the
-/// nodes, and the chord's error of its certificate, grow with the square of a cell's width, so
-/// cells twice as long need four times the margin to settle in the first round.
-const PROFILE_FRACTION_ONE_CELL: f64 = 1.0 - 1.0 / 64.0;
+/// ... and with this wider margin (`1 - 2^-6`) at the coarsest automatic resolution of the
+/// motion's construction ([`AUTO_MIN_CELLS_PER_PIECE`] cells a piece for the cubic
+/// construction, [`AUTO_MIN_CELLS_PER_PIECE_QB`] for Algorithm 1). The law's excess between
+/// the nodes, and the chord's error of its certificate, grow with the square of a cell's
+/// width, so the cubic's cells at 1 a piece (twice as long as at 2) need four times the margin
+/// to settle in the first round; near Algorithm 1's GC¹ joints the parametric speed varies
+/// fast within a piece, and at 8 cells a piece with the narrower margin half of its cells fail
+/// the first round, whose repairs then slow the law about as much (the benchmark's motion:
+/// 4,242 of 8,000 cells fail and the law takes 294.40 s; with this margin 13 cells and 294.51
+/// s, in 40 % of the time).
+const PROFILE_FRACTION_WIDE: f64 = 1.0 - 1.0 / 64.0;
 
-/// The fraction of every limit the profile is computed with at `g` cells a piece.
-fn profile_fraction<T: Real>(g: usize) -> T {
-    T::from_f64(if g == 1 {
-        PROFILE_FRACTION_ONE_CELL
+/// Whether every segment of `motion` is the cubic construction's (else Algorithm 1's pieces,
+/// with their GC¹ joints, are among them).
+fn cubic_construction<T: Real, M: MotionCurve<T> + ?Sized>(motion: &M) -> bool {
+    motion
+        .segments()
+        .iter()
+        .all(|s| s.method() == crate::Method::Cubic)
+}
+
+/// The fraction of every limit the profile is computed with at `g` cells a piece, for a motion
+/// of the cubic construction (`cubic`) or not.
+fn profile_fraction<T: Real>(g: usize, cubic: bool) -> T {
+    let coarsest = if cubic {
+        AUTO_MIN_CELLS_PER_PIECE
+    } else {
+        AUTO_MIN_CELLS_PER_PIECE_QB
+    };
+    T::from_f64(if g <= coarsest {
+        PROFILE_FRACTION_WIDE
     } else {
         PROFILE_FRACTION
     })
@@ -448,9 +471,8 @@ pub fn cells_per_piece<T: Real, M: MotionCurve<T> + ?Sized>(
     if limits.cells_per_piece > 0 {
         return limits.cells_per_piece;
     }
-    let segments = motion.segments();
-    let pieces = (2 * segments.len()).max(1);
-    let least = if segments.iter().all(|s| s.method() == crate::Method::Cubic) {
+    let pieces = (2 * motion.segments().len()).max(1);
+    let least = if cubic_construction(motion) {
         AUTO_MIN_CELLS_PER_PIECE
     } else {
         AUTO_MIN_CELLS_PER_PIECE_QB
@@ -627,10 +649,11 @@ fn retime_cached_with<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         pieces,
         _t: PhantomData,
     };
+    let fraction = profile_fraction(grid.g, cubic_construction(motion));
     for (k, kn) in knots.iter_mut().enumerate() {
         *kn = TimeKnot {
             t: grid.t(k),
-            kappa: [profile_fraction(grid.g); 2],
+            kappa: [fraction; 2],
             ..TimeKnot::default()
         };
     }
