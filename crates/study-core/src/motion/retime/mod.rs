@@ -98,8 +98,8 @@
 //! the cubic construction and +1.71 % for Algorithm 1). Algorithm 1's motions take at least
 //! [`AUTO_MIN_CELLS_PER_PIECE_QB`] (8) a piece: at its GC¹ joints the parametric speed jumps,
 //! and at 2 cells a piece a long motion was 6–10 % slower than time-optimal (the repairs of
-//! the cells next to the joints slow the whole motion), at 8 within 2.5 %. The path's second-order jets at the
-//! grid's nodes are the same in every pass and every round: [`retime_into_cached`] (and
+//! the cells next to the joints slow the whole motion), at 8 within 3 % (the test's long
+//! motion: +2.83 %). The path's second-order jets at the grid's nodes are the same in every pass and every round: [`retime_into_cached`] (and
 //! [`retime`]) computes them once a node into caller storage ([`NodeJets`], 312 bytes a
 //! node in f64) and the certificate of a cell takes those of its ends; [`retime_into`] (no
 //! such storage) computes them at every pass, to the same law. After the first round a pass
@@ -119,10 +119,10 @@
 //! keeps those of the cells that do not pass, and applies the repairs in the order of the
 //! cells, so the law is the same bit for bit. Retiming the benchmark's 1,001-pose motion (a
 //! borrowed view of it, [`MotionSpline::as_motion`](crate::MotionSpline::as_motion)) took
-//! about 1.7 ms on one thread for the cubic construction (5 to 7 times its construction; 1.3 to
-//! 1.9 ms on two cores, which vary most on the shared machine) and about 80 ms for Algorithm 1
-//! at its 8 cells a piece (75 to 85 times; 50 to 60 ms on two cores); BENCHMARKS.md, "Session
-//! 9". The certificate of a cell uses about 14 KB of stack in f64 (a fixed stack of 18
+//! about 1.7 ms on one thread for the cubic construction (6 to 6.5 times its construction; 4.3
+//! to 6.6 times on two cores, which vary most on the shared machine) and about 30 ms for
+//! Algorithm 1 at its 8 cells a piece (29 to 30 times; 19 to 22 times on two cores);
+//! BENCHMARKS.md, "Session 9". The certificate of a cell uses about 14 KB of stack in f64 (a fixed stack of 18
 //! parts, their ends kept once; read from the release build's frame sizes: 11.0 KB for the cell,
 //! 2.8 KB for the carrier's numerators or 2.3 KB for a tight bound below it).
 //!
@@ -214,7 +214,7 @@ pub const AUTO_MIN_CELLS_PER_PIECE: usize = 1;
 /// ... and of Algorithm 1 (a motion with any segment that is not the cubic construction's):
 /// near its GC¹ joints, where the parametric speed jumps and varies fast within a piece, the
 /// law exceeds the limits between coarser nodes and the repairs slow the whole motion (on long
-/// motions at 2 cells a piece 6–10 % above time-optimal, at 8 within 2.5 %) ...
+/// motions at 2 cells a piece 6–10 % above time-optimal, at 8 within 3 %) ...
 pub const AUTO_MIN_CELLS_PER_PIECE_QB: usize = 8;
 /// ... and at least this many cells in all (up to [`AUTO_MAX_CELLS_PER_PIECE`] a piece).
 pub const AUTO_MIN_CELLS: usize = 1024;
