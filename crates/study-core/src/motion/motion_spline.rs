@@ -271,10 +271,19 @@ impl<T: Real> MotionSpline<T> {
     /// use study_core::{Displacement, MotionCurve, MotionOptions, MotionSpline, RetimeLimits};
     ///
     /// let poses: Vec<Displacement<f64>> = (0..4)
-    ///     .map(|i| Displacement::from_axis_angle([0.0, 0.0, 1.0], 0.3 * i as f64, [0.1 * i as f64, 0.0, 0.0]).unwrap())
-    ///     .collect();
+    ///     .map(|i| {
+    ///         let s = i as f64;
+    ///         Displacement::from_axis_angle([0.0, 0.0, 1.0], 0.3 * s, [0.1 * s, 0.0, 0.0])
+    ///     })
+    ///     .collect::<Result<_, _>>()
+    ///     .unwrap();
     /// let m = MotionSpline::new(&poses, None, &MotionOptions::default()).unwrap();
-    /// let limits = RetimeLimits { angular_speed: Some(1.0), speed: Some(0.5), ..RetimeLimits::default() };
+    /// let limits = RetimeLimits {
+    ///     angular_speed: Some(1.0),
+    ///     speed: Some(0.5),
+    ///     ..RetimeLimits::default()
+    /// };
+    /// // The result borrows `m`: no copy of its segments.
     /// let retimed = study_core::retime(m.as_motion(), &limits).unwrap();
     /// assert_eq!(retimed.motion().segments().len(), m.segments().len());
     /// ```

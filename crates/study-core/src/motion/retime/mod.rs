@@ -97,13 +97,14 @@
 //! cells to stay within a few per cent of time-optimal (the corpus tests: at most +0.63 % for
 //! the cubic construction and +1.71 % for Algorithm 1). Algorithm 1's motions take at least
 //! [`AUTO_MIN_CELLS_PER_PIECE_QB`] (8) a piece: at its GC¹ joints the parametric speed jumps,
-//! and at 2 cells a piece a long motion was 6–10 % slower than time-optimal (the repairs of
-//! the cells next to the joints slow the whole motion), at 8 within 3 % (the test's long
-//! motion: +2.83 %). The path's second-order jets at the grid's nodes are the same in every pass and every round: [`retime_into_cached`] (and
-//! [`retime`]) computes them once a node into caller storage ([`NodeJets`], 312 bytes a
-//! node in f64) and the certificate of a cell takes those of its ends; [`retime_into`] (no
-//! such storage) computes them at every pass, to the same law. After the first round a pass
-//! of the profile computes again only the steps whose inputs a repair changed.
+//! and at 2 cells a piece a long motion was 6–10 % slower than time-optimal (the repairs of the
+//! cells next to the joints slow the whole motion), at 8 within 3 % (the test's long motion:
+//! +2.83 %). The path's second-order jets at the grid's nodes are the same in every pass and
+//! every round: [`retime_into_cached`] (and [`retime`]) computes them once a node into caller
+//! storage ([`NodeJets`], 312 bytes a node in f64) and the certificate of a cell takes those of
+//! its ends; [`retime_into`] (no such storage) computes them at every pass, to the same law.
+//! After the first round a pass of the profile computes again only the steps whose inputs a
+//! repair changed.
 //!
 //! The path is evaluated on its *carrier* (`retime/jet.rs`): the curve its Bézier piece lies
 //! on, the whole segment for the cubic construction (its two pieces are the halves of one
@@ -111,20 +112,21 @@
 //! itself for Algorithm 1. A carrier's numerators and their coarse bounds are computed once,
 //! for the first of its cells that does not fail at its ends. A part of a cell is tried first
 //! with the bound of its corners (`retime/part.rs`: no polynomial of the law), then with the
-//! hull of the law's polynomials, and computes its own (tight) path bounds only where the
-//! law's hull leaves room for them. Nearly every cell of the cubic construction settles at its
+//! hull of the law's polynomials, and computes its own (tight) path bounds only where the law's
+//! hull leaves room for them. Nearly every cell of the cubic construction settles at its
 //! corners as one part; Algorithm 1's fast-turning pieces need several. The certificates of a
 //! round do not depend on each other: with the feature `std`, [`retime_on_threads`] (which
 //! [`MotionSpline::retime`](crate::MotionSpline::retime) uses) computes them on all cores,
 //! keeps those of the cells that do not pass, and applies the repairs in the order of the
 //! cells, so the law is the same bit for bit. Retiming the benchmark's 1,001-pose motion (a
-//! borrowed view of it, [`MotionSpline::as_motion`](crate::MotionSpline::as_motion)) took
-//! about 1.7 ms on one thread for the cubic construction (6 to 6.5 times its construction; 4.3
-//! to 6.6 times on two cores, which vary most on the shared machine) and about 30 ms for
-//! Algorithm 1 at its 8 cells a piece (29 to 30 times; 19 to 22 times on two cores);
-//! BENCHMARKS.md, "Session 9". The certificate of a cell uses about 14 KB of stack in f64 (a fixed stack of 18
-//! parts, their ends kept once; read from the release build's frame sizes: 11.0 KB for the cell,
-//! 2.8 KB for the carrier's numerators or 2.3 KB for a tight bound below it).
+//! borrowed view of it, [`MotionSpline::as_motion`](crate::MotionSpline::as_motion)) took about
+//! 6 times its construction on one thread for the cubic construction (1.7 to 3.1 ms as the
+//! shared machine's speed varied; 4.3 to 6.6 times on two cores, which vary most) and about 30
+//! times for Algorithm 1 at its 8 cells a piece (30 to 45 ms; 19 to 22 times on two cores);
+//! BENCHMARKS.md, "Session 9". The certificate of a cell uses about 14 KB of stack in f64 (a
+//! fixed stack of 18 parts, their ends kept once; read from the release build's frame sizes:
+//! 11.0 KB for the cell, 2.8 KB for the carrier's numerators or 2.3 KB for a tight bound below
+//! it).
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
