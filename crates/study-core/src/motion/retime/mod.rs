@@ -148,6 +148,7 @@ mod part;
 mod profile;
 mod repair;
 mod reparametrize;
+mod resolution;
 mod retimed;
 mod taylor;
 #[cfg(feature = "std")]
@@ -157,73 +158,27 @@ use certify::*;
 use grid::*;
 use jet::*;
 use profile::*;
+use resolution::*;
 
 pub use grid::NodeJets;
 #[cfg(feature = "alloc")]
 pub use reparametrize::reparametrize;
 pub use reparametrize::{Reparametrization, reparametrize_into};
+pub use resolution::{
+    AUTO_MAX_CELLS_PER_PIECE, AUTO_MIN_CELLS, AUTO_MIN_CELLS_PER_PIECE,
+    AUTO_MIN_CELLS_PER_PIECE_QB, MAX_CELLS_PER_PIECE, cells_per_piece, time_knot_count,
+};
 pub use retimed::Retimed;
 #[cfg(feature = "alloc")]
 pub use retimed::{OwnedRetimed, RetimedSpline, retime};
 #[cfg(feature = "std")]
 pub use threads::{MIN_CELLS_PER_THREAD, retime_on_threads};
 
-/// The profile is computed with this fraction of every limit (`1 - 2^-8`) ...
-const PROFILE_FRACTION: f64 = 1.0 - 1.0 / 256.0;
-/// ... and with this wider margin (`1 - 2^-6`) at the coarsest automatic resolution of the
-/// motion's construction ([`AUTO_MIN_CELLS_PER_PIECE`] cells a piece for the cubic
-/// construction, [`AUTO_MIN_CELLS_PER_PIECE_QB`] for Algorithm 1). The law's excess between
-/// the nodes, and the chord's error of its certificate, grow with the square of a cell's
-/// width, so the cubic's cells at 1 a piece (twice as long as at 2) need four times the margin
-/// to settle in the first round; near Algorithm 1's GC¹ joints the parametric speed varies
-/// fast within a piece, and at 8 cells a piece with the narrower margin half of its cells fail
-/// the first round, whose repairs then slow the law about as much (the benchmark's motion:
-/// 4,242 of 8,000 cells fail and the law takes 294.40 s; with this margin 13 cells and 294.51
-/// s, in 40 % of the time).
-const PROFILE_FRACTION_WIDE: f64 = 1.0 - 1.0 / 64.0;
-
-/// Whether every segment of `motion` is the cubic construction's (else Algorithm 1's pieces,
-/// with their GC¹ joints, are among them).
-fn cubic_construction<T: Real, M: MotionCurve<T> + ?Sized>(motion: &M) -> bool {
-    motion
-        .segments()
-        .iter()
-        .all(|s| s.method() == crate::Method::Cubic)
-}
-
-/// The fraction of every limit the profile is computed with at `g` cells a piece, for a motion
-/// of the cubic construction (`cubic`) or not.
-fn profile_fraction<T: Real>(g: usize, cubic: bool) -> T {
-    let coarsest = if cubic {
-        AUTO_MIN_CELLS_PER_PIECE
-    } else {
-        AUTO_MIN_CELLS_PER_PIECE_QB
-    };
-    T::from_f64(if g <= coarsest {
-        PROFILE_FRACTION_WIDE
-    } else {
-        PROFILE_FRACTION
-    })
-}
 /// A cell is accepted while the certified upper bound of every quantity stays within this
 /// fraction of its limit (`1 - 2^-12`).
 const ACCEPT_FRACTION: f64 = 1.0 - 1.0 / 4096.0;
 /// Rounds of certification and repair before the retiming gives up.
 const MAX_ROUNDS: usize = 48;
-/// The automatic resolution ([`RetimeLimits::cells_per_piece`] 0): at least this many cells a
-/// Bézier piece of the cubic construction ...
-pub const AUTO_MIN_CELLS_PER_PIECE: usize = 1;
-/// ... and of Algorithm 1 (a motion with any segment that is not the cubic construction's):
-/// near its GC¹ joints, where the parametric speed jumps and varies fast within a piece, the
-/// law exceeds the limits between coarser nodes and the repairs slow the whole motion (on long
-/// motions at 2 cells a piece 6–10 % above time-optimal, at 8 within 3 %) ...
-pub const AUTO_MIN_CELLS_PER_PIECE_QB: usize = 8;
-/// ... and at least this many cells in all (up to [`AUTO_MAX_CELLS_PER_PIECE`] a piece).
-pub const AUTO_MIN_CELLS: usize = 1024;
-/// The most cells a piece the automatic resolution takes.
-pub const AUTO_MAX_CELLS_PER_PIECE: usize = 32;
-/// The largest `cells_per_piece`.
-pub const MAX_CELLS_PER_PIECE: usize = 4096;
 
 /// What the retimed motion does at an end of its time range.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -459,41 +414,6 @@ impl<T: Real> TimeKnot<T> {
     }
 }
 
-/// The cells a Bézier piece of a retiming of `motion` under `limits` takes: `cells_per_piece`
-/// if given, else `max(AUTO_MIN_CELLS_PER_PIECE, ⌈AUTO_MIN_CELLS / pieces⌉)`, at most
-/// `AUTO_MAX_CELLS_PER_PIECE` (1 a piece for a motion of 1,024 pieces or more, that is 512
-/// segments, 2 a piece from 512 pieces, 32 a piece for one of 32 pieces or fewer);
-/// [`AUTO_MIN_CELLS_PER_PIECE_QB`] instead of [`AUTO_MIN_CELLS_PER_PIECE`] where a segment is
-/// not the cubic construction's.
-#[must_use]
-pub fn cells_per_piece<T: Real, M: MotionCurve<T> + ?Sized>(
-    motion: &M,
-    limits: &RetimeLimits<'_, T>,
-) -> usize {
-    if limits.cells_per_piece > 0 {
-        return limits.cells_per_piece;
-    }
-    let pieces = (2 * motion.segments().len()).max(1);
-    let least = if cubic_construction(motion) {
-        AUTO_MIN_CELLS_PER_PIECE
-    } else {
-        AUTO_MIN_CELLS_PER_PIECE_QB
-    };
-    AUTO_MIN_CELLS
-        .div_ceil(pieces)
-        .clamp(least, AUTO_MAX_CELLS_PER_PIECE)
-}
-
-/// The number of [`TimeKnot`]s a retiming of `motion` writes: [`cells_per_piece`] for every
-/// Bézier piece (two a segment), and one.
-#[must_use]
-pub fn time_knot_count<T: Real, M: MotionCurve<T> + ?Sized>(
-    motion: &M,
-    limits: &RetimeLimits<'_, T>,
-) -> usize {
-    2 * motion.segments().len() * cells_per_piece(motion, limits) + 1
-}
-
 /// The velocities and accelerations of a retimed motion at one time (in the fixed frame).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Kinematics<T> {
@@ -651,7 +571,7 @@ fn retime_cached_with<'k, T: Real, M: MotionCurve<T> + ?Sized>(
         pieces,
         _t: PhantomData,
     };
-    let fraction = profile_fraction(grid.g, cubic_construction(motion));
+    let fraction = profile_fraction(&grid);
     for (k, kn) in knots.iter_mut().enumerate() {
         *kn = TimeKnot {
             t: grid.t(k),

@@ -125,7 +125,7 @@ pub(super) fn rounds<T: Real, M: MotionCurve<T> + ?Sized>(
     batch: Batched<'_, '_, T, M>,
 ) -> Result<()> {
     let n = knots.len();
-    let fraction = profile_fraction(grid.g, cubic_construction(grid.motion));
+    let fraction = profile_fraction(grid);
     let mut worst = (T::ZERO, 0usize);
     let mut batch = batch;
     if let Some((_, prepare, _)) = batch.as_ref() {
