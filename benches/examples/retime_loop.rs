@@ -36,17 +36,14 @@ fn main() {
         cells_per_piece: cells,
         ..RetimeLimits::default()
     };
+    let hash_of = |knots: &[study_core::TimeKnot<f64>]| {
+        knots.iter().fold(0, |h: u64, k| {
+            h.rotate_left(5) ^ k.rate().to_bits() ^ k.time().to_bits() ^ k.acceleration().to_bits()
+        })
+    };
     let (mut best, mut duration, mut hash) = (f64::MAX, 0.0, 0u64);
     for _ in 0..reps.max(1) {
         let start = Instant::now();
-        let hash_of = |knots: &[study_core::TimeKnot<f64>]| {
-            knots.iter().fold(0, |h: u64, k| {
-                h.rotate_left(5)
-                    ^ k.rate().to_bits()
-                    ^ k.time().to_bits()
-                    ^ k.acceleration().to_bits()
-            })
-        };
         let (d, h) = match (single, view) {
             (true, false) => {
                 study_core::retime(m.clone(), &limits).map(|r| (r.duration(), hash_of(r.knots())))

@@ -202,7 +202,7 @@ fn repair<T: Real>(
     // speeds were held by something else than the fraction lowered: a brake cap, a
     // neighbour) is repaired more widely: both fractions, the neighbours too.
     let stuck = !knots[k].passed && same_law(&knots[k]) && same_law(&knots[k + 1]);
-    knots[k].passed = r[0] <= accept && r[1] <= accept;
+    knots[k].passed = within(r);
     for (which, r) in r.into_iter().enumerate() {
         if r > worst.0 {
             *worst = (r, k);
@@ -243,10 +243,10 @@ fn repair<T: Real>(
     }
 }
 
-/// The excess of cell `cert`'s certificate over the velocity and the acceleration limits, as
-/// ratios (passing: both within the accepted fraction): a violation at a point is repaired by
-/// its size; a bound that did not settle within the budget by what was seen, with room for the
-/// next certificate.
+/// What a cell's certificate `cert` says it takes of the velocity and of the acceleration
+/// limits, as ratios (it passes where both are [`within`] the accepted fraction): a violation
+/// at a point by its size; a bound that did not settle within the budget by what was seen,
+/// with room for the next certificate.
 fn excess<T: Real>(cert: &CellCertificate<T>) -> [T; 2] {
     let accept = T::from_f64(ACCEPT_FRACTION);
     let c = if cert.at_point {
@@ -266,10 +266,14 @@ fn excess<T: Real>(cert: &CellCertificate<T>) -> [T; 2] {
     [c[0].max(c[2]), c[1].max(c[3])]
 }
 
+/// Whether the ratios `r` of [`excess`] are within the accepted fraction.
+fn within<T: Real>(r: [T; 2]) -> bool {
+    let accept = T::from_f64(ACCEPT_FRACTION);
+    r[0] <= accept && r[1] <= accept
+}
+
 /// Whether the cell with certificate `cert` passes (what [`repair`] notes for it).
 #[cfg(feature = "std")]
 pub(super) fn passes<T: Real>(cert: &CellCertificate<T>) -> bool {
-    let accept = T::from_f64(ACCEPT_FRACTION);
-    let r = excess(cert);
-    r[0] <= accept && r[1] <= accept
+    within(excess(cert))
 }
