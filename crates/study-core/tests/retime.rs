@@ -511,13 +511,13 @@ fn within_five_percent_of_an_independent_time_optimal_reference() {
     }
 }
 
-/// Long motions (512 segments or more) of the cubic construction take one cell a piece, with
-/// the larger margin of the profile at that resolution, and Algorithm 1's
-/// `AUTO_MIN_CELLS_PER_PIECE_QB`: they still never exceed a limit on dense samples and stay
+/// Long motions (512 segments or more) take the coarsest automatic resolution, one cell a piece
+/// for the cubic construction and Algorithm 1's `AUTO_MIN_CELLS_PER_PIECE_QB`, with the larger
+/// margin of the profile there: they still never exceed a limit on dense samples and stay
 /// within 5 % of the independent reference (at 2 cells a piece the long Algorithm 1 motion
 /// here was 9.7 % slower than the reference).
 #[test]
-fn long_motions_at_one_cell_a_piece() {
+fn long_motions_at_the_coarsest_resolution() {
     let lim = robot_limits();
     let wandering: Vec<Displacement<f64>> = (0..530)
         .map(|i| {

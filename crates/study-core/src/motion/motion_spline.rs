@@ -259,9 +259,7 @@ impl<T: Real> MotionSpline<T> {
             self.length_scale(),
         )
     }
-}
 
-impl<T: Real> MotionSpline<T> {
     /// A borrowed view of the motion's segments: a [`MotionCurve`] that is not a copy of them,
     /// for what takes a motion by value (e.g. [`retime`](crate::retime) or
     /// [`retime_on_threads`](crate::retime_on_threads), whose result then borrows this motion
