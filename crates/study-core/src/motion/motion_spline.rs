@@ -7,6 +7,7 @@ use crate::{
     Method, Motion, MotionCurve, MotionOptions, ParameterRule, QbOptions, Quality, Real, Result,
     Segment,
 };
+use alloc::sync::Arc;
 use alloc::vec::Vec;
 
 /// The spline motion through given poses, owning its segments: by default the C² cubic
@@ -46,10 +47,12 @@ use alloc::vec::Vec;
     )
 )]
 pub struct MotionSpline<T> {
-    segments: Vec<Segment<T>>,
-    params: Vec<T>,
+    /// (Shared: a clone, e.g. the one a retimed motion keeps, is a reference, not a copy of
+    /// the segments. A motion is not changed after it is built.)
+    segments: Arc<Vec<Segment<T>>>,
+    params: Arc<Vec<T>>,
     image: ImageKind,
-    pub(crate) spec: Spec<T>,
+    pub(crate) spec: Arc<Spec<T>>,
 }
 
 /// What a motion was built from (kept so that it can be saved and rebuilt exactly).
@@ -172,14 +175,14 @@ impl<T: Real> MotionSpline<T> {
         let mut scratch = alloc::vec![CubicNode::placeholder(); options.scratch_count(poses.len())];
         let (image, _) = build_motion_to(&poses, &params, options, &mut scratch, &mut segments)?;
         Ok(Self {
-            segments,
-            params,
+            segments: Arc::new(segments),
+            params: Arc::new(params),
             image,
-            spec: Spec {
+            spec: Arc::new(Spec {
                 poses,
                 construction: OwnedConstruction::new(&options.construction),
                 max_speed_ratio: options.max_speed_ratio,
-            },
+            }),
         })
     }
 

@@ -204,7 +204,8 @@ pub fn reparametrize<T: Real, M: MotionCurve<T>>(
 
 #[cfg(feature = "alloc")]
 impl<T: Real> crate::MotionSpline<T> {
-    /// This motion retimed under `limits` ([`retime`]; the motion is copied into the result).
+    /// This motion retimed under `limits` ([`retime`]; the result shares this motion's
+    /// segments: a clone of a [`MotionSpline`](crate::MotionSpline) is a reference to them).
     /// With the feature `std`, the certificates of long motions are computed on all the
     /// machine's cores ([`retime_on_threads`](super::retime_on_threads)): the same law, bit
     /// for bit.
