@@ -141,6 +141,10 @@ fn ratios<T: Real>(
 pub(super) struct PieceCache<T> {
     polys: PiecePolys<T>,
     whole: Option<PathBounds<T>>,
+    /// The tight bounds over the whole carrier ([`taylor_path_bounds`], with `whole` where
+    /// that is smaller), once a cell of the carrier needs more than `whole`: `None` until then.
+    tight: Option<Option<PathBounds<T>>>,
+    span: T,
     /// Whether it holds the piece of the cells certified (else filled on first use:
     /// [`certify_cell`] needs it only for a cell that does not fail at its ends).
     ready: bool,
@@ -152,6 +156,8 @@ impl<T: Real> PieceCache<T> {
         Self {
             polys: PiecePolys::empty(),
             whole: None,
+            tight: None,
+            span: T::ONE,
             ready: false,
         }
     }
@@ -174,6 +180,26 @@ impl<T: Real> PieceCache<T> {
         }
         let (points, origin) = limited_points(limits);
         self.whole = leibniz_path_bounds(&self.polys, T::ZERO, T::ONE, span, points, origin);
+        self.tight = None;
+        self.span = span;
+    }
+
+    /// The carrier's tight bounds ([`PieceCache::tight`]), computed on first use.
+    fn tight(&mut self, limits: &RetimeLimits<'_, T>) -> Option<PathBounds<T>> {
+        if let Some(tight) = self.tight {
+            return tight;
+        }
+        let (points, origin) = limited_points(limits);
+        let own = taylor_path_bounds(&self.polys, T::ZERO, T::ONE, self.span, points, origin);
+        let tight = match (own, self.whole) {
+            (Some(a), Some(b)) => Some(PathBounds {
+                w: core::array::from_fn(|k| a.w[k].min(b.w[k])),
+                x: core::array::from_fn(|k| a.x[k].min(b.x[k])),
+            }),
+            (a, b) => a.or(b),
+        };
+        self.tight = Some(tight);
+        tight
     }
 }
 
@@ -243,23 +269,31 @@ pub(super) fn certify_cell<T: Real>(
         piece.fill(cell.carrier, limits);
     }
     // The whole cell as one part, settled by its corners (most cells of a smooth motion):
-    // the first step of the loop below, without its stack.
-    if let (true, Some(pb)) = (stop_at_point, piece.whole.as_ref()) {
+    // the first step of the loop below, without its stack; with the carrier's coarse bounds,
+    // then (computed once a carrier) its tight ones.
+    let mut parent = piece.whole;
+    if stop_at_point {
         let (o, d1, d2) = law_part(&law, T::ZERO, T::ONE);
         let range = part_range(&o, &d1, &d2, &allow);
         let pv = part_velocity(&o, &d1);
-        let b = chord_bound(
-            &vertex_bound((j0, j1), &range, &pv, inv, limits, &allow),
-            &range,
-            pb,
-            inv,
-        );
-        if range.increasing && b.iter().all(|v| *v <= accept) {
-            return Ok(CellCertificate {
+        let corner = vertex_bound((j0, j1), &range, &pv, inv, limits, &allow);
+        let settles = |pb: &PathBounds<T>| {
+            let b = chord_bound(&corner, &range, pb, inv);
+            (range.increasing && b.iter().all(|v| *v <= accept)).then(|| CellCertificate {
                 ratio: b.map(|v| v.max(T::ZERO)),
                 at_point: false,
                 seen: core::array::from_fn(|i| r0[i].max(r1[i]) * grow),
-            });
+            })
+        };
+        if let Some(c) = piece.whole.as_ref().and_then(settles) {
+            return Ok(c);
+        }
+        // (A cubic carrier's coarse bounds are near its tight ones: degree 6, a smooth segment.)
+        if range.increasing && !cell.carrier.cubic {
+            parent = piece.tight(limits);
+            if let Some(c) = parent.as_ref().and_then(settles) {
+                return Ok(c);
+            }
         }
     }
     let polys = &piece.polys;
@@ -273,7 +307,7 @@ pub(super) fn certify_cell<T: Real>(
     stack[0] = Some(Part {
         th: [T::ZERO, T::ONE],
         depth: 0,
-        parent: piece.whole,
+        parent,
     });
     let mut top = 1;
     let mut used = 0;
@@ -301,7 +335,9 @@ pub(super) fn certify_cell<T: Real>(
         // The corners first: where they settle the part under the parent's path bounds, the
         // law's polynomials are not needed.
         let pv = part_velocity(&o, &d1);
-        if let Some(pb) = part.parent.as_ref() {
+        // (The whole cell's corners were tried under the same bounds above.)
+        let tried = stop_at_point && part.depth == 0;
+        if let (false, Some(pb)) = (tried, part.parent.as_ref()) {
             let corner = vertex_bound((&p0.jet, &p1.jet), &range, &pv, inv, limits, &allow);
             let b = chord_bound(&corner, &range, pb, inv);
             if fits(&b) {

@@ -91,15 +91,33 @@ pub(super) fn bezier_jet<T: Real, const P: usize>(b: &[[T; 8]; P], s: T) -> [[T;
         }
     };
     let m = P - 1;
+    let (f1, f2) = (T::from_usize(m), T::from_usize(m * (m - 1)));
+    // At an end (most nodes of a grid lie at ends of their carriers) the jet is read off the
+    // end's three points: at `s = 0` the same numbers as de Casteljau's (its steps there are
+    // identities), at `s = 1` without the roundings of its steps.
+    let at_end = |i: [usize; 3]| -> [[T; 8]; 3] {
+        let [e, n, f] = i.map(|k| &b[k]);
+        [
+            *e,
+            core::array::from_fn(|c| f1 * (n[c] - e[c])),
+            core::array::from_fn(|c| f2 * ((e[c] - n[c]) + (f[c] - n[c]))),
+        ]
+    };
+    if s == T::ZERO {
+        return at_end([0, 1, 2]);
+    }
+    if s == T::ONE {
+        let [v, d, dd] = at_end([m, m - 1, m - 2]);
+        // (The hodograph at the right end points from b_{m-1} to b_m.)
+        return [v, d.map(|x| -x), dd];
+    }
     let mut p = *b;
     for n in (3..P).rev() {
         lerp(&mut p, n);
     }
     // p[0..3] are the degree-2 points: c'' = m (m - 1) (p0 - 2 p1 + p2).
-    let f2 = T::from_usize(m * (m - 1));
     let dd: [T; 8] = core::array::from_fn(|c| f2 * ((p[0][c] - p[1][c]) + (p[2][c] - p[1][c])));
     lerp(&mut p, 2);
-    let f1 = T::from_usize(m);
     let d: [T; 8] = core::array::from_fn(|c| f1 * (p[1][c] - p[0][c]));
     let v: [T; 8] = core::array::from_fn(|c| p[0][c] + s * (p[1][c] - p[0][c]));
     [v, d, dd]
@@ -291,6 +309,23 @@ pub(super) fn jet_at<T: Real>(b: &[[T; 8]; 5], span: T, s: T) -> Option<PathJet<
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The jet at an end of a piece (read off its end points) is the limit of the jets inside
+    /// (de Casteljau), for a quartic and a cubic, at both ends.
+    #[test]
+    fn the_jet_at_an_end_is_the_limit_of_the_jets_inside() {
+        let quartic = super::super::bounds::PIECE;
+        let cubic: [[f64; 8]; 4] = core::array::from_fn(|i| quartic[i]);
+        let check = |end: [[f64; 8]; 3], near: [[f64; 8]; 3]| {
+            for (a, b) in end.iter().flatten().zip(near.iter().flatten()) {
+                assert!((a - b).abs() < 1e-7 * (1.0 + b.abs()), "{end:?} {near:?}");
+            }
+        };
+        for (s, inside) in [(0.0, 1e-9), (1.0, 1.0 - 1e-9)] {
+            check(bezier_jet(&quartic, s), bezier_jet(&quartic, inside));
+            check(bezier_jet(&cubic, s), bezier_jet(&cubic, inside));
+        }
+    }
 
     /// `ω` and `ω'` from the quaternion (`N / D`, `(N(p, p'') - ω D') / D`) are `vee(R' Rᵀ)`
     /// and the derivative of `ω`, and a body point's `X'`, `X''` (from `R x` and the cross
