@@ -147,8 +147,9 @@ fn summary(sizes: &[usize], rounds: usize) {
 /// the default, automatic time-law resolution; every cell certified) against the time to
 /// construct it, best of `rounds`, with the law's cell count: a borrowed view of the motion
 /// ([`MotionSpline::as_motion`]) on one thread (`study_core::retime`) and on all the machine's
-/// cores (`retime_on_threads`), and `MotionSpline::retime` (all cores, the result owning a copy
-/// of the motion).
+/// cores (`retime_on_threads`), and `MotionSpline::retime` (all cores, the result sharing the
+/// motion's segments). The four are interleaved in every round, so that a slow spell of the
+/// shared machine touches them alike; 40 rounds, as the second core's time varies most.
 fn retime_cost(n: usize, rounds: usize) {
     let data = poses::<f64>(n, SEED);
     let limits = study_core::RetimeLimits {
@@ -215,7 +216,7 @@ fn main() {
     if bench_mode {
         summary(&[1_001, 100_001], 5);
         gate_cost(&[1_001, 100_001], 5);
-        retime_cost(1_001, 10);
+        retime_cost(1_001, 40);
     } else {
         summary(&[101, 1_001], 1);
         gate_cost(&[101], 1);
