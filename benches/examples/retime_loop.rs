@@ -8,6 +8,7 @@
 //! target/release/examples/retime_loop qb 5 8          # 8 cells a piece (0: automatic)
 //! SINGLE=1 target/release/examples/retime_loop cubic  # on one thread
 //! VIEW=1 target/release/examples/retime_loop cubic    # a borrowed view (no copy of the motion)
+//! POSES=101 target/release/examples/retime_loop cubic 100 1  # another length (here: in cache)
 //! ```
 
 use std::time::Instant;
@@ -20,7 +21,9 @@ fn main() {
     let cells: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(0);
     let single = std::env::var_os("SINGLE").is_some();
     let view = std::env::var_os("VIEW").is_some();
-    let data = study_benches::poses::<f64>(1001, study_benches::SEED);
+    // (POSES=n: another length, e.g. one whose working set fits a core's cache.)
+    let poses = std::env::var("POSES").ok().and_then(|s| s.parse().ok()).unwrap_or(1001);
+    let data = study_benches::poses::<f64>(poses, study_benches::SEED);
     let options = if which == "qb" {
         MotionOptions::algorithm1()
     } else {
