@@ -22,7 +22,10 @@ fn main() {
     let single = std::env::var_os("SINGLE").is_some();
     let view = std::env::var_os("VIEW").is_some();
     // (POSES=n: another length, e.g. one whose working set fits a core's cache.)
-    let poses = std::env::var("POSES").ok().and_then(|s| s.parse().ok()).unwrap_or(1001);
+    let poses = std::env::var("POSES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1001);
     let data = study_benches::poses::<f64>(poses, study_benches::SEED);
     let options = if which == "qb" {
         MotionOptions::algorithm1()

@@ -110,20 +110,22 @@
 //! on, the whole segment for the cubic construction (its two pieces are the halves of one
 //! cubic: jets by de Casteljau at degree 3, numerators of eq. (7) of degree 6) and the piece
 //! itself for Algorithm 1. A carrier's numerators and their coarse bounds are computed once,
-//! for the first of its cells that does not fail at its ends. A part of a cell is tried first
-//! with the bound of its corners (`retime/part.rs`: no polynomial of the law), then with the
-//! hull of the law's polynomials, and computes its own (tight) path bounds only where the law's
-//! hull leaves room for them. Nearly every cell of the cubic construction settles at its
+//! for the first of its cells that does not fail at its ends; a quartic carrier's tight bounds
+//! over the whole piece too, once, for the first of its cells whose corners the coarse ones do
+//! not settle. A part of a cell is tried first with the bound of its corners
+//! (`retime/part.rs`: no polynomial of the law), then with the hull of the law's polynomials,
+//! and computes its own (tight) path bounds only where the law's hull leaves room for them. Nearly every cell of the cubic construction settles at its
 //! corners as one part; Algorithm 1's fast-turning pieces need several. The certificates of a
 //! round do not depend on each other: with the feature `std`, [`retime_on_threads`] (which
 //! [`MotionSpline::retime`](crate::MotionSpline::retime) uses) computes them on all cores,
 //! keeps those of the cells that do not pass, and applies the repairs in the order of the
 //! cells, so the law is the same bit for bit. Retiming the benchmark's 1,001-pose motion (a
-//! borrowed view of it, [`MotionSpline::as_motion`](crate::MotionSpline::as_motion)) took about
-//! 6 times its construction on one thread for the cubic construction (1.7 to 3.1 ms as the
-//! shared machine's speed varied; 4.3 to 6.6 times on two cores, which vary most) and about 30
-//! times for Algorithm 1 at its 8 cells a piece (30 to 45 ms; 19 to 22 times on two cores);
-//! BENCHMARKS.md, "Session 9". The certificate of a cell uses about 14 KB of stack in f64 (a
+//! borrowed view of it, [`MotionSpline::as_motion`](crate::MotionSpline::as_motion), or the
+//! motion itself: a clone of a [`MotionSpline`](crate::MotionSpline) shares its segments) took
+//! 5 to 6.5 times its construction on one thread for the cubic construction (about 1.65 ms;
+//! 4.1 to 4.5 times on two cores) and about 26 times for Algorithm 1 at its 8 cells a piece
+//! (about 25 ms; 17 times on two cores);
+//! BENCHMARKS.md, "Session 10". The certificate of a cell uses about 14 KB of stack in f64 (a
 //! fixed stack of 18 parts, their ends kept once; read from the release build's frame sizes:
 //! 11.0 KB for the cell, 2.8 KB for the carrier's numerators or 2.3 KB for a tight bound below
 //! it).
