@@ -114,8 +114,9 @@
 //! over the whole piece too, once, for the first of its cells whose corners the coarse ones do
 //! not settle. A part of a cell is tried first with the bound of its corners
 //! (`retime/part.rs`: no polynomial of the law), then with the hull of the law's polynomials,
-//! and computes its own (tight) path bounds only where the law's hull leaves room for them. Nearly every cell of the cubic construction settles at its
-//! corners as one part; Algorithm 1's fast-turning pieces need several. The certificates of a
+//! and computes its own (tight) path bounds only where the law's hull leaves room for them.
+//! Nearly every cell of the cubic construction settles at its corners as one part; Algorithm
+//! 1's fast-turning pieces need several. The certificates of a
 //! round do not depend on each other: with the feature `std`, [`retime_on_threads`] (which
 //! [`MotionSpline::retime`](crate::MotionSpline::retime) uses) computes them on all cores,
 //! keeps those of the cells that do not pass, and applies the repairs in the order of the
@@ -124,11 +125,10 @@
 //! motion itself: a clone of a [`MotionSpline`](crate::MotionSpline) shares its segments) took
 //! 5 to 6.5 times its construction on one thread for the cubic construction (about 1.65 ms;
 //! 4.1 to 4.5 times on two cores) and about 26 times for Algorithm 1 at its 8 cells a piece
-//! (about 25 ms; 17 times on two cores);
-//! BENCHMARKS.md, "Session 10". The certificate of a cell uses about 14 KB of stack in f64 (a
-//! fixed stack of 18 parts, their ends kept once; read from the release build's frame sizes:
-//! 11.0 KB for the cell, 2.8 KB for the carrier's numerators or 2.3 KB for a tight bound below
-//! it).
+//! (about 25 ms; 17 times on two cores); BENCHMARKS.md, "Session 10". The certificate of a cell
+//! uses about 14 KB of stack in f64 (a fixed stack of 18 parts, their ends kept once; read from
+//! the release build's frame sizes: 11.0 KB for the cell, 2.8 KB for the carrier's numerators
+//! or 2.3 KB for a tight bound below it).
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
