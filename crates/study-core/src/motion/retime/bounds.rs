@@ -196,28 +196,32 @@ fn fill_piece_polys_as<T: Real, const P: usize, const ROTATION: bool>(
     let wph = |i: usize, j: usize| if P == 5 { W43[i][j] } else { W32[i][j] };
     out.degree = n;
     out.rotation = rotation;
+    let width = if rotation { 16 } else { LEAN };
     let c = &mut out.hod[0];
-    *c = [[T::ZERO; 16]; 9];
+    // (Without rotation Q's columns are never read.)
+    for row in c.iter_mut() {
+        row[..width].fill(T::ZERO);
+    }
     let two = T::TWO;
-    // N (degree n - 1: p times its hodograph), elevated to degree n.
-    let mut nw = [[T::ZERO; 3]; 8];
+    // N (degree n - 1: p times its hodograph), elevated to degree n. N is bilinear and
+    // antisymmetric in its two quaternions (exactly, in floating point too), so with the
+    // hodograph's points h_j = m (b_{j+1} - b_j), N(b_i, h_j) = m (N(b_i, b_{j+1}) - N(b_i, b_j)):
+    // the products of the pairs i < k once each.
     let dm = T::from_usize(m);
-    // The hodograph's points (primal parts).
-    let hod: [[T; 4]; 4] = core::array::from_fn(|j| {
-        core::array::from_fn(|k| {
-            if j < m {
-                dm * (b[j + 1][k] - b[j][k])
-            } else {
-                T::ZERO
-            }
-        })
-    });
+    let mut pair = [[[T::ZERO; 3]; 5]; 5];
     for i in 0..P {
-        for (j, h) in hod.iter().enumerate().take(m) {
+        for k in i + 1..P {
+            let v = omega_numerator(&b[i][..4], &b[k][..4]);
+            pair[i][k] = v;
+            pair[k][i] = v.map(|x| -x);
+        }
+    }
+    let mut nw = [[T::ZERO; 3]; 8];
+    for i in 0..P {
+        for j in 0..m {
             let w = T::from_f64(wph(i, j));
-            let v = omega_numerator(&b[i][..4], h);
             for k in 0..3 {
-                nw[i + j][k] += w * v[k];
+                nw[i + j][k] += w * (dm * (pair[i][j + 1][k] - pair[i][j][k]));
             }
         }
     }
@@ -298,7 +302,6 @@ fn fill_piece_polys_as<T: Real, const P: usize, const ROTATION: bool>(
     );
     out.allow[0] = [e_q, e_t];
     let falling = if n == 8 { FALLING8 } else { FALLING6 };
-    let width = if rotation { 16 } else { LEAN };
     let mut diff = out.hod[0];
     for k in 1..5 {
         for i in 0..=n - k {
@@ -409,7 +412,8 @@ pub(super) fn leibniz_path_bounds<T: Real>(
             );
             delta[k] = (m[0] + ad) * scale;
             qn[k] = (m[1] + three * aq) * scale;
-            // N's coefficients are sums of twice as many products as T's, of p and 4 Δp.
+            // N's coefficients are sums of differences of products of p's points times m ≤ 4
+            // (the antisymmetric pairs of `fill_piece_polys`): terms up to 16 times T's.
             nn[k] = (m[3] + T::from_f64(16.0) * three.sqrt() * (eq + tiny * full[3])) * scale;
             let allow_y = [three * aq, T::TWO * three.sqrt() * at];
             if k == 0 {

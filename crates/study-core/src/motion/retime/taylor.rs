@@ -301,7 +301,8 @@ fn bounds_of<T: Real, const W: usize>(
         eq + tiny * full[1],
         et + tiny * full[2],
     );
-    // N's coefficients are sums of twice as many products as T's, of p and 4 Δp.
+    // N's coefficients are sums of differences of products of p's points times m ≤ 4 (the
+    // antisymmetric pairs of `fill_piece_polys`): terms up to 16 times T's.
     let an = T::from_f64(16.0) * (eq + tiny * full[3]);
     let d: [T; 9] = core::array::from_fn(|i| c[i][0]);
     let d_min = d.iter().fold(T::from_f64(f64::INFINITY), |v, r| v.min(*r)) - ad;
