@@ -125,10 +125,11 @@
 //! motion itself: a clone of a [`MotionSpline`](crate::MotionSpline) shares its segments) took
 //! 5.3 to 6.4 times its construction on one thread for the cubic construction (about 1.6 ms;
 //! 4.1 to 6.4 times on two cores, which vary most) and about 26 times for Algorithm 1 at its 8
-//! cells a piece (about 25 ms; 17 times on two cores); BENCHMARKS.md, "Session 10". The certificate of a cell
-//! uses about 14 KB of stack in f64 (a fixed stack of 18 parts, their ends kept once; read from
-//! the release build's frame sizes: 8.4 KB for the cell, and below it 2.8 KB for the carrier's
-//! numerators or 5.8 KB for a tight bound, 3.4 KB and 2.3 KB for its quotients).
+//! cells a piece (about 25 ms; 17 times on two cores); BENCHMARKS.md, "Session 10". The
+//! certificate of a cell uses about 14 KB of stack in f64 (a fixed stack of 18 parts, their ends
+//! kept once; read from the release build's frame sizes: 8.4 KB for the cell, and below it 2.8
+//! KB for the carrier's numerators or 5.8 KB for a tight bound, 3.4 KB and 2.3 KB for its
+//! quotients).
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
