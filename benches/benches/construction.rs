@@ -170,7 +170,7 @@ fn retime_cost(n: usize, rounds: usize) {
         ("cubic", MotionOptions::default()),
         ("qb", MotionOptions::algorithm1()),
     ] {
-        let (mut build, mut one, mut all, mut owned) = (f64::MAX, f64::MAX, f64::MAX, f64::MAX);
+        let (mut build, mut one, mut all, mut shared) = (f64::MAX, f64::MAX, f64::MAX, f64::MAX);
         let (mut duration, mut cells) = (0.0, 0);
         for _ in 0..rounds {
             let start = Instant::now();
@@ -186,9 +186,13 @@ fn retime_cost(n: usize, rounds: usize) {
             all = all.min(start.elapsed().as_secs_f64());
             let start = Instant::now();
             let r3 = black_box(m.retime(&limits).expect("retimes"));
-            owned = owned.min(start.elapsed().as_secs_f64());
+            shared = shared.min(start.elapsed().as_secs_f64());
             assert_eq!(r.knots(), r2.knots(), "threads change nothing");
-            assert_eq!(r.knots(), r3.knots(), "a copy changes nothing");
+            assert_eq!(
+                r.knots(),
+                r3.knots(),
+                "the motion itself (shared) changes nothing"
+            );
             duration = r.duration();
             cells = r.knots().len() - 1;
         }
@@ -199,8 +203,8 @@ fn retime_cost(n: usize, rounds: usize) {
             one / build,
             all * 1e3,
             all / build,
-            owned * 1e3,
-            owned / build
+            shared * 1e3,
+            shared / build
         );
     }
 }

@@ -144,7 +144,6 @@ pub(super) struct PieceCache<T> {
     /// The tight bounds over the whole carrier ([`taylor_path_bounds`], with `whole` where
     /// that is smaller), once a cell of the carrier needs more than `whole`: `None` until then.
     tight: Option<Option<PathBounds<T>>>,
-    span: T,
     /// Whether it holds the piece of the cells certified (else filled on first use:
     /// [`certify_cell`] needs it only for a cell that does not fail at its ends).
     ready: bool,
@@ -157,7 +156,6 @@ impl<T: Real> PieceCache<T> {
             polys: PiecePolys::empty(),
             whole: None,
             tight: None,
-            span: T::ONE,
             ready: false,
         }
     }
@@ -181,16 +179,20 @@ impl<T: Real> PieceCache<T> {
         let (points, origin) = limited_points(limits);
         self.whole = leibniz_path_bounds(&self.polys, T::ZERO, T::ONE, span, points, origin);
         self.tight = None;
-        self.span = span;
     }
 
-    /// The carrier's tight bounds ([`PieceCache::tight`]), computed on first use.
-    fn tight(&mut self, limits: &RetimeLimits<'_, T>) -> Option<PathBounds<T>> {
+    /// The tight bounds ([`PieceCache::tight`]) of the carrier `carrier` (the one filled),
+    /// computed on first use.
+    fn tight(
+        &mut self,
+        carrier: &Carrier<T>,
+        limits: &RetimeLimits<'_, T>,
+    ) -> Option<PathBounds<T>> {
         if let Some(tight) = self.tight {
             return tight;
         }
         let (points, origin) = limited_points(limits);
-        let own = taylor_path_bounds(&self.polys, T::ZERO, T::ONE, self.span, points, origin);
+        let own = taylor_path_bounds(&self.polys, T::ZERO, T::ONE, carrier.span, points, origin);
         let tight = match (own, self.whole) {
             (Some(a), Some(b)) => Some(PathBounds {
                 w: core::array::from_fn(|k| a.w[k].min(b.w[k])),
@@ -290,7 +292,7 @@ pub(super) fn certify_cell<T: Real>(
         }
         // (A cubic carrier's coarse bounds are near its tight ones: degree 6, a smooth segment.)
         if range.increasing && !cell.carrier.cubic {
-            parent = piece.tight(limits);
+            parent = piece.tight(cell.carrier, limits);
             if let Some(c) = parent.as_ref().and_then(settles) {
                 return Ok(c);
             }
