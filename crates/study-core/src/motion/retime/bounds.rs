@@ -198,9 +198,15 @@ fn fill_piece_polys_as<T: Real, const P: usize, const ROTATION: bool>(
     out.rotation = rotation;
     let width = if rotation { 16 } else { LEAN };
     let c = &mut out.hod[0];
-    // (Without rotation Q's columns are never read.)
-    for row in c.iter_mut() {
+    // D, T and N are written below, Q's entries summed (without rotation its columns are never
+    // read); the rows past the degree are zero (the Taylor bounds raise the degree over them).
+    for row in c[n + 1..].iter_mut() {
         row[..width].fill(T::ZERO);
+    }
+    if rotation {
+        for row in c[..=n].iter_mut() {
+            row[QN..].fill(T::ZERO);
+        }
     }
     let two = T::TWO;
     // N (degree n - 1: p times its hodograph), elevated to degree n. N is bilinear and
@@ -233,60 +239,73 @@ fn fill_piece_polys_as<T: Real, const P: usize, const ROTATION: bool>(
             ci[NN + k] = f * lo + (T::ONE - f) * hi;
         }
     }
-    for i in 0..P {
+    // D and T with each component's coefficients contiguous, and the second point's components
+    // too (`ys[col][j]`): the loops over `j` vectorise. Each row's sum is taken in the order of
+    // `i`, and T's rows are shifted (below) as they are written.
+    let ys: [[T; P]; 8] = core::array::from_fn(|col| core::array::from_fn(|j| b[j][col]));
+    let mut dt = [[T::ZERO; 9]; 4];
+    for (i, x) in b.iter().enumerate() {
         for j in 0..P {
-            let (x, y) = (&b[i], &b[j]);
+            let y = |col: usize| ys[col][j];
             let w = T::from_f64(wpp(i, j));
-            let row = &mut c[i + j];
-            row[0] += w * (x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3]);
-            let t: [T; 3] = [
-                (x[1] * y[4] - x[0] * y[5]) + (x[2] * y[7] - x[3] * y[6]),
-                (x[2] * y[4] - x[0] * y[6]) + (x[3] * y[5] - x[1] * y[7]),
-                (x[3] * y[4] - x[0] * y[7]) + (x[1] * y[6] - x[2] * y[5]),
+            let v = [
+                x[0] * y(0) + x[1] * y(1) + x[2] * y(2) + x[3] * y(3),
+                (x[1] * y(4) - x[0] * y(5)) + (x[2] * y(7) - x[3] * y(6)),
+                (x[2] * y(4) - x[0] * y(6)) + (x[3] * y(5) - x[1] * y(7)),
+                (x[3] * y(4) - x[0] * y(7)) + (x[1] * y(6) - x[2] * y(5)),
             ];
-            for (o, v) in row[TN..TN + 3].iter_mut().zip(t) {
-                *o += w * v;
+            for (acc, v) in dt.iter_mut().zip(v) {
+                acc[i + j] += w * v;
             }
-            if !rotation {
-                continue;
-            }
-            let q: [T; 9] = [
-                x[0] * y[0] + x[1] * y[1] - x[2] * y[2] - x[3] * y[3],
-                two * (x[1] * y[2] + x[0] * y[3]),
-                two * (x[3] * y[1] - x[0] * y[2]),
-                two * (x[1] * y[2] - x[0] * y[3]),
-                x[0] * y[0] - x[1] * y[1] + x[2] * y[2] - x[3] * y[3],
-                two * (x[2] * y[3] + x[0] * y[1]),
-                two * (x[3] * y[1] + x[0] * y[2]),
-                two * (x[2] * y[3] - x[0] * y[1]),
-                x[0] * y[0] - x[1] * y[1] - x[2] * y[2] + x[3] * y[3],
-            ];
-            for (o, v) in row[QN..QN + 9].iter_mut().zip(q) {
-                *o += w * v;
+        }
+    }
+    if rotation {
+        for i in 0..P {
+            for j in 0..P {
+                let (x, y) = (&b[i], &b[j]);
+                let w = T::from_f64(wpp(i, j));
+                let q: [T; 9] = [
+                    x[0] * y[0] + x[1] * y[1] - x[2] * y[2] - x[3] * y[3],
+                    two * (x[1] * y[2] + x[0] * y[3]),
+                    two * (x[3] * y[1] - x[0] * y[2]),
+                    two * (x[1] * y[2] - x[0] * y[3]),
+                    x[0] * y[0] - x[1] * y[1] + x[2] * y[2] - x[3] * y[3],
+                    two * (x[2] * y[3] + x[0] * y[1]),
+                    two * (x[3] * y[1] + x[0] * y[2]),
+                    two * (x[2] * y[3] - x[0] * y[1]),
+                    x[0] * y[0] - x[1] * y[1] - x[2] * y[2] + x[3] * y[3],
+                ];
+                for (o, v) in c[i + j][QN..QN + 9].iter_mut().zip(q) {
+                    *o += w * v;
+                }
             }
         }
     }
     // Only the derivatives of P = 2 T / D matter: P - P_c for a constant P_c, that is T less
     // P_c D / 2, has the same ones, and without P_c's size (the distance of the fixed frame)
     // in the bounds of Leibniz's rule. P_c / 2 = T / D of the middle coefficients.
-    let mid = &c[n / 2];
-    let half_pc: [T; 3] = if mid[0] > T::ZERO {
-        core::array::from_fn(|k| mid[TN + k] / mid[0])
+    let mid = n / 2;
+    let d_mid = dt[0][mid];
+    let half_pc: [T; 3] = if d_mid > T::ZERO {
+        core::array::from_fn(|k| dt[1 + k][mid] / d_mid)
     } else {
         [T::ZERO; 3]
     };
-    // Likewise R - R_c (R_c = Q / D of the middle coefficients), so that a body point's
-    // numerator D (X - X_c) = (Q - R_c D) x + 2 (T - P_c D / 2) is as small as its motion.
-    let r_c: [T; 9] = if mid[0] > T::ZERO {
-        core::array::from_fn(|k| mid[QN + k] / mid[0])
-    } else {
-        [T::ZERO; 9]
-    };
-    for ci in c.iter_mut().take(n + 1) {
+    for (r, row) in c.iter_mut().enumerate().take(n + 1) {
+        row[0] = dt[0][r];
         for k in 0..3 {
-            ci[TN + k] -= half_pc[k] * ci[0];
+            row[TN + k] = dt[1 + k][r] - half_pc[k] * dt[0][r];
         }
-        if rotation {
+    }
+    if rotation {
+        // Likewise R - R_c (R_c = Q / D of the middle coefficients), so that a body point's
+        // numerator D (X - X_c) = (Q - R_c D) x + 2 (T - P_c D / 2) is as small as its motion.
+        let r_c: [T; 9] = if d_mid > T::ZERO {
+            core::array::from_fn(|k| c[mid][QN + k] / d_mid)
+        } else {
+            [T::ZERO; 9]
+        };
+        for ci in c.iter_mut().take(n + 1) {
             for k in 0..9 {
                 ci[QN + k] -= r_c[k] * ci[0];
             }
@@ -346,6 +365,30 @@ pub(super) fn piece_sizes<T: Real>(b: &[[T; 8]]) -> (T, T) {
     (pp.sqrt(), dd.sqrt())
 }
 
+/// The coefficients of order `k` of `polys` on `[s0, s1]`: its own, or (`restricted`) restricted
+/// into `buf`.
+fn order_rows<'a, T: Real>(
+    polys: &'a PiecePolys<T>,
+    k: usize,
+    (s0, s1, restricted): (T, T, bool),
+    buf: &'a mut [[T; 16]; 9],
+) -> &'a [[T; 16]] {
+    let n = polys.degree - k;
+    if restricted {
+        buf[..=n].copy_from_slice(&polys.hod[k][..=n]);
+        restrict(&mut buf[..=n], s0, s1);
+        &buf[..=n]
+    } else {
+        &polys.hod[k][..=n]
+    }
+}
+
+/// The smallest coefficient of `D` in the rows `c`.
+fn smallest_d<T: Real>(c: &[[T; 16]]) -> T {
+    c.iter()
+        .fold(T::from_f64(f64::INFINITY), |v, r| v.min(r[0]))
+}
+
 /// The bounds of [`PathBounds`] on `[s0, s1] ⊂ [0, 1]` of the piece with numerators `polys`
 /// (`t = a + span s`) for the body points `points` (with `origin`: the moving frame's origin
 /// too); `None` if `|p|²` cannot be bounded away from 0 there.
@@ -365,134 +408,143 @@ pub(super) fn leibniz_path_bounds<T: Real>(
     let tiny = T::EPSILON * T::from_f64(32.0);
     let three = T::from_f64(3.0);
     let grow = T::ONE + T::from_f64(64.0) * T::EPSILON;
+    let on = (s0, s1, s0 > T::ZERO || s1 < T::ONE);
+    // Each order's coefficients are restricted into one buffer in turn (not all five at once:
+    // a smaller stack); over the whole piece they are the piece's own.
+    let mut buf = [[T::ZERO; 16]; 9];
+    // The largest norms of each order's coefficients on [s0, s1], and D's smallest one.
+    let mut own = [[T::ZERO; 4]; 5];
+    let (m, d_low) = if on.2 {
+        let mut d_low = T::ZERO;
+        for (k, mk) in own.iter_mut().enumerate() {
+            let c = order_rows(polys, k, on, &mut buf);
+            *mk = max_norms(c, polys.rotation);
+            if k == 0 {
+                d_low = smallest_d(c);
+            }
+        }
+        (&own, d_low)
+    } else {
+        (&polys.sizes, smallest_d(&polys.hod[0][..=polys.degree]))
+    };
+    // Each order's bounds in t (`scale = span^-k`) with their allowances: of D, Q, N, and of a
+    // body point's numerator Y (below: in `|x|` and alone).
     let mut delta = [T::ZERO; 5];
     let mut qn = [T::ZERO; 5];
     let mut nn = [T::ZERO; 5];
+    let mut allow_y = [[T::ZERO; 2]; 5];
+    let mut scales = [T::ZERO; 5];
     let mut d_min = T::ZERO;
-    let restricted = s0 > T::ZERO || s1 < T::ONE;
-    // The body points (the origin first), taken `POINT_CHUNK` at a time: each order's
-    // coefficients are restricted into one buffer (not all five at once: a smaller stack),
-    // and a body point's bounds need all five orders, so a chunk of points keeps its own.
-    let count = usize::from(origin) + points.len();
-    let point = |i: usize| -> [T; 3] {
-        match (origin, i) {
-            (true, 0) => [T::ZERO; 3],
-            (true, _) => points[i - 1],
-            (false, _) => points[i],
+    let mut scale = T::ONE;
+    for k in 0..5 {
+        let full = polys.sizes[k];
+        let [eq, et] = polys.allow[k];
+        let (ad, aq, at) = (
+            eq + tiny * full[0],
+            eq + tiny * full[1],
+            et + tiny * full[2],
+        );
+        delta[k] = (m[k][0] + ad) * scale;
+        qn[k] = (m[k][1] + three * aq) * scale;
+        // N's coefficients are sums of differences of products of p's points times m ≤ 4
+        // (the antisymmetric pairs of `fill_piece_polys`): terms up to 16 times T's.
+        nn[k] = (m[k][3] + T::from_f64(16.0) * three.sqrt() * (eq + tiny * full[3])) * scale;
+        allow_y[k] = [three * aq, T::TWO * three.sqrt() * at];
+        scales[k] = scale;
+        if k == 0 {
+            d_min = d_low - ad;
+            if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > tiny * delta[0]) {
+                return None;
+            }
+        }
+        scale *= unit;
+    }
+    // Leibniz on D (X - X_c) = Y = (Q - R_c D) x + 2 (T - P_c D / 2) for a body point with
+    // `|x| = nx` whose Y's coefficients have the largest norms `top` (of each order).
+    let point_bound = |top: [T; 5], nx: T| -> [T; 5] {
+        let mut xs = [T::ZERO; 5];
+        for k in 0..5 {
+            let mut s = (top[k] + allow_y[k][0] * nx + allow_y[k][1]) * scales[k];
+            for j in 1..=k {
+                s += T::from_f64(BIN[k][j]) * delta[j] * xs[k - j];
+            }
+            xs[k] = s / d_min * grow;
+        }
+        xs
+    };
+    // The origin's `Y` is `2 T`: its largest norm is twice `T`'s, exactly (a factor 2 rounds
+    // nothing), and it needs no pass over the coefficients.
+    let origin_top = m.map(|mk| T::TWO * mk[2]);
+    let mut x = [T::ZERO; 5];
+    let mut take = |xs: [T; 5]| {
+        for (v, xk) in x.iter_mut().zip(xs) {
+            *v = v.max(xk);
         }
     };
-    let mut x = [T::ZERO; 5];
-    let mut buf = [[T::ZERO; 16]; 9];
-    let mut start = 0;
-    loop {
-        let end = (start + POINT_CHUNK).min(count);
-        let mut xs = [[T::ZERO; 5]; POINT_CHUNK];
-        let mut scale = T::ONE;
+    if origin {
+        take(point_bound(origin_top, T::ZERO));
+    }
+    // The other body points, `POINT_CHUNK` at a time: their `top` needs all five orders'
+    // coefficients, each order restricted again for a chunk (where restricted: the norms above
+    // took a pass of their own).
+    for chunk in points.chunks(POINT_CHUNK) {
+        let mut tops = [origin_top; POINT_CHUNK];
         for k in 0..5 {
-            let n = polys.degree - k;
-            // The coefficients on [s0, s1] (copied only when restricted).
-            let c: &[[T; 16]] = if restricted {
-                buf[..=n].copy_from_slice(&polys.hod[k][..=n]);
-                restrict(&mut buf[..=n], s0, s1);
-                &buf[..=n]
-            } else {
-                &polys.hod[k][..=n]
-            };
-            let full = polys.sizes[k];
-            let m = if restricted {
-                max_norms(c, polys.rotation)
-            } else {
-                full
-            };
-            let [eq, et] = polys.allow[k];
-            let (ad, aq, at) = (
-                eq + tiny * full[0],
-                eq + tiny * full[1],
-                et + tiny * full[2],
-            );
-            delta[k] = (m[0] + ad) * scale;
-            qn[k] = (m[1] + three * aq) * scale;
-            // N's coefficients are sums of differences of products of p's points times m ≤ 4
-            // (the antisymmetric pairs of `fill_piece_polys`): terms up to 16 times T's.
-            nn[k] = (m[3] + T::from_f64(16.0) * three.sqrt() * (eq + tiny * full[3])) * scale;
-            let allow_y = [three * aq, T::TWO * three.sqrt() * at];
-            if k == 0 {
-                d_min = c
-                    .iter()
-                    .fold(T::from_f64(f64::INFINITY), |v, r| v.min(r[0]))
-                    - ad;
-                if !(d_min > T::MIN_POSITIVE / T::EPSILON && d_min > tiny * delta[0]) {
-                    return None;
+            let c = order_rows(polys, k, on, &mut buf);
+            for (top, p) in tops.iter_mut().zip(chunk) {
+                if p.iter().all(|v| *v == T::ZERO) {
+                    continue;
                 }
-            }
-            // The body points: Leibniz on D (X - X_c) = Y = (Q - R_c D) x + 2 (T - P_c D / 2).
-            for (xs, i) in xs.iter_mut().zip(start..end) {
-                let p = point(i);
-                let nx = dot(&p, &p).sqrt();
-                // The origin's `Y` is `2 T`: its largest norm is twice `T`'s, exactly (a
-                // factor 2 rounds nothing).
-                let top = if p.iter().all(|v| *v == T::ZERO) {
-                    T::TWO * m[2]
-                } else {
-                    let mut top = T::ZERO;
-                    for row in c {
-                        // (Without Q every point is the origin: `covers`.)
-                        let q = |k: usize| if polys.rotation { row[QN + k] } else { T::ZERO };
-                        let y: [T; 3] = core::array::from_fn(|i| {
-                            q(3 * i) * p[0]
-                                + q(1 + 3 * i) * p[1]
-                                + q(2 + 3 * i) * p[2]
-                                + T::TWO * row[TN + i]
-                        });
-                        top = top.max(dot(&y, &y));
-                    }
-                    top.sqrt()
-                };
-                let mut s = (top + allow_y[0] * nx + allow_y[1]) * scale;
-                for j in 1..=k {
-                    s += T::from_f64(BIN[k][j]) * delta[j] * xs[k - j];
+                let mut t = T::ZERO;
+                for row in c {
+                    // (Without Q every point is the origin: `covers`.)
+                    let q = |k: usize| if polys.rotation { row[QN + k] } else { T::ZERO };
+                    let y: [T; 3] = core::array::from_fn(|i| {
+                        q(3 * i) * p[0]
+                            + q(1 + 3 * i) * p[1]
+                            + q(2 + 3 * i) * p[2]
+                            + T::TWO * row[TN + i]
+                    });
+                    t = t.max(dot(&y, &y));
                 }
-                xs[k] = s / d_min * grow;
-                x[k] = x[k].max(xs[k]);
+                top[k] = t.sqrt();
             }
-            scale *= unit;
         }
-        start = end;
-        if start >= count {
-            break;
+        for (top, p) in tops.iter().zip(chunk) {
+            take(point_bound(*top, dot(p, p).sqrt()));
         }
     }
-    // Leibniz on D (R - R_c) = Q - R_c D: the derivatives of R.
-    let mut r = [T::ZERO; 5];
-    r[0] = qn[0] / d_min;
-    for k in 1..5 {
-        let mut sr = qn[k];
-        for j in 1..=k {
-            sr += T::from_f64(BIN[k][j]) * delta[j] * r[k - j];
-        }
-        r[k] = sr / d_min * grow;
-    }
-    // ω: from [ω] = R' Rᵀ (‖R‖_F = √3), and from Leibniz on D ω = N (N in t: one more
-    // 1 / span); the smaller of the two.
-    let r0 = three.sqrt();
-    let mut w = [T::ZERO; 4];
+    // Leibniz on D ω = N (N in t: one more 1 / span).
     let mut wn = [T::ZERO; 4];
     for k in 0..4 {
-        let mut s = T::ZERO;
-        for j in 0..=k {
-            let rk = if k == j { r0 } else { r[k - j] };
-            s += T::from_f64(BIN[k][j]) * r[j + 1] * rk;
-        }
         let mut sn = nn[k] * unit;
         for j in 1..=k {
             sn += T::from_f64(BIN[k][j]) * delta[j] * wn[k - j];
         }
         wn[k] = sn / d_min;
-        w[k] = if polys.rotation {
-            (s * T::HALF.sqrt()).min(wn[k])
-        } else {
-            wn[k]
-        } * grow;
+    }
+    let mut w = wn.map(|v| v * grow);
+    if polys.rotation {
+        // Leibniz on D (R - R_c) = Q - R_c D: the derivatives of R; then ω from
+        // [ω] = R' Rᵀ (‖R‖_F = √3), the smaller of the two.
+        let mut r = [T::ZERO; 5];
+        r[0] = qn[0] / d_min;
+        for k in 1..5 {
+            let mut sr = qn[k];
+            for j in 1..=k {
+                sr += T::from_f64(BIN[k][j]) * delta[j] * r[k - j];
+            }
+            r[k] = sr / d_min * grow;
+        }
+        let r0 = three.sqrt();
+        for k in 0..4 {
+            let mut s = T::ZERO;
+            for j in 0..=k {
+                let rk = if k == j { r0 } else { r[k - j] };
+                s += T::from_f64(BIN[k][j]) * r[j + 1] * rk;
+            }
+            w[k] = (s * T::HALF.sqrt()).min(wn[k]) * grow;
+        }
     }
     let ok = x.iter().chain(w.iter()).all(|v| v.is_finite());
     ok.then_some(PathBounds { w, x })
