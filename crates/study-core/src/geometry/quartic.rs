@@ -30,20 +30,25 @@ pub(crate) const BINOM4: [f64; 5] = [1.0, 4.0, 6.0, 4.0, 1.0];
 /// vectorise (one chain of NaN-aware `max` over all coordinates was a fifth of the cubic
 /// construction).
 pub(crate) fn unit_scale<T: Real, const D: usize>(points: &[[T; D]]) -> T {
-    // Plain comparisons (a NaN compares false and is passed over, as by `max`) compile to
-    // packed maxima.
+    // Plain comparisons (a NaN compares false and is passed over, as by `max`), as selects
+    // of values (not conditional stores), compile to packed maxima.
+    let larger = |m: T, a: T| if a > m { a } else { m };
     let mut lanes = [T::ZERO; D];
     for p in points {
         for (m, v) in lanes.iter_mut().zip(p) {
-            let a = v.abs();
-            if a > *m {
-                *m = a;
-            }
+            *m = larger(*m, v.abs());
         }
     }
-    let big = lanes
-        .iter()
-        .fold(T::ZERO, |m, &v| if v > m { v } else { m });
+    // The lanes' largest by halving (packed too; no NaN is left in them).
+    let mut n = D;
+    while n > 1 {
+        let h = n.div_ceil(2);
+        for c in 0..n - h {
+            lanes[c] = larger(lanes[c], lanes[c + h]);
+        }
+        n = h;
+    }
+    let big = lanes.first().copied().unwrap_or(T::ZERO);
     if big > T::ZERO && big.is_finite() {
         T::ONE / big
     } else {
