@@ -16,7 +16,8 @@ pub(super) type Side<T> = Option<(T, PathJet<T>)>;
 pub struct NodeJets<T> {
     /// Each side's local parameter in its piece's carrier and its jet there.
     sides: [Side<T>; 2],
-    /// Side 1 is side 0's jet (the node is not a joint of two curves).
+    /// Side 1 is side 0's jet (the node is not a joint of two curves): not kept twice, side 1
+    /// is then left empty.
     shared: bool,
     filled: bool,
 }
@@ -54,11 +55,11 @@ impl<T: Real> NodeJets<T> {
     /// The node's path data, with the limited body `points` (if `use_points`).
     pub(super) fn node<'p>(&self, points: &'p [[T; 3]], use_points: bool) -> Node<'_, 'p, T> {
         Node {
-            // (A shared side is one constraint, not two.)
-            sides: [0, 1].map(|i| {
-                let side = self.sides[i].as_ref().filter(|_| i == 0 || !self.shared);
-                side.map(|(_, j)| j)
-            }),
+            // (A shared side is one constraint, not two: side 1 is then empty.)
+            sides: self
+                .sides
+                .each_ref()
+                .map(|side| side.as_ref().map(|(_, j)| j)),
             points,
             use_points,
         }
@@ -68,7 +69,7 @@ impl<T: Real> NodeJets<T> {
     /// at the node) with its local parameter, if computed.
     pub(super) fn side(&self, side: usize) -> Option<&(T, PathJet<T>)> {
         if self.filled {
-            self.sides[side].as_ref()
+            self.sides[if self.shared { 0 } else { side }].as_ref()
         } else {
             None
         }
@@ -144,8 +145,7 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         if j == 0 && q > 0 {
             if q < self.pieces && carrier_key(self.motion, q) == carrier_key(self.motion, q - 1) {
                 // The middle of a cubic segment: both pieces are halves of one curve, at one
-                // parameter of it.
-                out.sides[1] = out.sides[0];
+                // parameter of it (one jet, one constraint).
                 out.shared = true;
             } else {
                 side(q - 1, &mut out.sides[1])?;

@@ -230,12 +230,12 @@ pub(super) struct Carrier<T> {
 
 impl<T: Real> Carrier<T> {
     /// The path jet at the carrier's own parameter `s` (derivatives in `t`).
+    #[inline(always)]
     pub(super) fn jet(&self, s: T) -> Option<PathJet<T>> {
-        let [v, d, dd] = if self.cubic {
-            let cubic: [[T; 8]; 4] = core::array::from_fn(|i| self.b[i]);
-            bezier_jet(&cubic, s)
-        } else {
-            bezier_jet(&self.b, s)
+        // (A cubic's points read in place, not copied.)
+        let [v, d, dd] = match self.b.first_chunk::<4>() {
+            Some(cubic) if self.cubic => bezier_jet(cubic, s),
+            _ => bezier_jet(&self.b, s),
         };
         let is = T::ONE / self.span;
         path_jet(&[v, d.map(|x| x * is), dd.map(|x| x * is * is)])
