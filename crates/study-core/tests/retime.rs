@@ -156,8 +156,8 @@ fn dense_samples_never_exceed_a_limit() {
     }
 }
 
-/// Four limited body points at joints are ten pairs a node, more than the profile takes as
-/// scalars: its edges are then searched on the vectors (feasible or not, by bisection; the
+/// Four limited body points at joints are ten pairs a node, more than the profile forms as
+/// scalars: its caps, lines and edges are then computed from the vectors at every step (the
 /// Algorithm 1 motions' caps here). The law is the one of a single point (the same
 /// constraints, four times) to rounding, and holds on dense samples.
 #[test]

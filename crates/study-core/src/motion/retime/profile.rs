@@ -18,27 +18,24 @@ pub(super) fn accel_interval<T: Real>(a: &[T; 3], b: &[T; 3], lim: T, u: T) -> O
         .then_some((lo, hi))
 }
 
-/// The single-limit bounds of `u` of one (velocity, acceleration) pair `(b, a)`.
+/// The single-limit bounds of `u` of one (velocity, acceleration) pair `(b, a)` (one pair's
+/// step of a node's cap, for the tests).
+#[cfg(test)]
 pub(super) fn pair_cap<T: Real>(a: &[T; 3], b: &[T; 3], vlim: T, alim: T) -> T {
-    let inf = T::from_f64(f64::INFINITY);
-    let nb = dot(b, b).sqrt();
-    let mut cap = inf;
-    if vlim.is_finite() && nb > T::ZERO {
-        let r = vlim / nb;
-        cap = cap.min(r * r);
-    }
-    if alim.is_finite() {
-        let n = dot(&cross(a, b), &cross(a, b)).sqrt();
-        if nb == T::ZERO {
-            let na = dot(a, a).sqrt();
-            if na > T::ZERO {
-                cap = cap.min(alim / na);
-            }
-        } else if n > T::ZERO {
-            cap = cap.min(alim * nb / n);
-        }
-    }
-    cap
+    PairScalar::of(a, b, vlim, alim).cap()
+}
+
+/// `m.min(x)` for a running bound `m` that is never NaN: the same value (`x` where it is
+/// below `m`, else `m`; a NaN `x` leaves `m`), as one comparison (`min` also tests `m`).
+#[inline]
+fn lower<T: Real>(m: T, x: T) -> T {
+    if x < m { x } else { m }
+}
+
+/// `m.max(x)` for a running bound `m` that is never NaN, as [`lower`].
+#[inline]
+fn raise<T: Real>(m: T, x: T) -> T {
+    if x > m { x } else { m }
 }
 
 /// The `σ` along the line `(u0 + slope σ, σ)` with `u ≥ 0`.
@@ -58,9 +55,9 @@ fn velocity_edge<T: Real>(vl: T, bb: T, u0: T, slope: T, lo: &mut T, hi: &mut T)
         let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
         let edge = (vl * vl * slack / bb - u0) / slope;
         if slope > T::ZERO {
-            *hi = hi.min(edge);
+            *hi = lower(*hi, edge);
         } else {
-            *lo = lo.max(edge);
+            *lo = raise(*lo, edge);
         }
     }
 }
@@ -73,7 +70,7 @@ pub(super) struct Node<'a, 'p, T> {
     pub(super) use_points: bool,
 }
 
-impl<T: Real> Node<'_, '_, T> {
+impl<'a, 'p, T: Real> Node<'a, 'p, T> {
     fn for_each_pair(&self, mut f: impl FnMut(&[T; 3], &[T; 3], bool) -> bool) -> bool {
         for j in self.sides.iter().flatten() {
             if !f(&j.dw, &j.w, false) {
@@ -98,13 +95,7 @@ impl<T: Real> Node<'_, '_, T> {
     /// The interval of admissible `σ` at `u` under the limits `l`, `None` if empty (or if `u`
     /// exceeds a velocity limit).
     fn interval(&self, l: &Scaled<T>, u: T) -> Option<(T, T)> {
-        let inf = T::from_f64(f64::INFINITY);
-        let (mut lo, mut hi) = (-inf, inf);
-        let ok = self.for_each_pair(|a, b, point| {
-            let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
-            PairScalar::of(a, b, vl, al).narrow(u, &mut lo, &mut hi)
-        });
-        (ok && lo <= hi).then_some((lo, hi))
+        Vectors(self, *l).interval(u)
     }
 
     /// The interval of `σ` for which `(u0 + slope σ, σ)` is admissible under the limits `l`
@@ -132,8 +123,8 @@ impl<T: Real> Node<'_, '_, T> {
                     }
                     let mid = -dot(&c, &d) / dd;
                     let half = disc.sqrt() / dd;
-                    lo = lo.max(mid - half);
-                    hi = hi.min(mid + half);
+                    lo = raise(lo, mid - half);
+                    hi = lower(hi, mid + half);
                 }
             }
             lo <= hi
@@ -141,55 +132,14 @@ impl<T: Real> Node<'_, '_, T> {
         (ok && lo <= hi).then_some((lo, hi))
     }
 
-    /// The largest admissible `u` (`∞` if nothing bounds it) at which the motion need not
-    /// brake harder than `σ ≥ -brake u` (with `brake = 1 / 4h` for the cells `h` at the node:
-    /// `u` may fall by at most half across a cell). Without that rule a limit `|a u + b σ| ≤ A`
-    /// with a short `b` (near a point where the body stops turning while `ω'` is large, or a
-    /// tool point reverses) admits a large `u` only with a braking `σ ≈ -(a·b) u / |b|²` that no
-    /// profile on the grid can follow; with it the profile slows down to where it can.
-    ///
-    /// With the cap, the admissible `σ` there (where it is finite).
-    fn cap(&self, l: &Scaled<T>, brake: T) -> (T, Option<(T, T)>) {
-        let inf = T::from_f64(f64::INFINITY);
-        let ok = |u: T| self.interval(l, u).filter(|(_, hi)| *hi >= -u * brake);
-        let mut cap = inf;
-        self.for_each_pair(|a, b, point| {
-            let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
-            cap = cap.min(pair_cap(a, b, vl, al));
-            true
-        });
-        let mut hi = cap;
-        if !hi.is_finite() {
-            // Nothing bounds u alone; limits together still may (a joint's two sides).
-            let mut u = T::ONE;
-            let big = T::from_f64(if T::EPSILON.to_f64() > 1e-10 {
-                1e15
-            } else {
-                1e60
-            });
-            while ok(u).is_some() {
-                u *= T::from_f64(16.0);
-                if u > big {
-                    return (inf, None);
-                }
-            }
-            hi = u;
+    /// The node's pairs under the limits `l` as scalars: formed once into `buf` where they
+    /// fit, else from the vectors at every use.
+    fn pairs<'s>(&'s self, l: &Scaled<T>, buf: &'s mut PairScalars<T>) -> NodePairs<'s, 'a, 'p, T> {
+        if buf.form(self, l) {
+            NodePairs::Formed(buf)
+        } else {
+            NodePairs::Vectors(Vectors(self, *l))
         }
-        if let Some(sigma) = ok(hi) {
-            return (hi, Some(sigma));
-        }
-        // (From below, to a relative 2^-40: what it returns is admissible; the pairs as
-        // scalars, where they fit, for the many steps.)
-        let tol = T::from_f64(1.0 / (1u64 << 40) as f64);
-        let lo = match self.scalars(l) {
-            // The slack of the σ admitted (concave in u: the admissible set is convex).
-            Some(p) => concave_edge(hi, tol, |u| {
-                p.raw_interval(u).map(|(lo, h)| h - lo.max(-u * brake))
-            }),
-            // (Only whether u is admissible: the search bisects.)
-            None => concave_edge(hi, tol, |u| ok(u).map(|_| T::ZERO)),
-        };
-        (lo, self.interval(l, lo))
     }
 }
 
@@ -199,7 +149,7 @@ const PAIRS: usize = 8;
 
 /// The numbers the admissible `σ` of one limited pair `(a, b)` depend on (`|a|²`, `|b|²`,
 /// `a·b`, `|a × b|²`), with the pair's velocity limit squared and acceleration limit: what the
-/// bisection of a controllable bound asks many times of the same two nodes.
+/// cap, the test there and the edge searches ask of a node.
 #[derive(Clone, Copy, Default)]
 struct PairScalar<T> {
     aa: T,
@@ -224,6 +174,30 @@ impl<T: Real> PairScalar<T> {
         }
     }
 
+    /// The pair's own bound of `u` (`∞` if it has none): `(V / |b|)²`, and where its
+    /// acceleration admits some `σ`, `u |a × b| ≤ A |b|` (`|a| u ≤ A` where `b = 0`).
+    fn cap(&self) -> T {
+        let inf = T::from_f64(f64::INFINITY);
+        let nb = self.bb.sqrt();
+        let mut cap = inf;
+        if self.vl.is_finite() && nb > T::ZERO {
+            let r = self.vl / nb;
+            cap = lower(cap, r * r);
+        }
+        if self.al.is_finite() {
+            let n = self.axb2.sqrt();
+            if nb == T::ZERO {
+                let na = self.aa.sqrt();
+                if na > T::ZERO {
+                    cap = lower(cap, self.al / na);
+                }
+            } else if n > T::ZERO {
+                cap = lower(cap, self.al * nb / n);
+            }
+        }
+        cap
+    }
+
     /// Narrow `(lo, hi)` to the `σ` this pair admits at `u` (the quadratic
     /// `|b|² σ² + 2 (a·b) u σ + |a|² u² - A²` not positive; its discriminant by Lagrange's
     /// identity); `false` if none is left, or `u` exceeds the velocity limit (a slack of `4 ε`).
@@ -244,35 +218,191 @@ impl<T: Real> PairScalar<T> {
         }
         let mid = -self.ab * u / self.bb;
         let half = disc.sqrt() / self.bb;
-        *lo = lo.max(mid - half);
-        *hi = hi.min(mid + half);
+        *lo = raise(*lo, mid - half);
+        *hi = lower(*hi, mid + half);
         *lo <= *hi
     }
 }
 
-/// The [`PairScalar`]s of a node under given limits.
-struct PairScalars<T> {
+/// Storage for the [`PairScalar`]s of a node under its limits, formed once for its cap, the
+/// test there, the line into it from the node before and the edge searches.
+pub(super) struct PairScalars<T> {
     p: [PairScalar<T>; PAIRS],
     n: usize,
 }
 
-impl<T: Real> Node<'_, '_, T> {
-    /// The node's pairs as scalars under the limits `l` (`None`: more than [`PAIRS`]).
-    fn scalars(&self, l: &Scaled<T>) -> Option<PairScalars<T>> {
-        let mut out = PairScalars {
+impl<T: Real> PairScalars<T> {
+    /// Empty storage.
+    pub(super) fn new() -> Self {
+        Self {
             p: [PairScalar::default(); PAIRS],
             n: 0,
-        };
-        let fits = self.for_each_pair(|a, b, point| {
-            if out.n == PAIRS {
+        }
+    }
+
+    /// Form the pairs of `node` under the limits `l`; `false` (some left out) where they are
+    /// more than [`PAIRS`].
+    fn form(&mut self, node: &Node<'_, '_, T>, l: &Scaled<T>) -> bool {
+        self.n = 0;
+        Vectors(node, *l).each(|q| {
+            if self.n == PAIRS {
                 return false;
             }
-            let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
-            out.p[out.n] = PairScalar::of(a, b, vl, al);
-            out.n += 1;
+            self.p[self.n] = *q;
+            self.n += 1;
+            true
+        })
+    }
+}
+
+/// The [`PairScalar`]s of a node under its limits, formed from its vectors at every use (a node
+/// with more pairs than [`PairScalars`] hold).
+pub(super) struct Vectors<'n, 'a, 'p, T>(&'n Node<'a, 'p, T>, Scaled<T>);
+
+/// A node's pairs under its limits ([`Node::pairs`]).
+pub(super) enum NodePairs<'n, 'a, 'p, T> {
+    Formed(&'n PairScalars<T>),
+    Vectors(Vectors<'n, 'a, 'p, T>),
+}
+
+impl<T> NodePairs<'_, '_, '_, T> {
+    /// Whether the pairs are formed (they fit in [`PairScalars`]).
+    fn formed(&self) -> bool {
+        matches!(self, NodePairs::Formed(_))
+    }
+}
+
+/// The limited pairs of a node as [`PairScalar`]s under its limits, and what the profile asks
+/// of them.
+trait Pairs<T: Real> {
+    /// `f` on each pair in turn while it returns `true`; whether it did for all.
+    fn each(&self, f: impl FnMut(&PairScalar<T>) -> bool) -> bool;
+
+    /// The bounds of the `σ` admissible at `u`, possibly crossed (then none is), `None` where
+    /// some limit admits no `σ` at all (or `u` exceeds a velocity limit).
+    fn raw_interval(&self, u: T) -> Option<(T, T)> {
+        let inf = T::from_f64(f64::INFINITY);
+        let (mut lo, mut hi) = (-inf, inf);
+        let ok = self.each(|q| {
+            let (mut l, mut h) = (-inf, inf);
+            let ok = q.narrow(u, &mut l, &mut h);
+            lo = raise(lo, l);
+            hi = lower(hi, h);
+            ok
+        });
+        ok.then_some((lo, hi))
+    }
+
+    /// The interval of the `σ` admissible at `u`, `None` if empty (or if `u` exceeds a
+    /// velocity limit).
+    fn interval(&self, u: T) -> Option<(T, T)> {
+        self.raw_interval(u).filter(|(lo, hi)| lo <= hi)
+    }
+
+    /// The bounds of the `σ` for which `(u0 + slope σ, σ)` is admissible ([`Node::line_interval`]
+    /// from the scalars, with `|d|²` expanded: along the line the acceleration is
+    /// `a u0 + (b + slope a) σ`, so `|d|² = |b|² + slope (2 a·b + slope |a|²)`,
+    /// `|c × d|² = u0² |a × b|²` and `c·d = u0 (a·b + slope |a|²)`), possibly crossed, `None`
+    /// where some limit admits no `σ` at all.
+    fn raw_line_interval(&self, u0: T, slope: T) -> Option<(T, T)> {
+        let (mut lo, mut hi) = line_start(u0, slope);
+        let ok = self.each(|q| {
+            velocity_edge(q.vl, q.bb, u0, slope, &mut lo, &mut hi);
+            if q.al.is_finite() {
+                let dd = q.bb + slope * (T::TWO * q.ab + slope * q.aa);
+                if !(dd > T::ZERO) {
+                    return !(q.aa.sqrt() * u0 > q.al);
+                }
+                let disc = dd * q.al * q.al - u0 * u0 * q.axb2;
+                if !(disc >= T::ZERO) {
+                    return false;
+                }
+                let mid = -u0 * (q.ab + slope * q.aa) / dd;
+                let half = disc.sqrt() / dd;
+                lo = raise(lo, mid - half);
+                hi = lower(hi, mid + half);
+            }
             true
         });
-        fits.then_some(out)
+        ok.then_some((lo, hi))
+    }
+
+    /// The interval of the `σ` for which `(u0 + slope σ, σ)` is admissible, `None` if empty
+    /// (the backward pass's test at a cap: [`Pairs::raw_line_interval`]).
+    fn line_interval(&self, u0: T, slope: T) -> Option<(T, T)> {
+        self.raw_line_interval(u0, slope)
+            .filter(|(lo, hi)| lo <= hi)
+    }
+
+    /// The largest admissible `u` (`∞` if nothing bounds it) at which the motion need not
+    /// brake harder than `σ ≥ -brake u` (with `brake = 1 / 4h` for the cells `h` at the node:
+    /// `u` may fall by at most half across a cell). Without that rule a limit `|a u + b σ| ≤ A`
+    /// with a short `b` (near a point where the body stops turning while `ω'` is large, or a
+    /// tool point reverses) admits a large `u` only with a braking `σ ≈ -(a·b) u / |b|²` that no
+    /// profile on the grid can follow; with it the profile slows down to where it can.
+    ///
+    /// With the cap, the admissible `σ` there (where it is finite).
+    fn cap(&self, brake: T) -> (T, Option<(T, T)>) {
+        let inf = T::from_f64(f64::INFINITY);
+        let ok = |u: T| self.interval(u).filter(|(_, hi)| *hi >= -u * brake);
+        let mut cap = inf;
+        self.each(|q| {
+            cap = lower(cap, q.cap());
+            true
+        });
+        let mut hi = cap;
+        if !hi.is_finite() {
+            // Nothing bounds u alone; limits together still may (a joint's two sides).
+            let mut u = T::ONE;
+            let big = T::from_f64(if T::EPSILON.to_f64() > 1e-10 {
+                1e15
+            } else {
+                1e60
+            });
+            while ok(u).is_some() {
+                u *= T::from_f64(16.0);
+                if u > big {
+                    return (inf, None);
+                }
+            }
+            hi = u;
+        }
+        if let Some(sigma) = ok(hi) {
+            return (hi, Some(sigma));
+        }
+        // From below, to a relative 2^-40 (what it returns is admissible), on the slack of the
+        // σ admitted (concave in u: the admissible set is convex).
+        let tol = T::from_f64(1.0 / (1u64 << 40) as f64);
+        let lo = concave_edge(hi, tol, |u| {
+            self.raw_interval(u)
+                .map(|(lo, h)| h - raise(lo, -u * brake))
+        });
+        (lo, self.interval(lo))
+    }
+}
+
+impl<T: Real> Pairs<T> for PairScalars<T> {
+    fn each(&self, f: impl FnMut(&PairScalar<T>) -> bool) -> bool {
+        self.p[..self.n].iter().all(f)
+    }
+}
+
+impl<T: Real> Pairs<T> for Vectors<'_, '_, '_, T> {
+    fn each(&self, mut f: impl FnMut(&PairScalar<T>) -> bool) -> bool {
+        let l = &self.1;
+        self.0.for_each_pair(|a, b, point| {
+            let (vl, al) = if point { (l.v, l.a) } else { (l.w, l.aw) };
+            f(&PairScalar::of(a, b, vl, al))
+        })
+    }
+}
+
+impl<T: Real> Pairs<T> for NodePairs<'_, '_, '_, T> {
+    fn each(&self, f: impl FnMut(&PairScalar<T>) -> bool) -> bool {
+        match self {
+            NodePairs::Formed(p) => p.each(f),
+            NodePairs::Vectors(v) => v.each(f),
+        }
     }
 }
 
@@ -327,89 +457,63 @@ fn concave_edge<T: Real>(hi: T, tol: T, slack: impl Fn(T) -> Option<T>) -> T {
     a
 }
 
-impl<T: Real> PairScalars<T> {
-    /// The bounds of the `σ` admissible at `u` ([`Node::interval`] from the scalars), possibly
-    /// crossed (then none is), `None` where some limit admits no `σ` at all (or `u` exceeds a
-    /// velocity limit).
-    fn raw_interval(&self, u: T) -> Option<(T, T)> {
-        let inf = T::from_f64(f64::INFINITY);
-        let (mut lo, mut hi) = (-inf, inf);
-        for q in &self.p[..self.n] {
-            let (mut l, mut h) = (-inf, inf);
-            if !q.narrow(u, &mut l, &mut h) {
-                return None;
+/// The controllable bound of a node `p` below its cap `cap` with the next node `q` (whose
+/// controllable bound is `k1`, a cell `two_h / 2` away), to a relative `tol`: the largest `u`
+/// for which some `σ` is admissible at `p` at `u` and at `q` at `u + two_h σ`, with that below
+/// `k1`, by [`concave_edge`] on the slack of those `σ`.
+fn controllable_edge<T: Real>(
+    p: &impl Pairs<T>,
+    q: &impl Pairs<T>,
+    cap: T,
+    k1: T,
+    two_h: T,
+    tol: T,
+) -> T {
+    concave_edge(cap, tol, |u| {
+        match (p.raw_interval(u), q.raw_line_interval(u, two_h)) {
+            (Some((lo, hi)), Some((a, b))) => {
+                Some(lower(lower(hi, b), (k1 - u) / two_h) - raise(lo, a))
             }
-            lo = lo.max(l);
-            hi = hi.min(h);
+            _ => None,
         }
-        Some((lo, hi))
-    }
-
-    /// The bounds of the `σ` for which `(u0 + slope σ, σ)` is admissible ([`Node::line_interval`]
-    /// from the scalars, with `|d|²` expanded: along the line the acceleration is
-    /// `a u0 + (b + slope a) σ`, so `|d|² = |b|² + slope (2 a·b + slope |a|²)`,
-    /// `|c × d|² = u0² |a × b|²` and `c·d = u0 (a·b + slope |a|²)`), possibly crossed, `None`
-    /// where some limit admits no `σ` at all.
-    fn raw_line_interval(&self, u0: T, slope: T) -> Option<(T, T)> {
-        let (mut lo, mut hi) = line_start(u0, slope);
-        for q in &self.p[..self.n] {
-            velocity_edge(q.vl, q.bb, u0, slope, &mut lo, &mut hi);
-            if q.al.is_finite() {
-                let dd = q.bb + slope * (T::TWO * q.ab + slope * q.aa);
-                if !(dd > T::ZERO) {
-                    if q.aa.sqrt() * u0 > q.al {
-                        return None;
-                    }
-                } else {
-                    let disc = dd * q.al * q.al - u0 * u0 * q.axb2;
-                    if !(disc >= T::ZERO) {
-                        return None;
-                    }
-                    let mid = -u0 * (q.ab + slope * q.aa) / dd;
-                    let half = disc.sqrt() / dd;
-                    lo = lo.max(mid - half);
-                    hi = hi.min(mid + half);
-                }
-            }
-        }
-        Some((lo, hi))
-    }
+    })
 }
 
 /// The cap of the node `node` under its knot's fractions, the brake rule taking the shorter
 /// of its cells `cell` ([`shorter_cell`]): computed, and kept in the knot
-/// ([`TimeKnot::cached_cap`]).
-pub(super) fn node_cap<T: Real>(
-    node: &Node<'_, '_, T>,
+/// ([`TimeKnot::cached_cap`]). Returns the node's pairs under those fractions (formed into
+/// `buf` where they fit), for the line into the node from the node before.
+pub(super) fn node_cap<'s, 'a, 'p, T: Real>(
+    node: &'s Node<'a, 'p, T>,
     limits: &RetimeLimits<'_, T>,
     knot: &mut TimeKnot<T>,
     cell: T,
-) -> (T, Option<(T, T)>) {
+    buf: &'s mut PairScalars<T>,
+) -> NodePairs<'s, 'a, 'p, T> {
     let brake = T::ONE / (T::from_f64(4.0) * cell);
-    let (c, sigma) = node.cap(&limits.scaled(knot.kappa), brake);
+    let pairs = node.pairs(&limits.scaled(knot.kappa), buf);
+    let (c, sigma) = pairs.cap(brake);
     knot.cap = [c, knot.kappa[0], knot.kappa[1]];
     knot.cap_sigma = sigma;
     knot.cap_line = None;
-    (c, sigma)
+    pairs
 }
 
-/// Note in `knot` the `σ` admissible at the next node `next` (whose knot is `knot1`) along the
-/// line from `knot`'s cap, as the backward pass would compute it (for its first test, in
-/// [`profile`]). For the threads' first round (feature `std`).
+/// Note in `knot` the `σ` admissible at the next node (whose knot is `knot1` and whose pairs
+/// are `next`) along the line from `knot`'s cap, as the backward pass would compute it (for its
+/// first test, in [`profile`]). For the threads' first round (feature `std`).
 #[cfg(feature = "std")]
 pub(super) fn note_cap_line<T: Real>(
-    next: &Node<'_, '_, T>,
-    limits: &RetimeLimits<'_, T>,
+    next: &NodePairs<'_, '_, '_, T>,
     knot: &mut TimeKnot<T>,
     knot1: &TimeKnot<T>,
 ) {
     let cap = knot.cap[0];
     if cap.is_finite() {
         let two_h = T::TWO * (knot1.t - knot.t);
-        let line = next.line_interval(&limits.scaled(knot1.kappa), cap, two_h);
         knot.cap_line = Some(CapLine {
             kappa: knot1.kappa,
-            line,
+            line: next.line_interval(cap, two_h),
         });
     }
 }
@@ -454,9 +558,13 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     // largest u ≤ cap_k for which some σ is admissible at node k at u, at node k + 1 at
     // u + 2hσ, with 0 ≤ u + 2hσ ≤ K_{k+1}. The u that allow this form an interval [0, K_k]
     // (the projection of a convex set that holds (0, 0)); K_k is the cap where the cap
-    // allows it, else found by bisection (a lower bound: always controllable).
+    // allows it, else found by regula falsi (a lower bound: always controllable).
     let mut nodes = Nodes::new(jets, limits);
     let end = own(limits.end);
+    // The pairs of the nodes k and k + 1, formed where they fit: those of node i in buf[i % 2]
+    // if formed[i % 2] is i (in this pass: for its cap, the line into it or an edge search).
+    let mut buf = [PairScalars::new(), PairScalars::new()];
+    let mut formed = [None; 2];
     // Whether the step's start is as in the round before.
     let mut same_next = false;
     for k in (0..n).rev() {
@@ -465,6 +573,8 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             continue;
         }
         let l = limits.scaled(knots[k].kappa);
+        let [b0, b1] = &mut buf;
+        let (here, there) = if k % 2 == 0 { (b0, b1) } else { (b1, b0) };
         let (cap, cap_sigma) = match knots[k].cached_cap() {
             Some(c) => c,
             None => {
@@ -473,7 +583,10 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
                     knots[k].t,
                     knots.get(k + 1).map(|x| x.t),
                 );
-                node_cap(&nodes.get(grid, knots, k)?, limits, &mut knots[k], cell)
+                let node = nodes.get(grid, knots, k)?;
+                let pairs = node_cap(&node, limits, &mut knots[k], cell, here);
+                formed[k % 2] = pairs.formed().then_some(k);
+                (knots[k].cap[0], knots[k].cap_sigma)
             }
         };
         let mut reach = false;
@@ -494,7 +607,13 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             let at_cap = if cap.is_finite() {
                 let line = match knots[k].cap_line {
                     Some(CapLine { kappa, line }) if kappa == knots[k + 1].kappa => line,
-                    _ => nodes.pair(grid, knots, k)?[1].line_interval(&l1, cap, two_h),
+                    _ if formed[(k + 1) % 2] == Some(k + 1) => there.line_interval(cap, two_h),
+                    _ => {
+                        let next = nodes.get(grid, knots, k + 1)?;
+                        let q = next.pairs(&l1, there);
+                        formed[(k + 1) % 2] = q.formed().then_some(k + 1);
+                        q.line_interval(cap, two_h)
+                    }
                 };
                 Some(match (cap_sigma, line) {
                     (Some((lo, hi)), Some((a, b))) => {
@@ -510,25 +629,15 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             if at_cap.is_none_or(|c| c) {
                 cap
             } else {
-                let [node, next] = nodes.pair(grid, knots, k)?;
-                let within = |w0: Option<(T, T)>, w1: Option<(T, T)>, u: T| match (w0, w1) {
-                    (Some((lo, hi)), Some((a, b))) => lo.max(a) <= hi.min(b).min((k1 - u) / two_h),
-                    _ => false,
-                };
-                let controllable =
-                    |u: T| within(node.interval(&l, u), next.line_interval(&l1, u, two_h), u);
-                // (The same two nodes many times: their pairs as scalars where they fit.)
-                match node.scalars(&l).zip(next.scalars(&l1)) {
-                    Some((p, q)) => concave_edge(cap, control_tol, |u| {
-                        match (p.raw_interval(u), q.raw_line_interval(u, two_h)) {
-                            (Some((lo, hi)), Some((a, b))) => {
-                                Some(hi.min(b).min((k1 - u) / two_h) - lo.max(a))
-                            }
-                            _ => None,
-                        }
-                    }),
-                    // (Only whether u is controllable: the search bisects.)
-                    None => concave_edge(cap, control_tol, |u| controllable(u).then_some(T::ZERO)),
+                // (The same two nodes many times: their pairs as scalars, where they fit.)
+                if formed[k % 2] == Some(k) && formed[(k + 1) % 2] == Some(k + 1) {
+                    controllable_edge(&*here, &*there, cap, k1, two_h, control_tol)
+                } else {
+                    let [node, next] = nodes.pair(grid, knots, k)?;
+                    let (p, q) = (node.pairs(&l, here), next.pairs(&l1, there));
+                    formed[k % 2] = p.formed().then_some(k);
+                    formed[(k + 1) % 2] = q.formed().then_some(k + 1);
+                    controllable_edge(&p, &q, cap, k1, two_h, control_tol)
                 }
             }
         };
@@ -568,7 +677,8 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         let two_h = T::TWO * (knots[k].t - knots[k - 1].t);
         if knots[k - 1].reach && u0 == knots[k - 1].ctl {
             // The backward pass found the σ that reaches K_k from here admissible: the step
-            // below would take it (the same arithmetic).
+            // below would take it (the same arithmetic, but for the rounding of the line's
+            // interval, which the backward pass takes from the pairs' scalars).
             let u = (u0 + two_h * ((ctl - u0) / two_h)).max(T::ZERO).min(ctl);
             same_prev = !first && knots[k].u == u;
             knots[k].u = u;
@@ -658,7 +768,7 @@ mod tests {
                 40,
             ),
             (&|u: f64| (u <= 0.7).then(|| (0.7 - u).sqrt()), 0.7, 40),
-            // Only whether u is feasible (the nodes' pairs as vectors).
+            // Only whether u is feasible.
             (&|u: f64| (u <= 0.55).then_some(0.0), 0.55, 40),
         ];
         for (slack, edge, most) in cases {

@@ -109,6 +109,7 @@ fn prepare_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
     let queue = Mutex::new(knots.chunks_mut(run).zip(jets.chunks_mut(run)).enumerate());
     let work = || {
         let mut memo = CarrierMemo::new();
+        let mut buf = PairScalars::new();
         loop {
             let next = queue.lock().map(|mut q| q.next());
             let Ok(Some((i, (kn, js)))) = next else { break };
@@ -128,11 +129,11 @@ fn prepare_on_threads<T: Real, M: MotionCurve<T> + Sync + ?Sized>(
                         None => grid.t_of(Some(k + 1), n),
                     };
                     let cell = shorter_cell(prev, kn[j].t, next);
-                    node_cap(&node, limits, &mut kn[j], cell);
+                    let pairs = node_cap(&node, limits, &mut kn[j], cell, &mut buf);
                     if before {
                         // (The node before in the run: its line to this one.)
                         let (head, tail) = kn.split_at_mut(j);
-                        note_cap_line(&node, limits, &mut head[j - 1], &tail[0]);
+                        note_cap_line(&pairs, &mut head[j - 1], &tail[0]);
                     }
                 }
                 before = filled;
