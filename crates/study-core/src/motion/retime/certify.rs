@@ -7,7 +7,7 @@
 //! (depth first, on a fixed stack: no allocation), the path bounds of the parent serving until
 //! they no longer suffice; a part computes its own (tight) path bounds ([`super::taylor`])
 //! only where the law's hull leaves room for them. Most cells of a smooth motion settle as one
-//! part, by its corners ([`vertex_bound`]).
+//! part, by its corners ([`Corners`]: most of their quantities by the ends' lengths alone).
 
 use super::bounds::*;
 use super::part::*;
@@ -277,15 +277,16 @@ pub(super) fn certify_cell<T: Real>(
     if stop_at_point {
         let (o, d1, d2) = law_part(&law, T::ZERO, T::ONE);
         let range = part_range(&o, &d1, &d2, &allow);
-        let pv = part_velocity(&o, &d1);
-        let corner = vertex_bound((j0, j1), &range, &pv, inv, limits, &allow);
+        // (Only whether it settles matters here: the box may stand for the corners.)
+        let corners = Corners::new((j0, j1), &range, (&o, &d1), &allow, true);
         let settles = |pb: &PathBounds<T>| {
-            let b = chord_bound(&corner, &range, pb, inv);
-            (range.increasing && b.iter().all(|v| *v <= accept)).then(|| CellCertificate {
-                ratio: b.map(|v| v.max(T::ZERO)),
-                at_point: false,
-                seen: core::array::from_fn(|i| r0[i].max(r1[i]) * grow),
-            })
+            corners
+                .settle(pb, inv, limits, accept)
+                .map(|b| CellCertificate {
+                    ratio: b.map(|v| v.max(T::ZERO)),
+                    at_point: false,
+                    seen: core::array::from_fn(|i| r0[i].max(r1[i]) * grow),
+                })
         };
         if let Some(c) = piece.whole.as_ref().and_then(settles) {
             return Ok(c);
@@ -336,19 +337,21 @@ pub(super) fn certify_cell<T: Real>(
         let fits = |b: &[T; 4]| range.increasing && b.iter().all(|v| *v <= accept);
         // The corners first: where they settle the part under the parent's path bounds, the
         // law's polynomials are not needed.
-        let pv = part_velocity(&o, &d1);
+        // (A retiming asks only whether they settle: there the box may stand for them.)
+        let corners = Corners::new((&p0.jet, &p1.jet), &range, (&o, &d1), &allow, stop_at_point);
         // (The whole cell's corners were tried under the same bounds above.)
         let tried = stop_at_point && part.depth == 0;
-        if let (false, Some(pb)) = (tried, part.parent.as_ref()) {
-            let corner = vertex_bound((&p0.jet, &p1.jet), &range, &pv, inv, limits, &allow);
-            let b = chord_bound(&corner, &range, pb, inv);
-            if fits(&b) {
-                for i in 0..4 {
-                    best[i] = best[i].max(b[i]);
-                }
-                continue;
+        if let (false, Some(pb)) = (tried, part.parent.as_ref())
+            && let Some(b) = corners.settle(pb, inv, limits, accept)
+        {
+            for i in 0..4 {
+                best[i] = best[i].max(b[i]);
             }
+            continue;
         }
+        let pv = corners
+            .into_velocity()
+            .unwrap_or_else(|| part_velocity(&o, &d1));
         let pl = part_law(pv, &d1, &d2);
         let hull = hull_bound((&p0.jet, &p1.jet), &pl, &range, inv, limits, &allow);
         let bound_with = |pb: &PathBounds<T>| chord_bound(&hull, &range, pb, inv);

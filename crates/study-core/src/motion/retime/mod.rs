@@ -113,7 +113,8 @@
 //! for the first of its cells that does not fail at its ends; a quartic carrier's tight bounds
 //! over the whole piece too, once, for the first of its cells whose corners the coarse ones do
 //! not settle. A part of a cell is tried first with the bound of its corners
-//! (`retime/part.rs`: no polynomial of the law), then with the hull of the law's polynomials,
+//! (`retime/part.rs`: no polynomial of the law; where the ends' lengths alone settle a
+//! quantity, not even the corners), then with the hull of the law's polynomials,
 //! and computes its own (tight) path bounds only where the law's hull leaves room for them.
 //! Nearly every cell of the cubic construction settles at its corners as one part; Algorithm
 //! 1's fast-turning pieces need several. The certificates of a

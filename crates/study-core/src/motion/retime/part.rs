@@ -36,11 +36,14 @@
 //! norm is convex, so a chord's velocity is at most `(1 - λ) |b0| + λ |b1|` times `ṡ` (a scalar
 //! polynomial of degree 9), and a chord's acceleration, convex in `λ` and in `(u, σ)`, is
 //! largest at a corner of the box of their ranges on the part. The certificate tries the
-//! corners first.
+//! corners first, and where it asks only whether they settle the part ([`Corners`]), a
+//! quantity takes the box of the ends' lengths instead where that settles it (`max |b| sup ṡ`,
+//! `max |a| sup u + max |b| sup |σ|`: no corner, no polynomial of the law).
 
 use super::bounds::*;
 use super::certify::{Inv, POINT_ROUNDING};
 use super::*;
+use core::cell::OnceCell;
 
 /// The Bernstein coefficients of the product of two polynomials in Bernstein form over the
 /// same interval (degrees `A - 1`, `B - 1`; `C = A + B - 1`): in the scaled basis
@@ -190,8 +193,24 @@ pub(super) fn vertex_bound<T: Real>(
     limits: &RetimeLimits<'_, T>,
     law_allow: &[T; 3],
 ) -> [T; 4] {
+    corner_ratios(ends, (range, law_allow), || pv, inv, limits, None)
+}
+
+/// [`vertex_bound`] with the velocity polynomials from `pv` (asked for where a velocity needs
+/// them), and with the box of the ends' lengths where `coarse` lets it stand for the corners
+/// ([`pair_ratios`]).
+fn corner_ratios<'p, T: Real + 'p>(
+    ends: (&PathJet<T>, &PathJet<T>),
+    law: (&PartRange<T>, &[T; 3]),
+    pv: impl Fn() -> &'p PartVelocity<T>,
+    inv: &Inv<T>,
+    limits: &RetimeLimits<'_, T>,
+    coarse: Option<&Coarse<T>>,
+) -> [T; 4] {
+    let range = law.0;
     let (u_lo, u_hi) = (range.v_lo * range.v_lo, range.sup_u);
     let velocity = |_: &[T; 3], _: &[T; 3], [n0, n1]: [T; 2]| {
+        let pv = pv();
         let dn = n1 - n0;
         let mut m = T::ZERO;
         for (v, lv) in pv.v.iter().zip(pv.lv.iter()) {
@@ -213,20 +232,117 @@ pub(super) fn vertex_bound<T: Real>(
         }
         m.sqrt()
     };
-    pair_ratios(ends, range, inv, limits, law_allow, velocity, acceleration)
+    pair_ratios(ends, law, inv, limits, coarse, velocity, acceleration)
+}
+
+/// What lets the box of a pair's lengths stand for a finer bound in [`pair_ratios`]: the
+/// chord's errors under the path bounds at hand (as ratios: [`chord_bound`] of 0) and the
+/// accepted fraction of the limits.
+struct Coarse<T> {
+    chord: [T; 4],
+    accept: T,
+}
+
+/// Whether a part settles by its corners (without the law's polynomials of degree 13) under
+/// given path bounds: [`vertex_bound`], with the box of the ends' lengths where that settles
+/// a quantity ([`pair_ratios`]).
+pub(super) struct Corners<'a, T> {
+    ends: (&'a PathJet<T>, &'a PathJet<T>),
+    range: &'a PartRange<T>,
+    /// The part's law: its coefficients of the position and of `ṡ` ([`law_part`]), and their
+    /// allowances.
+    law: (&'a [T; 6], &'a [T; 5]),
+    law_allow: &'a [T; 3],
+    /// Whether the box may stand for the corners where it settles a quantity (a retiming asks
+    /// only whether the part settles; [`super::Retimed::certified_ratios`] wants the corners'
+    /// bounds).
+    coarse: bool,
+    /// The law's velocity polynomials on the part, formed where a velocity's corners need them.
+    pv: OnceCell<PartVelocity<T>>,
+}
+
+impl<'a, T: Real> Corners<'a, T> {
+    /// The corners of the part with ends `ends`, law ranges `range`, law coefficients `law`
+    /// (position, `ṡ`) and allowances `law_allow`; `coarse`: whether the box may stand for them.
+    pub(super) fn new(
+        ends: (&'a PathJet<T>, &'a PathJet<T>),
+        range: &'a PartRange<T>,
+        law: (&'a [T; 6], &'a [T; 5]),
+        law_allow: &'a [T; 3],
+        coarse: bool,
+    ) -> Self {
+        Self {
+            ends,
+            range,
+            law,
+            law_allow,
+            coarse,
+            pv: OnceCell::new(),
+        }
+    }
+
+    /// The bounds of the four ratios under the path bounds `pb`, the chord's error included
+    /// ([`chord_bound`]), if the law increases and they are all within `accept`; `None` where
+    /// the part does not settle so (without the corners where the law is not proved increasing
+    /// or the chord's error alone exceeds `accept`: no bound of them could settle it then).
+    pub(super) fn settle(
+        &self,
+        pb: &PathBounds<T>,
+        inv: &Inv<T>,
+        limits: &RetimeLimits<'_, T>,
+        accept: T,
+    ) -> Option<[T; 4]> {
+        let within = |b: &[T; 4]| b.iter().all(|v| *v <= accept);
+        // (A bound `≥ 0` plus the chord's error rounds to at least the chord's error.)
+        let chord = chord_bound(&[T::ZERO; 4], self.range, pb, inv);
+        if !(self.range.increasing && within(&chord)) {
+            return None;
+        }
+        let (o, d1) = self.law;
+        let pv = || self.pv.get_or_init(|| part_velocity(o, d1));
+        let corner = if self.coarse {
+            let coarse = Coarse { chord, accept };
+            let law = (self.range, self.law_allow);
+            corner_ratios(self.ends, law, pv, inv, limits, Some(&coarse))
+        } else {
+            vertex_bound(self.ends, self.range, pv(), inv, limits, self.law_allow)
+        };
+        // ([`chord_bound`] of the corners: the same sums.)
+        let b = core::array::from_fn(|i| corner[i] + chord[i]);
+        within(&b).then_some(b)
+    }
+
+    /// The law's velocity polynomials on the part, if the corners formed them.
+    pub(super) fn into_velocity(self) -> Option<PartVelocity<T>> {
+        self.pv.into_inner()
+    }
 }
 
 /// The four ratios on a part with ends `(j0, j1)` over the limited pairs (the angular one and
 /// every limited point's), from bounds of a chord's velocity `velocity(b0, b1, [|b0|, |b1|])`
-/// and acceleration `acceleration((a0, a1), (b0, b1))` (of the law as computed): with the
-/// rounding of the points (`POINT_ROUNDING`) and the law's allowances (`ṡ` and `σ` off by
-/// theirs, `u` by `2 sup ṡ` that of `ṡ`).
+/// and acceleration `acceleration((a0, a1), (b0, b1))` (of the law as computed, `law`: its
+/// ranges and allowances): with the rounding of the points (`POINT_ROUNDING`) and the law's
+/// allowances (`ṡ` and `σ` off by theirs, `u` by `2 sup ṡ` that of `ṡ`).
+///
+/// With `coarse`, a pair's quantity takes instead the box of the ends' lengths wherever that
+/// settles it (its ratio plus `coarse`'s chord error within the accepted fraction), and the
+/// closure is not called for it:
+/// - a chord's velocity: `|b0 + λ Δb| ṡ ≤ max(|b0|, |b1|) sup ṡ` (a norm is convex, `λ ∈ [0, 1]`
+///   and `ṡ ≥ 0` on an increasing part);
+/// - a chord's acceleration: `|(a0 + λ Δa) u + (b0 + λ Δb) σ| ≤ max(|a0|, |a1|) sup u +
+///   max(|b0|, |b1|) sup |σ|` (the triangle inequality, and the same convexity).
+///
+/// The box forgets the vectors' directions, so it is never below the corners' bound but for
+/// roundings, and it takes a few operations on the lengths formed anyway: most quantities of a
+/// smooth motion's cells are far from their limits. (Products and sums of numbers `≥ 0`, each
+/// rounding once, relative `ε`: fewer roundings than the corners', within the same
+/// allowances.)
 fn pair_ratios<T: Real>(
     (j0, j1): (&PathJet<T>, &PathJet<T>),
-    range: &PartRange<T>,
+    (range, law_allow): (&PartRange<T>, &[T; 3]),
     inv: &Inv<T>,
     limits: &RetimeLimits<'_, T>,
-    law_allow: &[T; 3],
+    coarse: Option<&Coarse<T>>,
     velocity: impl Fn(&[T; 3], &[T; 3], [T; 2]) -> T,
     acceleration: impl Fn((&[T; 3], &[T; 3]), (&[T; 3], &[T; 3])) -> T,
 ) -> [T; 4] {
@@ -236,37 +352,55 @@ fn pair_ratios<T: Real>(
     // The ends' lengths, once a pair (the root of the larger square is the larger root).
     let norms = |x: &[T; 3], y: &[T; 3]| [dot(x, x).sqrt(), dot(y, y).sqrt()];
     let big = |n: [T; 2]| n[0].max(n[1]);
-    let vel = |b0: &[T; 3], b1: &[T; 3], nb: [T; 2]| velocity(b0, b1, nb) * grow + big(nb) * av;
-    let acc = |a0: &[T; 3], a1: &[T; 3], b0: &[T; 3], b1: &[T; 3], nb: [T; 2]| {
-        acceleration((a0, a1), (b0, b1)) * grow + big(norms(a0, a1)) * au + big(nb) * as_
+    // Quantity `q`'s ratio from the box `boxed` where `coarse` lets it stand, else from
+    // `fine()`, with the allowances `allow` (added in this order). (The box's own roundings, at
+    // most three of relative `ε` on numbers `≥ 0`, are within these allowances: the law's sups
+    // in the box already hold theirs, and each allowance is at least `32 ε` of the product it
+    // follows.)
+    let pick = |q: usize, boxed: T, [a0, a1]: [T; 2], fine: &dyn Fn() -> T| {
+        let of = |m: T| (m * grow + a0 + a1) * inv.l[q];
+        if let Some(c) = coarse {
+            let r = of(boxed);
+            if r + c.chord[q] <= c.accept {
+                return r;
+            }
+        }
+        of(fine())
+    };
+    let vel = |q: usize, b0: &[T; 3], b1: &[T; 3], nb: [T; 2]| {
+        let boxed = big(nb) * range.sup_v;
+        pick(q, boxed, [big(nb) * av, T::ZERO], &|| velocity(b0, b1, nb))
+    };
+    let acc = |q: usize, a0: &[T; 3], a1: &[T; 3], b0: &[T; 3], b1: &[T; 3], nb: [T; 2]| {
+        let na = norms(a0, a1);
+        let boxed = big(na) * range.sup_u + big(nb) * range.sup_s;
+        let allow = [big(na) * au, big(nb) * as_];
+        pick(q, boxed, allow, &|| acceleration((a0, a1), (b0, b1)))
     };
     let mut out = [T::ZERO; 4];
     if inv.l[0] > T::ZERO || inv.l[1] > T::ZERO {
         let nw = norms(&j0.w, &j1.w);
         if inv.l[0] > T::ZERO {
-            out[0] = vel(&j0.w, &j1.w, nw) * inv.l[0];
+            out[0] = vel(0, &j0.w, &j1.w, nw);
         }
         if inv.l[1] > T::ZERO {
-            out[1] = acc(&j0.dw, &j1.dw, &j0.w, &j1.w, nw) * inv.l[1];
+            out[1] = acc(1, &j0.dw, &j1.dw, &j0.w, &j1.w, nw);
         }
     }
     if limits.has_points() && (inv.l[2] > T::ZERO || inv.l[3] > T::ZERO) {
-        let mut each = |x: &[T; 3]| {
+        // (The origin where no point is given: one loop body.)
+        let origin = [T::ZERO; 3];
+        let origin = core::iter::once(&origin).filter(|_| limits.points.is_empty());
+        for x in origin.chain(limits.points) {
             let (b0, a0) = j0.point(x);
             let (b1, a1) = j1.point(x);
             let nb = norms(&b0, &b1);
             if inv.l[2] > T::ZERO {
-                out[2] = out[2].max(vel(&b0, &b1, nb) * inv.l[2]);
+                out[2] = out[2].max(vel(2, &b0, &b1, nb));
             }
             if inv.l[3] > T::ZERO {
-                out[3] = out[3].max(acc(&a0, &a1, &b0, &b1, nb) * inv.l[3]);
+                out[3] = out[3].max(acc(3, &a0, &a1, &b0, &b1, nb));
             }
-        };
-        if limits.points.is_empty() {
-            each(&[T::ZERO; 3]);
-        }
-        for x in limits.points {
-            each(x);
         }
     }
     out
@@ -316,10 +450,10 @@ pub(super) fn hull_bound<T: Real>(
 ) -> [T; 4] {
     pair_ratios(
         ends,
-        range,
+        (range, law_allow),
         inv,
         limits,
-        law_allow,
+        None,
         |b0, b1, _| hull_velocity(pl, b0, b1),
         |a, b| hull_acceleration(pl, a, b),
     )
