@@ -148,8 +148,8 @@ impl<'a, 'p, T: Real> Node<'a, 'p, T> {
 const PAIRS: usize = 8;
 
 /// The numbers the admissible `σ` of one limited pair `(a, b)` depend on (`|a|²`, `|b|²`,
-/// `a·b`, `|a × b|²`), with the pair's velocity limit squared and acceleration limit: what the
-/// cap, the test there and the edge searches ask of a node.
+/// `a·b`, `|a × b|²`), with the pair's velocity and acceleration limits: what the cap, the
+/// test there and the edge searches ask of a node.
 #[derive(Clone, Copy, Default)]
 struct PairScalar<T> {
     aa: T,
@@ -158,19 +158,27 @@ struct PairScalar<T> {
     axb2: T,
     vl: T,
     al: T,
+    /// `V² (1 + 4 ε)` (as `(V V) (1 + 4 ε)`) and `|b|² A²` (as `(|b|² A) A`), the parts of
+    /// [`PairScalar::narrow`] that do not depend on `u` (an edge search asks it at many).
+    vl2: T,
+    bb_al2: T,
 }
 
 impl<T: Real> PairScalar<T> {
     /// The pair `(a, b)` (`|a u + b σ| ≤ al`, `|b| ṡ ≤ vl`).
     fn of(a: &[T; 3], b: &[T; 3], vl: T, al: T) -> Self {
         let axb = cross(a, b);
+        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
+        let bb = dot(b, b);
         Self {
             aa: dot(a, a),
-            bb: dot(b, b),
+            bb,
             ab: dot(a, b),
             axb2: dot(&axb, &axb),
             vl,
             al,
+            vl2: vl * vl * slack,
+            bb_al2: bb * al * al,
         }
     }
 
@@ -198,12 +206,29 @@ impl<T: Real> PairScalar<T> {
         cap
     }
 
+    /// The parts of the pair's limits along lines of slope `slope` that do not depend on
+    /// where the line starts.
+    fn line(&self, slope: T) -> LineScalar<T> {
+        let v_edge = (self.vl.is_finite() && self.bb > T::ZERO).then(|| self.vl2 / self.bb);
+        let limited = self.al.is_finite();
+        let dd = self.bb + slope * (T::TWO * self.ab + slope * self.aa);
+        LineScalar {
+            v_edge,
+            limited,
+            dd,
+            cd: self.ab + slope * self.aa,
+            dd_al2: dd * self.al * self.al,
+            axb2: self.axb2,
+            na: self.aa.sqrt(),
+            al: self.al,
+        }
+    }
+
     /// Narrow `(lo, hi)` to the `σ` this pair admits at `u` (the quadratic
     /// `|b|² σ² + 2 (a·b) u σ + |a|² u² - A²` not positive; its discriminant by Lagrange's
     /// identity); `false` if none is left, or `u` exceeds the velocity limit (a slack of `4 ε`).
     fn narrow(&self, u: T, lo: &mut T, hi: &mut T) -> bool {
-        let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
-        if self.bb * u > self.vl * self.vl * slack {
+        if self.bb * u > self.vl2 {
             return false;
         }
         if !self.al.is_finite() {
@@ -212,7 +237,7 @@ impl<T: Real> PairScalar<T> {
         if self.bb == T::ZERO {
             return self.aa.sqrt() * u <= self.al && *lo <= *hi;
         }
-        let disc = self.bb * self.al * self.al - u * u * self.axb2;
+        let disc = self.bb_al2 - u * u * self.axb2;
         if !(disc >= T::ZERO) {
             return false;
         }
@@ -221,6 +246,96 @@ impl<T: Real> PairScalar<T> {
         *lo = raise(*lo, mid - half);
         *hi = lower(*hi, mid + half);
         *lo <= *hi
+    }
+}
+
+/// The parts of one pair's limits along the lines `(u0 + slope σ, σ)` of one slope that do
+/// not depend on `u0` ([`Pairs::raw_line_interval`]: [`Node::line_interval`] from the scalars,
+/// with `|d|²` expanded: along the line the acceleration is `a u0 + (b + slope a) σ`, so
+/// `|d|² = |b|² + slope (2 a·b + slope |a|²)`, `|c × d|² = u0² |a × b|²` and
+/// `c·d = u0 (a·b + slope |a|²)`). Formed once for an edge search, whose lines all have the
+/// slope `2h`; each value is the same expression, rounded the same way, as where it is
+/// computed for one line, so the intervals are the same, bit for bit.
+#[derive(Clone, Copy, Default)]
+struct LineScalar<T> {
+    /// `V² (1 + 4 ε) / |b|²`, where the pair has a velocity limit and `b ≠ 0`
+    /// ([`velocity_edge`]'s).
+    v_edge: Option<T>,
+    /// Whether the pair has an acceleration limit.
+    limited: bool,
+    /// `|d|²`, `a·b + slope |a|²`, `|d|² A²` (as `(|d|² A) A`), `|a × b|²`, `|a|` and `A`.
+    dd: T,
+    cd: T,
+    dd_al2: T,
+    axb2: T,
+    na: T,
+    al: T,
+}
+
+impl<T: Real> LineScalar<T> {
+    /// Narrow `(lo, hi)` to the `σ` this pair admits along the line from `u0` (of the slope
+    /// it was formed for); `false` where it admits none at all.
+    fn narrow(&self, u0: T, slope: T, lo: &mut T, hi: &mut T) -> bool {
+        if let Some(w) = self.v_edge {
+            let edge = (w - u0) / slope;
+            if slope > T::ZERO {
+                *hi = lower(*hi, edge);
+            } else {
+                *lo = raise(*lo, edge);
+            }
+        }
+        if self.limited {
+            if !(self.dd > T::ZERO) {
+                return !(self.na * u0 > self.al);
+            }
+            let disc = self.dd_al2 - u0 * u0 * self.axb2;
+            if !(disc >= T::ZERO) {
+                return false;
+            }
+            let mid = -u0 * self.cd / self.dd;
+            let half = disc.sqrt() / self.dd;
+            *lo = raise(*lo, mid - half);
+            *hi = lower(*hi, mid + half);
+        }
+        true
+    }
+}
+
+/// The [`LineScalar`]s of a node's pairs for lines of one slope (an edge search's).
+struct LineScalars<T> {
+    p: [LineScalar<T>; PAIRS],
+    n: usize,
+    slope: T,
+}
+
+impl<T: Real> LineScalars<T> {
+    /// Those of `pairs` along lines of slope `slope`, `None` where they are more than
+    /// [`PAIRS`].
+    fn of(pairs: &impl Pairs<T>, slope: T) -> Option<Self> {
+        let mut s = Self {
+            p: [LineScalar::default(); PAIRS],
+            n: 0,
+            slope,
+        };
+        pairs
+            .each(|q| {
+                if s.n == PAIRS {
+                    return false;
+                }
+                s.p[s.n] = q.line(slope);
+                s.n += 1;
+                true
+            })
+            .then_some(s)
+    }
+
+    /// [`Pairs::raw_line_interval`] from `u0` (at the slope formed for).
+    fn raw_interval(&self, u0: T) -> Option<(T, T)> {
+        let (mut lo, mut hi) = line_start(u0, self.slope);
+        let ok = self.p[..self.n]
+            .iter()
+            .all(|q| q.narrow(u0, self.slope, &mut lo, &mut hi));
+        ok.then_some((lo, hi))
     }
 }
 
@@ -300,30 +415,11 @@ trait Pairs<T: Real> {
     }
 
     /// The bounds of the `σ` for which `(u0 + slope σ, σ)` is admissible ([`Node::line_interval`]
-    /// from the scalars, with `|d|²` expanded: along the line the acceleration is
-    /// `a u0 + (b + slope a) σ`, so `|d|² = |b|² + slope (2 a·b + slope |a|²)`,
-    /// `|c × d|² = u0² |a × b|²` and `c·d = u0 (a·b + slope |a|²)`), possibly crossed, `None`
-    /// where some limit admits no `σ` at all.
+    /// from the scalars: [`LineScalar`]), possibly crossed, `None` where some limit admits no
+    /// `σ` at all.
     fn raw_line_interval(&self, u0: T, slope: T) -> Option<(T, T)> {
         let (mut lo, mut hi) = line_start(u0, slope);
-        let ok = self.each(|q| {
-            velocity_edge(q.vl, q.bb, u0, slope, &mut lo, &mut hi);
-            if q.al.is_finite() {
-                let dd = q.bb + slope * (T::TWO * q.ab + slope * q.aa);
-                if !(dd > T::ZERO) {
-                    return !(q.aa.sqrt() * u0 > q.al);
-                }
-                let disc = dd * q.al * q.al - u0 * u0 * q.axb2;
-                if !(disc >= T::ZERO) {
-                    return false;
-                }
-                let mid = -u0 * (q.ab + slope * q.aa) / dd;
-                let half = disc.sqrt() / dd;
-                lo = raise(lo, mid - half);
-                hi = lower(hi, mid + half);
-            }
-            true
-        });
+        let ok = self.each(|q| q.line(slope).narrow(u0, slope, &mut lo, &mut hi));
         ok.then_some((lo, hi))
     }
 
@@ -469,8 +565,14 @@ fn controllable_edge<T: Real>(
     two_h: T,
     tol: T,
 ) -> T {
+    // (The parts of q's limits along the lines that do not depend on u, once.)
+    let line = LineScalars::of(q, two_h);
     concave_edge(cap, tol, |u| {
-        match (p.raw_interval(u), q.raw_line_interval(u, two_h)) {
+        let along = match &line {
+            Some(l) => l.raw_interval(u),
+            None => q.raw_line_interval(u, two_h),
+        };
+        match (p.raw_interval(u), along) {
             (Some((lo, hi)), Some((a, b))) => {
                 Some(lower(lower(hi, b), (k1 - u) / two_h) - raise(lo, a))
             }
@@ -533,11 +635,11 @@ pub(super) fn node_acceleration<T: Real>(a: T, b: T) -> T {
 
 /// The time-optimal profile under the nodes' fractions of the limits, then the Hermite data.
 ///
-/// After the `first` round only what the changed fractions (the nodes whose `proposal` of the
-/// round before is not 1) can change is computed again: a step of a pass is a function of its
-/// two nodes' fractions, of the value it starts from and (forward) of the node's controllable
-/// bound, so a step whose inputs are all as in the round before is skipped (its old value
-/// stands). The profile is the same, bit for bit, as one computed afresh.
+/// After the `first` round only what the changed fractions (the nodes whose knot notes that
+/// the round before `changed` them) can change is computed again: a step of a pass is a
+/// function of its two nodes' fractions, of the value it starts from and (forward) of the
+/// node's controllable bound, so a step whose inputs are all as in the round before is skipped
+/// (its old value stands). The profile is the same, bit for bit, as one computed afresh.
 pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     grid: &Grid<'_, T, M>,
     limits: &RetimeLimits<'_, T>,
@@ -546,7 +648,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     first: bool,
 ) -> Result<()> {
     let n = knots.len();
-    let changed = |k: &TimeKnot<T>| first || k.proposal != [T::ONE; 2];
+    let changed = |k: &TimeKnot<T>| first || k.changed;
     // The relative precision of a controllable bound not at the node's cap (`2^-30`).
     let control_tol = T::from_f64(1.0 / (1u64 << 30) as f64);
     let own = |b: Boundary| match b {
@@ -572,7 +674,6 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             knots[k].ctl_same = true;
             continue;
         }
-        let l = limits.scaled(knots[k].kappa);
         let [b0, b1] = &mut buf;
         let (here, there) = if k % 2 == 0 { (b0, b1) } else { (b1, b0) };
         let (cap, cap_sigma) = match knots[k].cached_cap() {
@@ -599,7 +700,6 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             }
             end
         } else {
-            let l1 = limits.scaled(knots[k + 1].kappa);
             let k1 = knots[k + 1].ctl;
             let two_h = T::TWO * (knots[k + 1].t - knots[k].t);
             // (At the cap: the σ that reaches K_{k+1} too, for the forward pass; the line's
@@ -610,16 +710,18 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
                     _ if formed[(k + 1) % 2] == Some(k + 1) => there.line_interval(cap, two_h),
                     _ => {
                         let next = nodes.get(grid, knots, k + 1)?;
-                        let q = next.pairs(&l1, there);
+                        let q = next.pairs(&limits.scaled(knots[k + 1].kappa), there);
                         formed[(k + 1) % 2] = q.formed().then_some(k + 1);
                         q.line_interval(cap, two_h)
                     }
                 };
                 Some(match (cap_sigma, line) {
+                    // (The cap's σ are an interval's bounds, never NaN: raise and lower are
+                    // max and min there.)
                     (Some((lo, hi)), Some((a, b))) => {
-                        let (lo, hi, to) = (lo.max(a), hi.min(b), (k1 - cap) / two_h);
+                        let (lo, hi, to) = (raise(lo, a), lower(hi, b), (k1 - cap) / two_h);
                         reach = lo <= to && to <= hi;
-                        lo <= hi.min(to)
+                        lo <= lower(hi, to)
                     }
                     _ => false,
                 })
@@ -633,6 +735,10 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
                 if formed[k % 2] == Some(k) && formed[(k + 1) % 2] == Some(k + 1) {
                     controllable_edge(&*here, &*there, cap, k1, two_h, control_tol)
                 } else {
+                    let (l, l1) = (
+                        limits.scaled(knots[k].kappa),
+                        limits.scaled(knots[k + 1].kappa),
+                    );
                     let [node, next] = nodes.pair(grid, knots, k)?;
                     let (p, q) = (node.pairs(&l, here), next.pairs(&l1, there));
                     formed[k % 2] = p.formed().then_some(k);
@@ -668,10 +774,6 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
         if same_prev && knots[k].ctl_same && !changed(&knots[k]) && !changed(&knots[k - 1]) {
             continue;
         }
-        let (lp, l) = (
-            limits.scaled(knots[k - 1].kappa),
-            limits.scaled(knots[k].kappa),
-        );
         let u0 = knots[k - 1].u;
         let ctl = knots[k].ctl;
         let two_h = T::TWO * (knots[k].t - knots[k - 1].t);
@@ -684,6 +786,10 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             knots[k].u = u;
             continue;
         }
+        let (lp, l) = (
+            limits.scaled(knots[k - 1].kappa),
+            limits.scaled(knots[k].kappa),
+        );
         let [prev, node] = nodes.pair(grid, knots, k - 1)?;
         let (lo0, hi0) = prev.interval(&lp, u0).unwrap_or((T::ZERO, T::ZERO));
         let s_hi = hi0.min((ctl - u0) / two_h);
@@ -707,17 +813,18 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
             parameter: knots[n - 1].t.to_f64(),
         });
     }
-    if let Some(k) = knots.iter().position(|k| !k.u.is_finite()) {
-        return Err(Error::RetimeInfeasible {
-            reason: "the limits leave the speed unbounded here (the limited quantities do not change along this part of the motion): add a limit that binds, e.g. a speed limit of a body point",
-            parameter: knots[k].t.to_f64(),
-        });
+    // Times and Hermite data (the first node whose u is not finite an error, before any
+    // other of these).
+    for kn in knots.iter_mut() {
+        if !kn.u.is_finite() {
+            return Err(Error::RetimeInfeasible {
+                reason: "the limits leave the speed unbounded here (the limited quantities do not change along this part of the motion): add a limit that binds, e.g. a speed limit of a body point",
+                parameter: kn.t.to_f64(),
+            });
+        }
+        kn.rate = kn.u.sqrt();
     }
-    // Times and Hermite data.
     knots[0].tau = T::ZERO;
-    for k in 0..n {
-        knots[k].rate = knots[k].u.sqrt();
-    }
     let mut sigma_prev = T::ZERO;
     for k in 0..n - 1 {
         let h = knots[k + 1].t - knots[k].t;
