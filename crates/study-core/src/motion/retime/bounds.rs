@@ -680,7 +680,7 @@ mod tests {
         let pt = taylor_path_bounds(&polys, 0.2, 0.6, span, &[x], true).unwrap();
         for i in 0..=20 {
             let s = 0.2 + 0.4 * i as f64 / 20.0;
-            let [c, dc, _] = jet::bezier_jet(&b, s);
+            let [c, dc, _] = jet::bezier_jet(&b, s, 1.0);
             let j = jet_at(&b, span, s).unwrap();
             let n = omega_numerator(&c[..4], &dc[..4]);
             let d = c[..4].iter().map(|v| v * v).sum::<f64>();

@@ -74,7 +74,7 @@ fn at<T: Real>(
     limits: &RetimeLimits<'_, T>,
     inv: &Inv<T>,
     theta: T,
-    hint: Option<&(T, PathJet<T>)>,
+    hint: Option<(T, &PathJet<T>)>,
 ) -> Result<Pt<T>> {
     let mut slot = None;
     let (law, jet) = jet_of(cell, theta, hint, &mut slot)?;
@@ -90,7 +90,7 @@ fn at<T: Real>(
 fn jet_of<'h, T: Real>(
     cell: &CellData<'_, T>,
     theta: T,
-    hint: Option<&'h (T, PathJet<T>)>,
+    hint: Option<(T, &'h PathJet<T>)>,
     slot: &'h mut Option<PathJet<T>>,
 ) -> Result<([T; 3], &'h PathJet<T>)> {
     let law = hermite(cell.k0, cell.k1, theta);
@@ -233,7 +233,7 @@ pub(super) fn certify_cell<T: Real>(
     inv: &Inv<T>,
     accept: T,
     stop_at_point: bool,
-    hints: [Option<&(T, PathJet<T>)>; 2],
+    hints: [Option<(T, &PathJet<T>)>; 2],
 ) -> Result<CellCertificate<T>> {
     let inf = T::from_f64(f64::INFINITY);
     let h = cell.k1.tau - cell.k0.tau;

@@ -4,9 +4,6 @@
 
 use super::*;
 
-/// One side of a node: the local parameter in its piece's carrier and the path's jet there.
-pub(super) type Side<T> = Option<(T, PathJet<T>)>;
-
 /// The path's second-order jets at one node of a retiming's grid (both one-sided jets at a
 /// joint of Bézier pieces), cached across the profile's passes and the rounds of repairs, and
 /// given to the certificate of the cells that end there. Storage for
@@ -14,8 +11,9 @@ pub(super) type Side<T> = Option<(T, PathJet<T>)>;
 /// [`NodeJets::placeholder`]; its content is working data of one retiming.
 #[derive(Clone, Copy, Debug)]
 pub struct NodeJets<T> {
-    /// Each side's local parameter in its piece's carrier and its jet there.
-    sides: [Side<T>; 2],
+    /// Each side's jet at its local parameter in its piece's carrier ([`PathJet::at`]),
+    /// written here ([`path_jet_into`]).
+    jets: [Option<PathJet<T>>; 2],
     /// Side 1 is side 0's jet (the node is not a joint of two curves): not kept twice, side 1
     /// is then left empty.
     shared: bool,
@@ -27,7 +25,7 @@ impl<T: Real> NodeJets<T> {
     #[must_use]
     pub fn placeholder() -> Self {
         Self {
-            sides: [None, None],
+            jets: [None, None],
             shared: false,
             filled: false,
         }
@@ -56,10 +54,7 @@ impl<T: Real> NodeJets<T> {
     pub(super) fn node<'p>(&self, points: &'p [[T; 3]], use_points: bool) -> Node<'_, 'p, T> {
         Node {
             // (A shared side is one constraint, not two: side 1 is then empty.)
-            sides: self
-                .sides
-                .each_ref()
-                .map(|side| side.as_ref().map(|(_, j)| j)),
+            sides: self.jets.each_ref().map(Option::as_ref),
             points,
             use_points,
         }
@@ -67,9 +62,10 @@ impl<T: Real> NodeJets<T> {
 
     /// The jet of side `side` (0: the piece the node starts or lies in, 1: the piece that ends
     /// at the node) with its local parameter, if computed.
-    pub(super) fn side(&self, side: usize) -> Option<&(T, PathJet<T>)> {
+    pub(super) fn side(&self, side: usize) -> Option<(T, &PathJet<T>)> {
         if self.filled {
-            self.sides[if self.shared { 0 } else { side }].as_ref()
+            let i = if self.shared { 0 } else { side };
+            self.jets[i].as_ref().map(|jet| (jet.at, jet))
         } else {
             None
         }
@@ -126,21 +122,20 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         out: &mut NodeJets<T>,
     ) -> Result<()> {
         let (q, j) = (k / self.g, k % self.g);
-        // (In place: a node's jets are 312 bytes in f64.)
+        // (In place: a node's jets are 312 bytes in f64, written where they are kept.)
         out.filled = false;
         out.shared = false;
-        out.sides = [None, None];
-        let mut side = |q: usize, slot: &mut Side<T>| -> Result<()> {
+        out.jets = [None, None];
+        let mut side = |q: usize, i: usize, out: &mut NodeJets<T>| -> Result<()> {
             let carrier = memo.carrier(self.motion, q);
-            let s = carrier.local(tk);
-            let jet = carrier
-                .jet(s)
-                .ok_or(Error::CurveMeetsExceptionalSpace { segment: q / 2 })?;
-            *slot = Some((s, jet));
-            Ok(())
+            carrier.jet_into(carrier.local(tk), &mut out.jets[i]);
+            match out.jets[i] {
+                Some(_) => Ok(()),
+                None => Err(Error::CurveMeetsExceptionalSpace { segment: q / 2 }),
+            }
         };
         if q < self.pieces {
-            side(q, &mut out.sides[0])?;
+            side(q, 0, out)?;
         }
         if j == 0 && q > 0 {
             if q < self.pieces && carrier_key(self.motion, q) == carrier_key(self.motion, q - 1) {
@@ -148,7 +143,7 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
                 // parameter of it (one jet, one constraint).
                 out.shared = true;
             } else {
-                side(q - 1, &mut out.sides[1])?;
+                side(q - 1, 1, out)?;
             }
         }
         out.filled = true;

@@ -53,6 +53,9 @@ pub(super) struct PathJet<T> {
     /// which a body point other than the origin needs.
     pub(super) p: [T; 4],
     pub(super) iv: T,
+    /// The parameter of its curve it was computed at (a node's cache of its jets and the
+    /// certificate of a cell compare it: [`super::grid::NodeJets`]).
+    pub(super) at: T,
 }
 
 impl<T: Real> PathJet<T> {
@@ -80,9 +83,12 @@ impl<T: Real> PathJet<T> {
     }
 }
 
-/// `c`, `dc/ds`, `d²c/ds²` of the curve of degree `m = P - 1` (a quartic or a cubic) with
-/// Bézier points `b` over `s ∈ [0, 1]` (de Casteljau).
-pub(super) fn bezier_jet<T: Real, const P: usize>(b: &[[T; 8]; P], s: T) -> [[T; 8]; 3] {
+/// `c`, `dc/ds · is`, `d²c/ds² · is · is` of the curve of degree `m = P - 1` (a quartic or a
+/// cubic) with Bézier points `b` over `s ∈ [0, 1]` (de Casteljau): with `is = 1 / span`, the
+/// derivatives in the motion's parameter (`is = 1`: in `s`, exactly). The factors are applied
+/// where the derivatives are made (not to a copy of them).
+pub(super) fn bezier_jet<T: Real, const P: usize>(b: &[[T; 8]; P], s: T, is: T) -> [[T; 8]; 3] {
+    let scaled = |[v, d, dd]: [[T; 8]; 3]| [v, d.map(|x| x * is), dd.map(|x| x * is * is)];
     let lerp = |p: &mut [[T; 8]; P], n: usize| {
         for i in 0..n {
             for c in 0..8 {
@@ -104,12 +110,12 @@ pub(super) fn bezier_jet<T: Real, const P: usize>(b: &[[T; 8]; P], s: T) -> [[T;
         ]
     };
     if s == T::ZERO {
-        return at_end([0, 1, 2]);
+        return scaled(at_end([0, 1, 2]));
     }
     if s == T::ONE {
         let [v, d, dd] = at_end([m, m - 1, m - 2]);
         // (The hodograph at the right end points from b_{m-1} to b_m.)
-        return [v, d.map(|x| -x), dd];
+        return scaled([v, d.map(|x| -x), dd]);
     }
     let mut p = *b;
     for n in (3..P).rev() {
@@ -120,7 +126,7 @@ pub(super) fn bezier_jet<T: Real, const P: usize>(b: &[[T; 8]; P], s: T) -> [[T;
     lerp(&mut p, 2);
     let d: [T; 8] = core::array::from_fn(|c| f1 * (p[1][c] - p[0][c]));
     let v: [T; 8] = core::array::from_fn(|c| p[0][c] + s * (p[1][c] - p[0][c]));
-    [v, d, dd]
+    scaled([v, d, dd])
 }
 
 /// The numerator `N = 2 (p'_0 p_v - p_0 p'_v + p_v × p'_v)` of the spatial angular velocity
@@ -136,13 +142,17 @@ pub(super) fn omega_numerator<T: Real>(p: &[T], dp: &[T]) -> [T; 3] {
     ]
 }
 
-/// The path jet of eq. (7) along the curve with the given value and derivatives (in `t`);
+/// The path jet of eq. (7) along the curve with the given value and derivatives (in `t`) at
+/// its parameter `at`, written into `out` (the caller's storage: not a value copied there);
 /// `None` on (numerically at) `G^u`.
 ///
 /// `ω = N / D` with `N` bilinear in `p`, `p'` ([`omega_numerator`]) and `D = |p|²`; as
 /// `N(p', p') = 0`, `N' = N(p, p'')`, so `ω' = (N(p, p'') - ω D') / D` (`= vee(skew(R'' Rᵀ))`:
 /// `R'' Rᵀ = [ω'] + [ω]²`).
-pub(super) fn path_jet<T: Real>(c: &[[T; 8]; 3]) -> Option<PathJet<T>> {
+///
+/// (Not inlined: its callers then write their storage, [`super::grid::NodeJets`]'s, directly.)
+#[inline(never)]
+pub(super) fn path_jet_into<T: Real>(c: &[[T; 8]; 3], at: T, out: &mut Option<PathJet<T>>) {
     let a: [Jet<T>; 8] = core::array::from_fn(|i| Jet {
         v: c[0][i],
         d: c[1][i],
@@ -155,7 +165,8 @@ pub(super) fn path_jet<T: Real>(c: &[[T; 8]; 3]) -> Option<PathJet<T>> {
         .add(a[3].mul(a[3]));
     let dd = (4..8).fold(T::ZERO, |s, i| s + c[0][i] * c[0][i]);
     if !(clear_of_gu(m00.v, dd) && m00.v > T::MIN_POSITIVE / T::EPSILON) {
-        return None;
+        *out = None;
+        return;
     }
     let iv = T::ONE / m00.v;
     let s = Jet {
@@ -190,13 +201,14 @@ pub(super) fn path_jet<T: Real>(c: &[[T; 8]; 3]) -> Option<PathJet<T>> {
         ddp: p.map(|j| j.e),
         p: [c[0][0], c[0][1], c[0][2], c[0][3]],
         iv,
+        at,
     };
     // (Without short cuts: the tests are independent, not a chain.)
     let mut finite = true;
     for v in [jet.w, jet.dw, jet.dp, jet.ddp] {
         finite &= v[0].is_finite() & v[1].is_finite() & v[2].is_finite();
     }
-    finite.then_some(jet)
+    *out = finite.then_some(jet);
 }
 
 /// The Bézier piece `q` (segment `q / 2`, its piece `q % 2`) of a motion, as Bézier points
@@ -230,15 +242,25 @@ pub(super) struct Carrier<T> {
 
 impl<T: Real> Carrier<T> {
     /// The path jet at the carrier's own parameter `s` (derivatives in `t`).
-    #[inline(always)]
+    ///
+    /// (Not inlined: the certificate asks for it rarely, [`Carrier::jet_into`] is inlined.)
+    #[inline(never)]
     pub(super) fn jet(&self, s: T) -> Option<PathJet<T>> {
-        // (A cubic's points read in place, not copied.)
-        let [v, d, dd] = match self.b.first_chunk::<4>() {
-            Some(cubic) if self.cubic => bezier_jet(cubic, s),
-            _ => bezier_jet(&self.b, s),
-        };
+        let mut jet = None;
+        self.jet_into(s, &mut jet);
+        jet
+    }
+
+    /// [`Carrier::jet`] written into `out` ([`path_jet_into`]).
+    #[inline(always)]
+    pub(super) fn jet_into(&self, s: T, out: &mut Option<PathJet<T>>) {
         let is = T::ONE / self.span;
-        path_jet(&[v, d.map(|x| x * is), dd.map(|x| x * is * is)])
+        // (A cubic's points read in place, not copied.)
+        let c = match self.b.first_chunk::<4>() {
+            Some(cubic) if self.cubic => bezier_jet(cubic, s, is),
+            _ => bezier_jet(&self.b, s, is),
+        };
+        path_jet_into(&c, s, out);
     }
 
     /// The carrier's own parameter at the motion's parameter `t`.
@@ -299,11 +321,9 @@ pub(super) fn piece_interval<T: Real, M: MotionCurve<T> + ?Sized>(m: &M, q: usiz
 
 /// The path jet of piece `q` at its local parameter `s` (derivatives in `t`).
 pub(super) fn jet_at<T: Real>(b: &[[T; 8]; 5], span: T, s: T) -> Option<PathJet<T>> {
-    let [v, d, dd] = bezier_jet(b, s);
-    let is = T::ONE / span;
-    let d = d.map(|x| x * is);
-    let dd = dd.map(|x| x * is * is);
-    path_jet(&[v, d, dd])
+    let mut jet = None;
+    path_jet_into(&bezier_jet(b, s, T::ONE / span), s, &mut jet);
+    jet
 }
 
 #[cfg(test)]
@@ -322,8 +342,11 @@ mod tests {
             }
         };
         for (s, inside) in [(0.0, 1e-9), (1.0, 1.0 - 1e-9)] {
-            check(bezier_jet(&quartic, s), bezier_jet(&quartic, inside));
-            check(bezier_jet(&cubic, s), bezier_jet(&cubic, inside));
+            check(
+                bezier_jet(&quartic, s, 1.0),
+                bezier_jet(&quartic, inside, 1.0),
+            );
+            check(bezier_jet(&cubic, s, 1.0), bezier_jet(&cubic, inside, 1.0));
         }
     }
 
@@ -336,7 +359,7 @@ mod tests {
         let (b, span) = (super::super::bounds::PIECE, 0.7);
         // R and p of eq. (7) at the piece's own parameter s.
         let pose = |s: f64| {
-            let [c, _, _] = bezier_jet(&b, s);
+            let [c, _, _] = bezier_jet(&b, s, 1.0);
             let (p0, p1, p2, p3) = (c[0], c[1], c[2], c[3]);
             let d = p0 * p0 + p1 * p1 + p2 * p2 + p3 * p3;
             let r = [
@@ -363,7 +386,7 @@ mod tests {
         let x = [0.3, -0.8, 0.5];
         let body = |s: f64| {
             let (r, _) = pose(s);
-            let [c, _, _] = bezier_jet(&b, s);
+            let [c, _, _] = bezier_jet(&b, s, 1.0);
             // The translation of eq. (7): 2 (the kernel's T) / D.
             let (p, dd) = (&c[..4], &c[4..]);
             let d = p.iter().map(|v| v * v).sum::<f64>();
