@@ -632,9 +632,12 @@ pub(super) fn law_part<T: Real>(law: &Law<T>, th0: T, th1: T) -> ([T; 6], [T; 5]
     let mut o = law.o;
     let mut d1 = law.d1;
     let mut d2 = law.d2;
-    restrict(&mut o, th0, th1);
-    restrict(&mut d1, th0, th1);
-    restrict(&mut d2, th0, th1);
+    // (The whole cell, most parts: `restrict` is the identity there, without its tests.)
+    if !(th0 == T::ZERO && th1 == T::ONE) {
+        restrict(&mut o, th0, th1);
+        restrict(&mut d1, th0, th1);
+        restrict(&mut d2, th0, th1);
+    }
     (o.map(|v| v[0]), d1.map(|v| v[0]), d2.map(|v| v[0]))
 }
 

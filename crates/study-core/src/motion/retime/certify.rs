@@ -147,6 +147,12 @@ pub(super) struct PieceCache<T> {
     /// Whether it holds the piece of the cells certified (else filled on first use:
     /// [`certify_cell`] needs it only for a cell that does not fail at its ends).
     ready: bool,
+    /// The law (`t`, `ṡ`, `s̈`) and the ratios at the end of the carrier's cell certified
+    /// last: the next cell's start ratios where its law there is the same (the same node: `t`
+    /// grows along the nodes; the same `s̈` from both sides). On one carrier both cells take
+    /// the same jet there (the node's, a piece's joint inside a carrier having one side, or
+    /// computed at the same local parameter), so that [`ratios`] would give the same numbers.
+    end: Option<([T; 3], [T; 4])>,
 }
 
 impl<T: Real> PieceCache<T> {
@@ -157,12 +163,14 @@ impl<T: Real> PieceCache<T> {
             whole: None,
             tight: None,
             ready: false,
+            end: None,
         }
     }
 
     /// Mark the cache empty: the next cell is on another piece.
     pub(super) fn forget(&mut self) {
         self.ready = false;
+        self.end = None;
     }
 
     /// The cache of the carrier `carrier` (in place: it is a few kilobytes).
@@ -254,7 +262,12 @@ pub(super) fn certify_cell<T: Real>(
     let (mut slot0, mut slot1) = (None, None);
     let (law0, j0) = jet_of(cell, T::ZERO, hints[0], &mut slot0)?;
     let (law1, j1) = jet_of(cell, T::ONE, hints[1], &mut slot1)?;
-    let (r0, r1) = (ratios(j0, law0, limits, inv), ratios(j1, law1, limits, inv));
+    let r0 = match piece.end {
+        Some((law, r)) if law == law0 => r,
+        _ => ratios(j0, law0, limits, inv),
+    };
+    let r1 = ratios(j1, law1, limits, inv);
+    piece.end = Some((law1, r1));
     if stop_at_point {
         // The first step of the loop below where it stops there (without the piece's cache).
         let at_ends: [T; 4] = core::array::from_fn(|i| r0[i].max(r1[i]) * grow);
@@ -349,10 +362,7 @@ pub(super) fn certify_cell<T: Real>(
             }
             continue;
         }
-        let pv = corners
-            .into_velocity()
-            .unwrap_or_else(|| part_velocity(&o, &d1));
-        let pl = part_law(pv, &d1, &d2);
+        let pl = part_law(part_velocity(&o, &d1), &d1, &d2);
         let hull = hull_bound((&p0.jet, &p1.jet), &pl, &range, inv, limits, &allow);
         let bound_with = |pb: &PathBounds<T>| chord_bound(&hull, &range, pb, inv);
         // The parent's path bounds hold on this part's range too; the part's own are tighter,

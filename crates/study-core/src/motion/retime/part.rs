@@ -43,7 +43,6 @@
 use super::bounds::*;
 use super::certify::{Inv, POINT_ROUNDING};
 use super::*;
-use core::cell::OnceCell;
 
 /// The Bernstein coefficients of the product of two polynomials in Bernstein form over the
 /// same interval (degrees `A - 1`, `B - 1`; `C = A + B - 1`): in the scaled basis
@@ -77,15 +76,21 @@ pub(super) struct PartVelocity<T> {
     lv: [T; 10],
 }
 
-/// The [`PartVelocity`] of the part whose law's coefficients (position, `ṡ`) are `o`, `d1`
-/// ([`law_part`]).
-pub(super) fn part_velocity<T: Real>(o: &[T; 6], d1: &[T; 5]) -> PartVelocity<T> {
+/// The coefficients of `λ = (s - s0) / Δs` (degree 5) on the part whose law's position
+/// coefficients are `o` ([`law_part`]; 0 where the part does not advance).
+fn part_lambda<T: Real>(o: &[T; 6]) -> [T; 6] {
     let ds = o[5] - o[0];
-    let lam: [T; 6] = if ds > T::ZERO {
+    if ds > T::ZERO {
         core::array::from_fn(|i| (o[i] - o[0]) / ds)
     } else {
         [T::ZERO; 6]
-    };
+    }
+}
+
+/// The [`PartVelocity`] of the part whose law's coefficients (position, `ṡ`) are `o`, `d1`
+/// ([`law_part`]).
+pub(super) fn part_velocity<T: Real>(o: &[T; 6], d1: &[T; 5]) -> PartVelocity<T> {
+    let lam = part_lambda(o);
     PartVelocity {
         lam,
         v: elevate::<T, 5, 6, 10>(d1),
@@ -146,15 +151,8 @@ pub(super) fn part_range<T: Real>(
     d2: &[T; 4],
     allow: &[T; 3],
 ) -> PartRange<T> {
-    let (mut v_lo, mut v_hi, mut s_lo, mut s_hi) = (d1[0], d1[0], d2[0], d2[0]);
-    for v in d1 {
-        v_lo = v_lo.min(*v);
-        v_hi = v_hi.max(*v);
-    }
-    for v in d2 {
-        s_lo = s_lo.min(*v);
-        s_hi = s_hi.max(*v);
-    }
+    let (v_lo, v_hi) = extremes(d1);
+    let (s_lo, s_hi) = extremes(d2);
     let increasing = v_lo >= -allow[1];
     let sup_v = v_hi.max(-v_lo) + allow[1];
     let (s_lo, s_hi) = (s_lo - allow[2], s_hi + allow[2]);
@@ -171,12 +169,35 @@ pub(super) fn part_range<T: Real>(
     }
 }
 
-/// Upper bounds of the four ratios on a part with ends `p0`, `p1`, law ranges `range` and
-/// velocity polynomials `pv`, less the chord's error, without the law's polynomials of degree
-/// 13:
+/// The smallest and the largest of `c`, as folds of `min` and `max` from `c[0]` give them (a
+/// NaN skipped, unless all are NaN): by one comparison a value where `c[0]` is not NaN (the
+/// running bounds are never NaN then; a NaN value fails both comparisons), else by the folds.
+#[allow(clippy::eq_op)] // (`c[0] != c[0]`: whether it is NaN.)
+fn extremes<T: Real>(c: &[T]) -> (T, T) {
+    if c[0] != c[0] {
+        return c
+            .iter()
+            .fold((c[0], c[0]), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+    }
+    let (mut lo, mut hi) = (c[0], c[0]);
+    for v in &c[1..] {
+        if *v < lo {
+            lo = *v;
+        }
+        if *v > hi {
+            hi = *v;
+        }
+    }
+    (lo, hi)
+}
+
+/// Upper bounds of the four ratios on a part with ends `p0`, `p1` and the law's coefficients
+/// of the position and of `ṡ` ([`law_part`]), less the chord's error, without the
+/// law's polynomials of degree 13:
 /// - a chord's velocity: `|b0 + λ Δb| ≤ (1 - λ) |b0| + λ |b1|` (a norm is convex), so
 ///   `|b0 + λ Δb| ṡ` is at most the largest Bernstein coefficient of the scalar polynomial
-///   `|b0| ṡ + (|b1| - |b0|) λ ṡ` (`ṡ ≥ 0`, `λ ∈ [0, 1]` on an increasing part);
+///   `(|b0| + (|b1| - |b0|) λ) ṡ` (`ṡ ≥ 0`, `λ ∈ [0, 1]` on an increasing part): one product,
+///   of the chord's length bound (degree 5) and `ṡ` (degree 4);
 /// - a chord's acceleration `|(a0 + λ Δa) u + (b0 + λ Δb) σ|` is convex in `λ` and in
 ///   `(u, σ)`, so on the box `λ ∈ [0, 1]`, `u ∈ [v_lo², sup_v²]`, `σ ∈ [s_lo, s_hi]` (which
 ///   holds the part's `(λ, ṡ², s̈)`) it is largest at one of the box's eight corners.
@@ -185,38 +206,28 @@ pub(super) fn part_range<T: Real>(
 /// how `u` and `σ` move together), and a fraction of its cost: where it settles a part (a
 /// part at a velocity limit, or far from the acceleration limits), the law's polynomials of
 /// degree 13 are not formed.
-pub(super) fn vertex_bound<T: Real>(
-    ends: (&PathJet<T>, &PathJet<T>),
-    range: &PartRange<T>,
-    pv: &PartVelocity<T>,
-    inv: &Inv<T>,
-    limits: &RetimeLimits<'_, T>,
-    law_allow: &[T; 3],
-) -> [T; 4] {
-    corner_ratios(ends, (range, law_allow), || pv, inv, limits, None)
-}
-
-/// [`vertex_bound`] with the velocity polynomials from `pv` (asked for where a velocity needs
-/// them), and with the box of the ends' lengths where `coarse` lets it stand for the corners
-/// ([`pair_ratios`]).
-fn corner_ratios<'p, T: Real + 'p>(
+///
+/// `law`: the part's law ranges and their allowances; with `coarse`, the box of the ends'
+/// lengths where that lets it stand for the corners ([`pair_ratios`]).
+fn vertex_bound<T: Real>(
     ends: (&PathJet<T>, &PathJet<T>),
     law: (&PartRange<T>, &[T; 3]),
-    pv: impl Fn() -> &'p PartVelocity<T>,
+    (o, d1): (&[T; 6], &[T; 5]),
     inv: &Inv<T>,
     limits: &RetimeLimits<'_, T>,
     coarse: Option<&Coarse<T>>,
 ) -> [T; 4] {
     let range = law.0;
     let (u_lo, u_hi) = (range.v_lo * range.v_lo, range.sup_u);
+    // (In exact arithmetic `(n0 + Δn λ) ṡ = n0 ṡ + Δn λ ṡ`, the hull's velocity polynomials
+    // [`PartVelocity`] with the lengths for the vectors. The roundings of the product, a few
+    // `ε` of `max(n0, n1) max |ṡ_i|` in a coefficient, are within [`pair_ratios`]'s
+    // allowances: `grow`, and `max(n0, n1)` times that of `ṡ`, at least `32 ε max |ṡ_i|`.)
     let velocity = |_: &[T; 3], _: &[T; 3], [n0, n1]: [T; 2]| {
-        let pv = pv();
         let dn = n1 - n0;
-        let mut m = T::ZERO;
-        for (v, lv) in pv.v.iter().zip(pv.lv.iter()) {
-            m = m.max(n0 * *v + dn * *lv);
-        }
-        m
+        let length = part_lambda(o).map(|l| n0 + dn * l);
+        let c: [T; 10] = bmul(&length, d1);
+        c.iter().fold(T::ZERO, |m, v| m.max(*v))
     };
     let acceleration = |a: (&[T; 3], &[T; 3]), b: (&[T; 3], &[T; 3])| {
         let mut m = T::ZERO;
@@ -257,8 +268,6 @@ pub(super) struct Corners<'a, T> {
     /// only whether the part settles; [`super::Retimed::certified_ratios`] wants the corners'
     /// bounds).
     coarse: bool,
-    /// The law's velocity polynomials on the part, formed where a velocity's corners need them.
-    pv: OnceCell<PartVelocity<T>>,
 }
 
 impl<'a, T: Real> Corners<'a, T> {
@@ -277,7 +286,6 @@ impl<'a, T: Real> Corners<'a, T> {
             law,
             law_allow,
             coarse,
-            pv: OnceCell::new(),
         }
     }
 
@@ -298,23 +306,12 @@ impl<'a, T: Real> Corners<'a, T> {
         if !(self.range.increasing && within(&chord)) {
             return None;
         }
-        let (o, d1) = self.law;
-        let pv = || self.pv.get_or_init(|| part_velocity(o, d1));
-        let corner = if self.coarse {
-            let coarse = Coarse { chord, accept };
-            let law = (self.range, self.law_allow);
-            corner_ratios(self.ends, law, pv, inv, limits, Some(&coarse))
-        } else {
-            vertex_bound(self.ends, self.range, pv(), inv, limits, self.law_allow)
-        };
+        let coarse = self.coarse.then_some(Coarse { chord, accept });
+        let law = (self.range, self.law_allow);
+        let corner = vertex_bound(self.ends, law, self.law, inv, limits, coarse.as_ref());
         // ([`chord_bound`] of the corners: the same sums.)
         let b = core::array::from_fn(|i| corner[i] + chord[i]);
         within(&b).then_some(b)
-    }
-
-    /// The law's velocity polynomials on the part, if the corners formed them.
-    pub(super) fn into_velocity(self) -> Option<PartVelocity<T>> {
-        self.pv.into_inner()
     }
 }
 
@@ -527,8 +524,8 @@ mod tests {
             let (o, d1, d2) = law_part(&law, 0.0, 1.0);
             let range = part_range(&o, &d1, &d2, &allow);
             assert!(range.increasing);
-            let pv = part_velocity(&o, &d1);
-            let corner = vertex_bound((&j0, &j1), &range, &pv, &inv, &limits, &allow);
+            let law_range = (&range, &allow);
+            let corner = vertex_bound((&j0, &j1), law_range, (&o, &d1), &inv, &limits, None);
             let pl = part_law(part_velocity(&o, &d1), &d1, &d2);
             let hull = hull_bound((&j0, &j1), &pl, &range, &inv, &limits, &allow);
             let mut most = [0.0f64; 4];
