@@ -124,11 +124,13 @@
 //! cells, so the law is the same bit for bit. Retiming the benchmark's 1,001-pose motion (a
 //! borrowed view of it, [`MotionSpline::as_motion`](crate::MotionSpline::as_motion), or the
 //! motion itself: a clone of a [`MotionSpline`](crate::MotionSpline) shares its segments) took
-//! 5.3 to 6.4 times its construction on one thread for the cubic construction (about 1.6 ms;
-//! 4.1 to 6.4 times on two cores, which vary most) and about 26 times for Algorithm 1 at its 8
-//! cells a piece (about 25 ms; 17 times on two cores); BENCHMARKS.md, "Session 10". The
-//! certificate of a cell uses about 14 KB of stack in f64 (a fixed stack of 18 parts, their ends
-//! kept once; read from the release build's frame sizes: 8.4 KB for the cell, and below it 2.8
+//! 3.8 to 4.9 times its construction on one thread for the cubic construction (about 1.25 ms,
+//! 11.0 M instructions against the construction's 2.2 M; 3.6 to 5.4 times on two cores, which
+//! vary most) and about 24 times for Algorithm 1 at its 8 cells a piece (about 23.5 ms; 16 times
+//! on two cores); BENCHMARKS.md, "Session 11". Of the cubic's 11.0 M instructions the profile,
+//! its jets and the law take 4.8 M (about twice the construction), the certificates 6.2 M. The
+//! certificate of a cell uses about 15 KB of stack in f64 (a fixed stack of 18 parts, their ends
+//! kept once; read from the release build's frame sizes: 9.0 KB for the cell, and below it 2.8
 //! KB for the carrier's numerators or 5.8 KB for a tight bound, 3.4 KB and 2.3 KB for its
 //! quotients).
 //!
