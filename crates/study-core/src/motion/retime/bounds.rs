@@ -1,6 +1,6 @@
-//! Rigorous upper bounds of the path's derivatives on an interval of a Bézier piece,
-//! and of the time law's derivatives on a part of a cell: the constants of the remainder term
-//! of the cell certificate ([`super::certify`]).
+//! Rigorous upper bounds of the path's derivatives on an interval of a Bézier piece: the
+//! constants of the remainder term of the cell certificate ([`super::certify`]; the time law's
+//! side of it is [`super::law`]).
 //!
 //! # The path (eq. (7) as polynomials)
 //! With the carrier's raw curve `c = p + ε d` (a quartic in its parameter, or a cubic: the
@@ -60,7 +60,7 @@ const W43: [[f64; 4]; 5] = product_weights::<5, 4>();
 const W33: [[f64; 4]; 4] = product_weights::<4, 4>();
 const W32: [[f64; 3]; 4] = product_weights::<4, 3>();
 
-/// The body points whose bounds [`path_bounds`] computes together (more are taken in turns,
+/// The body points whose bounds [`leibniz_path_bounds`] computes together (more are taken in turns,
 /// each restricting the coefficients again).
 const POINT_CHUNK: usize = 4;
 
@@ -580,77 +580,6 @@ pub(super) const INV_BIN: [[f64; 14]; 14] = {
     }
     b
 };
-
-/// The cell's quintic law in Bernstein form: its ordinates relative to `t_k` (in the cell's
-/// local time `θ ∈ [0, 1]`, as [`super::Retimed::cell_bezier`] writes them) and the
-/// coefficients of `ṡ` (degree 4) and `s̈` (degree 3) in `τ`, with the rounding allowances of
-/// the three.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Law<T> {
-    o: [[T; 1]; 6],
-    d1: [[T; 1]; 5],
-    d2: [[T; 1]; 4],
-    allow: [T; 3],
-}
-
-/// The [`Law`] of the cell between `k0` and `k1`.
-pub(super) fn cell_law<T: Real>(k0: &TimeKnot<T>, k1: &TimeKnot<T>) -> Law<T> {
-    let h = k1.tau - k0.tau;
-    let dt = k1.t - k0.t;
-    let (f5, f20) = (T::from_f64(0.2), T::from_f64(0.05));
-    let o = [
-        T::ZERO,
-        h * k0.rate * f5,
-        T::TWO * h * k0.rate * f5 + h * h * k0.accel * f20,
-        dt - T::TWO * h * k1.rate * f5 + h * h * k1.accel_left * f20,
-        dt - h * k1.rate * f5,
-        dt,
-    ];
-    // Each ordinate carries a few roundings of the sizes it is made of; a difference doubles
-    // the allowance, the factors 5 / h and 20 / h² scale it.
-    let size = o.iter().fold(T::ZERO, |m, v| m.max(v.abs())) + k0.t.abs() * T::EPSILON;
-    let e = T::EPSILON * T::from_f64(64.0) * (size + h * (k0.rate + k1.rate));
-    let d1: [[T; 1]; 5] = core::array::from_fn(|i| [T::from_f64(5.0) * (o[i + 1] - o[i]) / h]);
-    let d2: [[T; 1]; 4] = core::array::from_fn(|i| {
-        [T::from_f64(20.0) * ((o[i + 2] - o[i + 1]) - (o[i + 1] - o[i])) / (h * h)]
-    });
-    Law {
-        o: o.map(|v| [v]),
-        d1,
-        d2,
-        allow: [
-            e,
-            T::from_f64(10.0) * e / h,
-            T::from_f64(80.0) * e / (h * h),
-        ],
-    }
-}
-
-/// The law on a part `[θ0, θ1]` in Bernstein form in the part's own local time: `s - t_k`
-/// (degree 5), `ṡ` (degree 4) and `s̈` (degree 3), derivatives in `τ`.
-pub(super) fn law_part<T: Real>(law: &Law<T>, th0: T, th1: T) -> ([T; 6], [T; 5], [T; 4]) {
-    let mut o = law.o;
-    let mut d1 = law.d1;
-    let mut d2 = law.d2;
-    // (The whole cell, most parts: `restrict` is the identity there, without its tests.)
-    if !(th0 == T::ZERO && th1 == T::ONE) {
-        restrict(&mut o, th0, th1);
-        restrict(&mut d1, th0, th1);
-        restrict(&mut d2, th0, th1);
-    }
-    (o.map(|v| v[0]), d1.map(|v| v[0]), d2.map(|v| v[0]))
-}
-
-/// The absolute rounding allowances of the law's value and of its first two derivatives.
-pub(super) fn law_allowance<T: Real>(law: &Law<T>) -> [T; 3] {
-    let tiny = T::EPSILON * T::from_f64(32.0);
-    let m = |c: &[[T; 1]]| c.iter().fold(T::ZERO, |m, v| m.max(v[0].abs()));
-    [
-        law.allow[0] + tiny * m(&law.o),
-        law.allow[1] + tiny * m(&law.d1),
-        law.allow[2] + tiny * m(&law.d2),
-    ]
-}
 
 #[cfg(test)]
 /// A general quartic piece (its primal part not of unit length), for the tests.

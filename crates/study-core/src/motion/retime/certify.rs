@@ -10,6 +10,7 @@
 //! part, by its corners ([`Corners`]: most of their quantities by the ends' lengths alone).
 
 use super::bounds::*;
+use super::law::*;
 use super::part::*;
 use super::taylor::*;
 use super::*;

@@ -7,7 +7,7 @@ use super::*;
 /// The path's second-order jets at one node of a retiming's grid (both one-sided jets at a
 /// joint of Bézier pieces), cached across the profile's passes and the rounds of repairs, and
 /// given to the certificate of the cells that end there. Storage for
-/// [`retime_into_cached`](super::retime_into_cached): fill a slice with
+/// [`retime_into_cached`]: fill a slice with
 /// [`NodeJets::placeholder`]; its content is working data of one retiming.
 #[derive(Clone, Copy, Debug)]
 pub struct NodeJets<T> {
@@ -21,7 +21,7 @@ pub struct NodeJets<T> {
 }
 
 impl<T: Real> NodeJets<T> {
-    /// An empty entry to fill storage for [`retime_into_cached`](super::retime_into_cached).
+    /// An empty entry to fill storage for [`retime_into_cached`].
     #[must_use]
     pub fn placeholder() -> Self {
         Self {

@@ -150,6 +150,8 @@ mod bounds;
 mod certify;
 mod grid;
 mod jet;
+mod law;
+mod node;
 mod part;
 mod profile;
 mod repair;
@@ -163,6 +165,7 @@ mod threads;
 use certify::*;
 use grid::*;
 use jet::*;
+use node::*;
 use profile::*;
 use resolution::*;
 

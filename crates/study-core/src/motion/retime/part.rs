@@ -77,7 +77,7 @@ pub(super) struct PartVelocity<T> {
 }
 
 /// The coefficients of `λ = (s - s0) / Δs` (degree 5) on the part whose law's position
-/// coefficients are `o` ([`law_part`]; 0 where the part does not advance).
+/// coefficients are `o` ([`law_part`](super::law::law_part); 0 where the part does not advance).
 fn part_lambda<T: Real>(o: &[T; 6]) -> [T; 6] {
     let ds = o[5] - o[0];
     if ds > T::ZERO {
@@ -88,7 +88,7 @@ fn part_lambda<T: Real>(o: &[T; 6]) -> [T; 6] {
 }
 
 /// The [`PartVelocity`] of the part whose law's coefficients (position, `ṡ`) are `o`, `d1`
-/// ([`law_part`]).
+/// ([`law_part`](super::law::law_part)).
 pub(super) fn part_velocity<T: Real>(o: &[T; 6], d1: &[T; 5]) -> PartVelocity<T> {
     let lam = part_lambda(o);
     PartVelocity {
@@ -143,8 +143,8 @@ pub(super) struct PartRange<T> {
     pub(super) increasing: bool,
 }
 
-/// The [`PartRange`] of the part with the law's coefficients `o`, `d1`, `d2` ([`law_part`])
-/// and the allowances `allow` ([`law_allowance`]).
+/// The [`PartRange`] of the part with the law's coefficients `o`, `d1`, `d2` ([`law_part`](super::law::law_part))
+/// and the allowances `allow` ([`law_allowance`](super::law::law_allowance)).
 pub(super) fn part_range<T: Real>(
     o: &[T; 6],
     d1: &[T; 5],
@@ -192,7 +192,7 @@ fn extremes<T: Real>(c: &[T]) -> (T, T) {
 }
 
 /// Upper bounds of the four ratios on a part with ends `p0`, `p1` and the law's coefficients
-/// of the position and of `ṡ` ([`law_part`]), less the chord's error, without the
+/// of the position and of `ṡ` ([`law_part`](super::law::law_part)), less the chord's error, without the
 /// law's polynomials of degree 13:
 /// - a chord's velocity: `|b0 + λ Δb| ≤ (1 - λ) |b0| + λ |b1|` (a norm is convex), so
 ///   `|b0 + λ Δb| ṡ` is at most the largest Bernstein coefficient of the scalar polynomial
@@ -260,7 +260,7 @@ struct Coarse<T> {
 pub(super) struct Corners<'a, T> {
     ends: (&'a PathJet<T>, &'a PathJet<T>),
     range: &'a PartRange<T>,
-    /// The part's law: its coefficients of the position and of `ṡ` ([`law_part`]), and their
+    /// The part's law: its coefficients of the position and of `ṡ` ([`law_part`](super::law::law_part)), and their
     /// allowances.
     law: (&'a [T; 6], &'a [T; 5]),
     law_allow: &'a [T; 3],
@@ -484,6 +484,7 @@ pub(super) fn chord_bound<T: Real>(
 
 #[cfg(test)]
 mod tests {
+    use super::super::law::*;
     use super::*;
 
     /// The chords' velocity and acceleration of a cell of the tests' piece, sampled densely,
