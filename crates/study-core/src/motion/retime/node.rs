@@ -51,12 +51,17 @@ fn line_start<T: Real>(u0: T, slope: T) -> (T, T) {
 fn velocity_edge<T: Real>(vl: T, bb: T, u0: T, slope: T, lo: &mut T, hi: &mut T) {
     if vl.is_finite() && bb > T::ZERO {
         let slack = T::ONE + T::from_f64(4.0) * T::EPSILON;
-        let edge = (vl * vl * slack / bb - u0) / slope;
-        if slope > T::ZERO {
-            *hi = lower(*hi, edge);
-        } else {
-            *lo = raise(*lo, edge);
-        }
+        below_on_line(vl * vl * slack / bb, u0, slope, lo, hi);
+    }
+}
+
+/// Narrow `(lo, hi)` to the `σ` along the line `(u0 + slope σ, σ)` where `u ≤ w`.
+fn below_on_line<T: Real>(w: T, u0: T, slope: T, lo: &mut T, hi: &mut T) {
+    let edge = (w - u0) / slope;
+    if slope > T::ZERO {
+        *hi = lower(*hi, edge);
+    } else {
+        *lo = raise(*lo, edge);
     }
 }
 
@@ -100,6 +105,11 @@ impl<'a, 'p, T: Real> Node<'a, 'p, T> {
     /// (`u ≥ 0` too), `None` if empty: in closed form, as every limit is a quadratic
     /// inequality in `σ` along the line, `|a u0 + (b + slope a) σ| ≤ A` and
     /// `|b|² (u0 + slope σ) ≤ V²` (the same slack as [`Node::interval`]).
+    ///
+    /// The forward pass takes its `σ` from here: the law's own steps. The backward pass's
+    /// tests and edge searches take the scalars' form ([`Pairs::line_interval`],
+    /// [`LineScalar`]), cheaper for many lines of one node, whose expanded `|d|²` can lose
+    /// digits where `b + slope a` nearly vanishes.
     pub(super) fn line_interval(&self, l: &Scaled<T>, u0: T, slope: T) -> Option<(T, T)> {
         let (mut lo, mut hi) = line_start(u0, slope);
         let ok = self.for_each_pair(|a, b, point| {
@@ -279,12 +289,7 @@ impl<T: Real> LineScalar<T> {
     /// it was formed for); `false` where it admits none at all.
     fn narrow(&self, u0: T, slope: T, lo: &mut T, hi: &mut T) -> bool {
         if let Some(w) = self.v_edge {
-            let edge = (w - u0) / slope;
-            if slope > T::ZERO {
-                *hi = lower(*hi, edge);
-            } else {
-                *lo = raise(*lo, edge);
-            }
+            below_on_line(w, u0, slope, lo, hi);
         }
         if self.limited {
             if !(self.dd > T::ZERO) {

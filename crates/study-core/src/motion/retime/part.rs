@@ -143,8 +143,9 @@ pub(super) struct PartRange<T> {
     pub(super) increasing: bool,
 }
 
-/// The [`PartRange`] of the part with the law's coefficients `o`, `d1`, `d2` ([`law_part`](super::law::law_part))
-/// and the allowances `allow` ([`law_allowance`](super::law::law_allowance)).
+/// The [`PartRange`] of the part with the law's coefficients `o`, `d1`, `d2`
+/// ([`law_part`](super::law::law_part)) and the allowances `allow`
+/// ([`law_allowance`](super::law::law_allowance)).
 pub(super) fn part_range<T: Real>(
     o: &[T; 6],
     d1: &[T; 5],
@@ -192,8 +193,8 @@ fn extremes<T: Real>(c: &[T]) -> (T, T) {
 }
 
 /// Upper bounds of the four ratios on a part with ends `p0`, `p1` and the law's coefficients
-/// of the position and of `ṡ` ([`law_part`](super::law::law_part)), less the chord's error, without the
-/// law's polynomials of degree 13:
+/// of the position and of `ṡ` ([`law_part`](super::law::law_part)), less the chord's error,
+/// without the law's polynomials of degree 13:
 /// - a chord's velocity: `|b0 + λ Δb| ≤ (1 - λ) |b0| + λ |b1|` (a norm is convex), so
 ///   `|b0 + λ Δb| ṡ` is at most the largest Bernstein coefficient of the scalar polynomial
 ///   `(|b0| + (|b1| - |b0|) λ) ṡ` (`ṡ ≥ 0`, `λ ∈ [0, 1]` on an increasing part): one product,
@@ -260,8 +261,8 @@ struct Coarse<T> {
 pub(super) struct Corners<'a, T> {
     ends: (&'a PathJet<T>, &'a PathJet<T>),
     range: &'a PartRange<T>,
-    /// The part's law: its coefficients of the position and of `ṡ` ([`law_part`](super::law::law_part)), and their
-    /// allowances.
+    /// The part's law: its coefficients of the position and of `ṡ`
+    /// ([`law_part`](super::law::law_part)), and their allowances.
     law: (&'a [T; 6], &'a [T; 5]),
     law_allow: &'a [T; 3],
     /// Whether the box may stand for the corners where it settles a quantity (a retiming asks
