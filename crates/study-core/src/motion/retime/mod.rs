@@ -350,9 +350,6 @@ pub struct TimeKnot<T> {
     /// The factors proposed for `kappa` by the certificates of a round.
     #[cfg_attr(feature = "serde", serde(skip))]
     proposal: [T; 2],
-    /// Whether the round before changed `kappa` (some factor of its `proposal` is not 1).
-    #[cfg_attr(feature = "serde", serde(skip))]
-    changed: bool,
     /// `ṡ`, `s̈` and the cell's `Δτ` of the previous round, and whether the cell starting
     /// here passed its certificate then.
     #[cfg_attr(feature = "serde", serde(skip))]

@@ -86,8 +86,8 @@ pub(super) fn node_acceleration<T: Real>(a: T, b: T) -> T {
 
 /// The time-optimal profile under the nodes' fractions of the limits, then the Hermite data.
 ///
-/// After the `first` round only what the changed fractions (the nodes whose knot notes that
-/// the round before `changed` them) can change is computed again: a step of a pass is a
+/// After the `first` round only what the changed fractions (the nodes whose `proposal` of the
+/// round before is not 1) can change is computed again: a step of a pass is a
 /// function of its two nodes' fractions, of the value it starts from and (forward) of the
 /// node's controllable bound, so a step whose inputs are all as in the round before is skipped
 /// (its old value stands). The profile is the same, bit for bit, as one computed afresh.
@@ -99,7 +99,7 @@ pub(super) fn profile<T: Real, M: MotionCurve<T> + ?Sized>(
     first: bool,
 ) -> Result<()> {
     let n = knots.len();
-    let changed = |k: &TimeKnot<T>| first || k.changed;
+    let changed = |k: &TimeKnot<T>| first || k.proposal != [T::ONE; 2];
     // The relative precision of a controllable bound not at the node's cap (`2^-30`).
     let control_tol = T::from_f64(1.0 / (1u64 << 30) as f64);
     let own = |b: Boundary| match b {

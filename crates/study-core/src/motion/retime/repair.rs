@@ -174,7 +174,6 @@ pub(super) fn rounds<T: Real, M: MotionCurve<T> + ?Sized>(
         }
         for kn in knots.iter_mut() {
             kn.kappa = [kn.kappa[0] * kn.proposal[0], kn.kappa[1] * kn.proposal[1]];
-            kn.changed = kn.proposal != [T::ONE; 2];
         }
         if !failed {
             return Ok(());
