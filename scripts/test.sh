@@ -25,6 +25,9 @@ cargo clippy --workspace --all-targets --features study-core/serde -- -D warning
 
 step "cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p study-core --features serde --quiet
+# (The private items too: the links in the documentation of the internals are checked.)
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p study-core --features serde --quiet \
+    --document-private-items --target-dir target/doc-private
 
 step "cargo test: unit tests, proptest laws, test vectors, doc-tests, benchmarks once"
 cargo test --workspace --exclude study-py --features study-core/serde

@@ -3,7 +3,7 @@
 //! nalgebra stores quaternions scalar *last* (`coords = [x, y, z, w]`); this crate stores
 //! them scalar first. The conversions below go through named fields, never raw storage.
 //! nalgebra's `UnitDualQuaternion` is the usual `σ = q + ½ ε τ q`; the Study point of the
-//! same pose is its conjugate (see [`crate::study`]).
+//! same pose is its conjugate (see [`crate::algebra::study`]).
 
 use crate::{Biquaternion, Displacement, Error, Quaternion, Real, Result};
 use nalgebra::{

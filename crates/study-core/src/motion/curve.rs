@@ -69,7 +69,7 @@ pub trait MotionCurve<T: Real> {
     /// The Study point `c(t)` normalised (`|p| = 1`, pivot positive).
     ///
     /// # Errors
-    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
     fn study_point(&self, t: T) -> Result<Biquaternion<T>> {
         Biquaternion::from_array(self.study(t)?).normalized()
     }
@@ -77,7 +77,7 @@ pub trait MotionCurve<T: Real> {
     /// The pose `γ(t)`.
     ///
     /// # Errors
-    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
     fn displacement(&self, t: T) -> Result<Displacement<T>> {
         Biquaternion::from_array(curve_point(self, t)?).to_displacement()
     }
@@ -85,7 +85,7 @@ pub trait MotionCurve<T: Real> {
     /// The pose `γ(t)` as the usual matrix `[[R, p], [0, 0, 0, 1]]`.
     ///
     /// # Errors
-    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
     fn matrix(&self, t: T) -> Result<[[T; 4]; 4]> {
         matrix_of(&curve_point(self, t)?)
     }
@@ -93,7 +93,7 @@ pub trait MotionCurve<T: Real> {
     /// The spatial twist at `t` from the exact derivative of `c`.
     ///
     /// # Errors
-    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
     fn twist(&self, t: T) -> Result<Twist<T>> {
         let i = self.segment_index(t)?;
         let (c, dc) = self.segments()[i].study_with_derivative(t);
@@ -103,7 +103,7 @@ pub trait MotionCurve<T: Real> {
     /// The body twist at `t` (velocities in the moving frame).
     ///
     /// # Errors
-    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
     fn body_twist(&self, t: T) -> Result<Twist<T>> {
         let i = self.segment_index(t)?;
         let (c, dc) = self.segments()[i].study_with_derivative(t);
@@ -115,7 +115,7 @@ pub trait MotionCurve<T: Real> {
     /// The position at `t` of the body point `x`.
     ///
     /// # Errors
-    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
+    /// [`Error::ParameterOutOfRange`], [`Error::OnExceptionalSpace`].
     fn point(&self, t: T, x: [T; 3]) -> Result<[T; 3]> {
         // Through the pose matrix, as `points_into` does: the same numbers.
         let m = matrix_of(&curve_point(self, t)?)?;
@@ -172,7 +172,7 @@ pub trait MotionCurve<T: Real> {
     ///
     /// # Errors
     /// [`Error::LengthMismatch`], [`Error::ParameterOutOfRange`],
-    /// [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
+    /// [`Error::OnExceptionalSpace`].
     fn twists_into(&self, ts: &[T], body: bool, out: &mut [Twist<T>]) -> Result<()> {
         if ts.len() != out.len() {
             return Err(Error::LengthMismatch {
@@ -201,7 +201,7 @@ pub trait MotionCurve<T: Real> {
     ///
     /// # Errors
     /// [`Error::LengthMismatch`], [`Error::ParameterOutOfRange`],
-    /// [`Error::OnExceptionalSpace`](crate::Error::OnExceptionalSpace).
+    /// [`Error::OnExceptionalSpace`].
     fn points_into(&self, ts: &[T], xs: &[[T; 3]], out: &mut [[T; 3]]) -> Result<()> {
         let expected = ts.len().saturating_mul(xs.len());
         if ts.len().checked_mul(xs.len()) != Some(out.len()) {

@@ -211,7 +211,7 @@ pub(crate) fn quick_accept_whole<T: Real>(
 
 /// [`quick_accept_whole`] from the quick bound `quick` (squared speed, squared chord) already
 /// formed, e.g. for four segments at once
-/// ([`quick_bound_squared_x4`](crate::motion::certificate::quick_bound_squared_x4)).
+/// ([`quick_bound_squared_packed`](crate::motion::certificate::quick_bound_squared_packed)).
 #[inline]
 pub(crate) fn settles_whole<T: Real>(
     quick: Option<(T, T)>,

@@ -1,9 +1,9 @@
-//! The gate's quick bound ([`quick_bound_squared`]) of four cubic segments at once.
+//! The gate's quick bound ([`quick_bound_squared`](super::bounds::quick_bound_squared)) of four cubic segments at once.
 //!
 //! The cubic construction bounds every segment the same way, so four segments are bounded side
 //! by side: every quantity of the scalar bound becomes an array of four lanes, and each step
 //! is a loop over the lanes, which the compiler turns into packed arithmetic. Each lane
-//! computes the very numbers of [`quick_bound_squared`] in the same order (a test compares them
+//! computes the very numbers of [`quick_bound_squared`](super::bounds::quick_bound_squared) in the same order (a test compares them
 //! bit for bit), so the certificate is the scalar one; only the conditions under which the
 //! scalar bound gives up are applied at the end, lane by lane, instead of on the way.
 

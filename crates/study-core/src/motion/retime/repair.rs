@@ -272,7 +272,7 @@ fn within<T: Real>(r: [T; 2]) -> bool {
     r[0] <= accept && r[1] <= accept
 }
 
-/// Whether the cell with certificate `cert` passes (what [`repair`] notes for it).
+/// Whether the cell with certificate `cert` passes (what [`repair()`] notes for it).
 #[cfg(feature = "std")]
 pub(super) fn passes<T: Real>(cert: &CellCertificate<T>) -> bool {
     within(excess(cert))

@@ -207,7 +207,7 @@ impl<T: Real> crate::MotionSpline<T> {
     /// This motion retimed under `limits` ([`retime`]; the result shares this motion's
     /// segments: a clone of a [`MotionSpline`](crate::MotionSpline) is a reference to them).
     /// With the feature `std`, the certificates of long motions are computed on all the
-    /// machine's cores ([`retime_on_threads`](super::retime_on_threads)): the same law, bit
+    /// machine's cores ([`retime_on_threads`]): the same law, bit
     /// for bit.
     ///
     /// # Errors
@@ -223,11 +223,11 @@ impl<T: Real> crate::MotionSpline<T> {
         }
     }
 
-    /// This motion at constant speed ([`reparametrize`]): the retimed motion and the
+    /// This motion at constant speed ([`reparametrize()`]): the retimed motion and the
     /// deviation from constant speed found.
     ///
     /// # Errors
-    /// As [`reparametrize`].
+    /// As [`reparametrize()`].
     pub fn reparametrize(
         &self,
         kind: Reparametrization<T>,
