@@ -93,11 +93,14 @@ fn monomial_sups<T: Real>(norms: &[T]) -> [T; 5] {
 }
 
 /// `D`'s Taylor coefficients around `u = 1/2` (from its Bernstein coefficients `d` of degree 8)
-/// and the absolute errors of their computation: what [`quotient_sups`] takes, the same for
-/// every quotient by `D` on a part.
+/// and the absolute errors `dt_err` of their computation: what [`quotient_sups`] takes, the
+/// same for every quotient by `D` on a part.
 struct TaylorOfD<T> {
     dt: [T; 9],
-    dt_err: [T; 9],
+    /// What a row of [`quotient_sups`]'s division and residual is multiplied by for the term
+    /// `j`: `-dt[j]` for the three components, `dt_err[j] + 2 (16 ε) |dt[j]|` for the
+    /// allowance.
+    mul: [[T; 4]; 9],
 }
 
 impl<T: Real> TaylorOfD<T> {
@@ -113,7 +116,11 @@ impl<T: Real> TaylorOfD<T> {
             }
             dt_err[n] *= eps16;
         }
-        Self { dt, dt_err }
+        let mul = core::array::from_fn(|j| {
+            let m = -dt[j];
+            [m, m, m, dt_err[j] + T::TWO * eps16 * dt[j].abs()]
+        });
+        Self { dt, mul }
     }
 }
 
@@ -136,7 +143,7 @@ fn quotient_sups<T: Real>(
     delta: &[T; 5],
 ) -> [T; 5] {
     let eps16 = T::EPSILON * T::from_f64(16.0);
-    let (dt, dt_err) = (&taylor_d.dt, &taylor_d.dt_err);
+    let dt = &taylor_d.dt;
     // Taylor coefficients around 1/2, and the absolute errors of their computation (the
     // largest |m f_c| of a term is |m| times the largest |f_c|: the same numbers).
     let f_max: [T; 9] =
@@ -153,48 +160,55 @@ fn quotient_sups<T: Real>(
         }
         ft_err[n] *= eps16;
     }
-    // X_K by the division of the series (d_0 = D(1/2) > 0); x[n] at xp[n + 8], after zeros
-    // (the terms past the start are products with 0: the loops have fixed lengths).
-    let mut xp = [[T::ZERO; 3]; TAYLOR + 9];
-    for n in 0..=TAYLOR {
-        for c in 0..3 {
-            let mut s = if n < 9 { ft[n][c] } else { T::ZERO };
-            for j in 1..9 {
-                s -= dt[j] * xp[n + 8 - j][c];
-            }
-            xp[n + 8][c] = s / dt[0];
+    // X_K by the division of the series (d_0 = D(1/2) > 0) and ρ = F - D X_K (monomial
+    // coefficients) in one pass over the coefficients m, each one's terms in the order of j.
+    // A row `a` holds the three components (`v - d x` as `v + (-d) x`: the same rounding, the
+    // negation is exact) and the allowance `e + 2 (16 ε) s`, with `e` the conversions' errors
+    // and `s` the size of the terms: both are sums of the same terms times `xn`, formed as one
+    // sum (its own roundings, a few ε of it, are far within the margin of `2 (16 ε) s` over the
+    // ≤ 10 roundings of a component that it bounds), so that each term is one product and one
+    // sum a lane.
+    //
+    // Up to the order K the components are the division's, `a = ft_m - Σ_{j ≥ 1} dt_j x_{m-j}`
+    // and `x_m = fl(a / dt_0)`; `ρ_m`'s computed value `a - dt_0 x_m` is then not formed:
+    // `|a - dt_0 x_m| ≤ ε/2 |a|` by component (one rounding of the quotient), and the
+    // roundings of `a` and the conversions' errors, with the term `j = 0` (`|dt_0| xn_m` in the
+    // size, `dt_err_0 xn_m` in the errors), are what the allowance covers for every
+    // coefficient: each component rounds at most at every one of its ≤ 10 operations.
+    // (Row n at rows[n + 8], after and before zeros: the terms past the ends are products with
+    // 0, which change no sum, so that the loops have fixed lengths.)
+    let mut rows = [[T::ZERO; 4]; RESIDUAL + 8];
+    let mut xn = [T::ZERO; TAYLOR + 1];
+    let mut rho = [T::ZERO; RESIDUAL];
+    let (three, two_eps16) = (T::from_f64(3.0), T::TWO * eps16);
+    for m in 0..RESIDUAL {
+        let mut a = [T::ZERO; 4];
+        if m < 9 {
+            let [f0, f1, f2] = ft[m];
+            a = [
+                f0,
+                f1,
+                f2,
+                ft_err[m] + two_eps16 * (norm(ft[m]) + ft_err[m]),
+            ];
         }
-    }
-    let x: [[T; 3]; TAYLOR + 1] = core::array::from_fn(|n| xp[n + 8]);
-    let xn: [T; TAYLOR + 1] = core::array::from_fn(|n| norm(x[n]));
-    // ρ = F - D X_K (monomial coefficients with their rounding, and the conversion's errors):
-    // each coefficient's terms in the order of j.
-    let mut v = [[T::ZERO; 3]; RESIDUAL];
-    let mut size = [T::ZERO; RESIDUAL];
-    let mut err = [T::ZERO; RESIDUAL];
-    for m in 0..9 {
-        v[m] = ft[m];
-        size[m] = norm(ft[m]) + ft_err[m];
-        err[m] = ft_err[m];
-    }
-    for j in 0..9 {
-        let (dj, aj, ej) = (dt[j], dt[j].abs(), dt_err[j]);
-        for n in 0..=TAYLOR {
-            for c in 0..3 {
-                v[j + n][c] -= dj * x[n][c];
+        for j in 1..9 {
+            let (mj, r) = (&taylor_d.mul[j], &rows[m + 8 - j]);
+            for l in 0..4 {
+                a[l] += mj[l] * r[l];
             }
-            size[j + n] += aj * xn[n];
-            err[j + n] += ej * xn[n];
         }
+        // (The 1-norm, at least the length and without a root: these terms are small.)
+        let one = a[0].abs() + a[1].abs() + a[2].abs();
+        rho[m] = if m <= TAYLOR {
+            let x = [a[0] / dt[0], a[1] / dt[0], a[2] / dt[0]];
+            xn[m] = norm(x);
+            rows[m + 8] = [x[0], x[1], x[2], xn[m]];
+            T::EPSILON * one + three * (a[3] + taylor_d.mul[0][3] * xn[m])
+        } else {
+            one + three * a[3]
+        };
     }
-    // Each component rounds at most at every one of its ≤ 10 operations. (The 1-norm, at
-    // least the length and without a root: these terms are small.)
-    let rho: [T; RESIDUAL] = core::array::from_fn(|m| {
-        v[m][0].abs()
-            + v[m][1].abs()
-            + v[m][2].abs()
-            + T::from_f64(3.0) * (err[m] + T::TWO * eps16 * size[m])
-    });
     let xk = monomial_sups(&xn);
     let rk = monomial_sups(&rho);
     // The Bernstein coefficients' allowances: a polynomial of degree 8 whose coefficients are
@@ -315,12 +329,13 @@ fn bounds_of<T: Real, const W: usize>(
     let mut delta = [T::ZERO; 5];
     let mut diff = d;
     delta[0] = d_max;
-    for (j, dj) in delta.iter_mut().enumerate().skip(1) {
-        for i in 0..=8 - j {
+    for j in 1..5 {
+        let mut m = T::ZERO;
+        for i in 0..9 - j {
             diff[i] = diff[i + 1] - diff[i];
+            m = m.max(diff[i].abs());
         }
-        let m = diff[..=8 - j].iter().fold(T::ZERO, |v, r| v.max(r.abs()));
-        *dj =
+        delta[j] =
             (m * (T::ONE + tiny) + ad * T::from_f64((1u32 << j) as f64)) * T::from_f64(FALLING8[j]);
     }
     let l = span * (s1 - s0);
