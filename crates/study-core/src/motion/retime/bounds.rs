@@ -125,17 +125,28 @@ fn max_norms<T: Real>(c: &[[T; 16]], rotation: bool) -> [T; 4] {
     out.map(|v| v.sqrt())
 }
 
+/// `top.max(v)` for a `top` that is not NaN (a NaN `v` is ignored): one comparison.
+#[inline(always)]
+fn larger<T: Real>(top: T, v: T) -> T {
+    if v > top { v } else { top }
+}
+
 /// The numerators of eq. (7) on one piece (a row: `D`, `T`, `N`, `Q`: [`TN`]), and their
-/// derivatives in the piece's parameter: `hod[k]` holds the `n + 1 - k` Bernstein coefficients of the
-/// `k`-th derivative (`n!/(n-k)! Δ^k`; `n` = [`Self::degree`]), `allow[k]` the absolute
-/// rounding allowances of one of them (for `D` and the entries of `Q`, and for those of `T`).
+/// derivatives in the piece's parameter: `hod[0]` holds the `n + 1` Bernstein coefficients
+/// (`n` = [`Self::degree`]; the `k`-th derivative's, `n!/(n-k)! Δ^k`, are formed where read:
+/// [`next_order`]), `allow[k]` the absolute rounding allowances of one of the `k`-th
+/// derivative's (for `D` and the entries of `Q`, and for those of `T`), `sizes[k]` their
+/// largest norms.
 pub(super) struct PiecePolys<T> {
     /// The numerators' degree: 8 for a quartic piece, 6 for a cubic.
     pub(super) degree: usize,
     /// Whether `Q` is computed (else its entries are 0): what a body point other than the
     /// origin needs. The bounds of `ω` then also take the smaller of two.
     pub(super) rotation: bool,
-    pub(super) hod: [[[T; 16]; 9]; 5],
+    /// (Order 0 only: the others are read only for body points other than the origin or on
+    /// a part of the piece, and [`next_order`] forms them there; the common case, the whole
+    /// carrier for the origin, needs only their `sizes`.)
+    pub(super) hod: [[[T; 16]; 9]; 1],
     pub(super) allow: [[T; 2]; 5],
     /// The largest norms of each order's coefficients (`D`, `Q`, `T`, `N`).
     pub(super) sizes: [[T; 4]; 5],
@@ -161,7 +172,7 @@ impl<T: Real> PiecePolys<T> {
         Self {
             degree: 8,
             rotation: true,
-            hod: [[[T::ZERO; 16]; 9]; 5],
+            hod: [[[T::ZERO; 16]; 9]; 1],
             allow: [[T::ZERO; 2]; 5],
             sizes: [[T::ZERO; 4]; 5],
         }
@@ -169,8 +180,8 @@ impl<T: Real> PiecePolys<T> {
 }
 
 /// [`PiecePolys`] of the curve with the `P` Bézier points `b` (a quartic, `P = 5`: numerators
-/// of degree 8; a cubic, `P = 4`: of degree 6), written into `out` (in place: they are a few
-/// kilobytes); `Q` only with `rotation` (the other numerators are the same either way).
+/// of degree 8; a cubic, `P = 4`: of degree 6), written into `out` (in place: they are over a
+/// kilobyte); `Q` only with `rotation` (the other numerators are the same either way).
 pub(super) fn fill_piece_polys<T: Real, const P: usize>(
     b: &[[T; 8]; P],
     rotation: bool,
@@ -311,7 +322,7 @@ fn fill_piece_polys_as<T: Real, const P: usize, const ROTATION: bool>(
             }
         }
     }
-    let (pp, dd) = piece_sizes(b);
+    let (pp, dd) = piece_sizes(&ys);
     let eps = T::EPSILON * T::from_f64(ROUNDING);
     let shift = half_pc.iter().fold(T::ZERO, |m, v| m + v.abs());
     // (The shifted entries of Q: their own rounding and that of R_c D, |R_c| ≤ 1 an entry.)
@@ -319,29 +330,72 @@ fn fill_piece_polys_as<T: Real, const P: usize, const ROTATION: bool>(
         eps * pp * pp * T::TWO,
         eps * pp * (pp + dd) + T::TWO * shift * eps * pp * pp,
     );
-    out.allow[0] = [e_q, e_t];
-    let falling = if n == 8 { FALLING8 } else { FALLING6 };
-    let mut diff = out.hod[0];
-    for k in 1..5 {
-        for i in 0..=n - k {
-            // (Without rotation Q stays 0.)
-            for m in 0..width {
-                diff[i][m] = diff[i + 1][m] - diff[i][m];
-            }
-        }
-        let f = T::from_f64(falling[k]);
-        for i in 0..=n - k {
-            // (Q's columns, without rotation, stay as they are: zeros, never read.)
-            for m in 0..width {
-                out.hod[k][i][m] = diff[i][m] * f;
-            }
-        }
-        let g = T::from_f64(falling[k] * (1u32 << k) as f64);
+    for k in 0..5 {
+        let g = T::from_f64(falling(n)[k] * (1u32 << k) as f64);
         out.allow[k] = [g * e_q, g * e_t];
     }
-    for k in 0..5 {
-        out.sizes[k] = max_norms(&out.hod[k][..=n - k], rotation);
+    // The sizes of each order: the coefficients by column (two lanes for the rows), where
+    // their differences vectorise. (Each order with `k` a constant: fixed lengths.)
+    let mut cols = [[T::ZERO; 10]; 16];
+    for (r, row) in out.hod[0][..=n].iter().enumerate() {
+        for (col, v) in cols[..width].iter_mut().zip(row) {
+            col[r] = *v;
+        }
     }
+    fill_order::<T, ROTATION>(&mut cols, n, 0, out);
+    fill_order::<T, ROTATION>(&mut cols, n, 1, out);
+    fill_order::<T, ROTATION>(&mut cols, n, 2, out);
+    fill_order::<T, ROTATION>(&mut cols, n, 3, out);
+    fill_order::<T, ROTATION>(&mut cols, n, 4, out);
+}
+
+/// The sizes of order `k` of [`fill_piece_polys`] (degree `n`): of the coefficients `cols` by
+/// column (`cols[col][r]`: column `col` of row `r`; of order `k - 1` unscaled, differenced
+/// here in place for `k > 0`), scaled by `n!/(n-k)!`. The rows side by side (the loops over
+/// them vectorise), each value as [`next_order`] forms it, each row's sums as
+/// [`max_norms`]'s, so the sizes are the same, bit for bit.
+#[inline(always)]
+fn fill_order<T: Real, const ROTATION: bool>(
+    cols: &mut [[T; 10]; 16],
+    n: usize,
+    k: usize,
+    out: &mut PiecePolys<T>,
+) {
+    let width = if ROTATION { 16 } else { LEAN };
+    let rows = n + 1 - k;
+    // (Whole vectors of two lanes: a row past the last is never read.)
+    let lanes = rows.div_ceil(2) * 2;
+    if k > 0 {
+        for col in cols[..width].iter_mut() {
+            for i in 0..lanes {
+                col[i] = col[i + 1] - col[i];
+            }
+        }
+    }
+    let f = T::from_f64(falling(n)[k]);
+    // (`max_norms`'s sums less their leading `0 +`: exact, the squares are not -0.)
+    let mut sq = [[T::ZERO; 10]; 4];
+    for i in 0..lanes {
+        let v = |m: usize| cols[m][i] * f;
+        let sum = |a: usize, b: usize| (a + 1..b).fold(v(a) * v(a), |s, m| s + v(m) * v(m));
+        sq[0][i] = v(0) * v(0);
+        if ROTATION {
+            sq[1][i] = sum(QN, QN + 9);
+        }
+        sq[2][i] = sum(TN, TN + 3);
+        sq[3][i] = sum(NN, NN + 3);
+    }
+    out.sizes[k] = sq.map(|s| {
+        s[..rows]
+            .iter()
+            .fold(T::ZERO, |top, v| larger(top, *v))
+            .sqrt()
+    });
+}
+
+/// `n! / (n - k)!` for the numerators' degree `n` (6 or 8).
+fn falling(n: usize) -> [f64; 5] {
+    if n == 8 { FALLING8 } else { FALLING6 }
 }
 
 /// Upper bounds over an interval of a piece of the derivatives in the motion's parameter `t`:
@@ -354,39 +408,58 @@ pub(super) struct PathBounds<T> {
     pub(super) x: [T; 5],
 }
 
-/// The sizes of a piece's Bézier points (largest primal and dual norms), for the rounding
-/// allowances.
-pub(super) fn piece_sizes<T: Real>(b: &[[T; 8]]) -> (T, T) {
-    let (mut pp, mut dd) = (T::ZERO, T::ZERO);
-    for bi in b {
-        pp = pp.max(bi[..4].iter().fold(T::ZERO, |s, v| s + *v * *v));
-        dd = dd.max(bi[4..].iter().fold(T::ZERO, |s, v| s + *v * *v));
-    }
-    (pp.sqrt(), dd.sqrt())
+/// The sizes of a piece's `P` Bézier points given by component (`ys[col][j]`: component
+/// `col` of point `j`): their largest primal and dual norms, for the rounding allowances.
+fn piece_sizes<T: Real, const P: usize>(ys: &[[T; P]; 8]) -> (T, T) {
+    let sq = |a: usize| -> [T; P] {
+        core::array::from_fn(|j| {
+            (a + 1..a + 4).fold(ys[a][j] * ys[a][j], |s, c| s + ys[c][j] * ys[c][j])
+        })
+    };
+    let top = |s: [T; P]| s.iter().fold(T::ZERO, |top, v| larger(top, *v)).sqrt();
+    (top(sq(0)), top(sq(4)))
 }
 
-/// The coefficients of order `k` of `polys` on `[s0, s1]`: its own, or (`restricted`) restricted
-/// into `buf`.
-fn order_rows<'a, T: Real>(
-    polys: &'a PiecePolys<T>,
+/// The coefficients of order `k` of `polys` on `[s0, s1]` (`restricted`: restricted, else the
+/// piece's own) into `buf`, for `k = 0, 1, ..., 4` in turn: `diff` holds order `k - 1`'s
+/// differences of `hod[0]`, unscaled, and is updated to order `k` (set for `k = 0`). The same
+/// operations as [`fill_order`]'s: the coefficients that [`PiecePolys::sizes`] are of.
+fn next_order<'a, T: Real>(
+    polys: &PiecePolys<T>,
     k: usize,
     (s0, s1, restricted): (T, T, bool),
+    diff: &mut [[T; 16]; 9],
     buf: &'a mut [[T; 16]; 9],
 ) -> &'a [[T; 16]] {
     let n = polys.degree - k;
-    if restricted {
-        buf[..=n].copy_from_slice(&polys.hod[k][..=n]);
-        restrict(&mut buf[..=n], s0, s1);
-        &buf[..=n]
+    if k == 0 {
+        *diff = polys.hod[0];
     } else {
-        &polys.hod[k][..=n]
+        for i in 0..=n {
+            for m in 0..16 {
+                diff[i][m] = diff[i + 1][m] - diff[i][m];
+            }
+        }
     }
+    // (k = 0: f = 1, exact.)
+    let f = T::from_f64(falling(polys.degree)[k]);
+    for (row, d) in buf[..=n].iter_mut().zip(diff.iter()) {
+        for (v, d) in row.iter_mut().zip(d) {
+            *v = *d * f;
+        }
+    }
+    if restricted {
+        restrict(&mut buf[..=n], s0, s1);
+    }
+    &buf[..=n]
 }
 
-/// The smallest coefficient of `D` in the rows `c`.
+/// The smallest coefficient of `D` in the rows `c` (a NaN skipped, as `min` does).
 fn smallest_d<T: Real>(c: &[[T; 16]]) -> T {
-    c.iter()
-        .fold(T::from_f64(f64::INFINITY), |v, r| v.min(r[0]))
+    c.iter().fold(
+        T::from_f64(f64::INFINITY),
+        |v, r| if r[0] < v { r[0] } else { v },
+    )
 }
 
 /// The bounds of [`PathBounds`] on `[s0, s1] ⊂ [0, 1]` of the piece with numerators `polys`
@@ -409,15 +482,16 @@ pub(super) fn leibniz_path_bounds<T: Real>(
     let three = T::from_f64(3.0);
     let grow = T::ONE + T::from_f64(64.0) * T::EPSILON;
     let on = (s0, s1, s0 > T::ZERO || s1 < T::ONE);
-    // Each order's coefficients are restricted into one buffer in turn (not all five at once:
-    // a smaller stack); over the whole piece they are the piece's own.
-    let mut buf = [[T::ZERO; 16]; 9];
+    // Where read, each order's coefficients are formed (and restricted) into one buffer in
+    // turn (not all five at once: a smaller stack), from the differences of the order before.
+    let buffers = || ([[T::ZERO; 16]; 9], [[T::ZERO; 16]; 9]);
     // The largest norms of each order's coefficients on [s0, s1], and D's smallest one.
     let mut own = [[T::ZERO; 4]; 5];
     let (m, d_low) = if on.2 {
         let mut d_low = T::ZERO;
+        let (mut diff, mut buf) = buffers();
         for (k, mk) in own.iter_mut().enumerate() {
-            let c = order_rows(polys, k, on, &mut buf);
+            let c = next_order(polys, k, on, &mut diff, &mut buf);
             *mk = max_norms(c, polys.rotation);
             if k == 0 {
                 d_low = smallest_d(c);
@@ -485,12 +559,13 @@ pub(super) fn leibniz_path_bounds<T: Real>(
         take(point_bound(origin_top, T::ZERO));
     }
     // The other body points, `POINT_CHUNK` at a time: their `top` needs all five orders'
-    // coefficients, each order restricted again for a chunk (where restricted: the norms above
-    // took a pass of their own).
+    // coefficients, each order formed (and restricted) again for a chunk (where restricted:
+    // the norms above took a pass of their own).
     for chunk in points.chunks(POINT_CHUNK) {
         let mut tops = [origin_top; POINT_CHUNK];
+        let (mut diff, mut buf) = buffers();
         for k in 0..5 {
-            let c = order_rows(polys, k, on, &mut buf);
+            let c = next_order(polys, k, on, &mut diff, &mut buf);
             for (top, p) in tops.iter_mut().zip(chunk) {
                 if p.iter().all(|v| *v == T::ZERO) {
                     continue;
