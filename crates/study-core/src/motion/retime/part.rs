@@ -209,7 +209,8 @@ fn extremes<T: Real>(c: &[T]) -> (T, T) {
 /// degree 13 are not formed.
 ///
 /// `law`: the part's law ranges and their allowances; with `coarse`, the box of the ends'
-/// lengths where that lets it stand for the corners ([`pair_ratios`]).
+/// lengths where that lets it stand for the corners, and `None` as soon as a quantity does
+/// not settle ([`pair_ratios`]).
 fn vertex_bound<T: Real>(
     ends: (&PathJet<T>, &PathJet<T>),
     law: (&PartRange<T>, &[T; 3]),
@@ -217,7 +218,7 @@ fn vertex_bound<T: Real>(
     inv: &Inv<T>,
     limits: &RetimeLimits<'_, T>,
     coarse: Option<&Coarse<T>>,
-) -> [T; 4] {
+) -> Option<[T; 4]> {
     let range = law.0;
     let (u_lo, u_hi) = (range.v_lo * range.v_lo, range.sup_u);
     // (In exact arithmetic `(n0 + Δn λ) ṡ = n0 ṡ + Δn λ ṡ`, the hull's velocity polynomials
@@ -309,7 +310,7 @@ impl<'a, T: Real> Corners<'a, T> {
         }
         let coarse = self.coarse.then_some(Coarse { chord, accept });
         let law = (self.range, self.law_allow);
-        let corner = vertex_bound(self.ends, law, self.law, inv, limits, coarse.as_ref());
+        let corner = vertex_bound(self.ends, law, self.law, inv, limits, coarse.as_ref())?;
         // ([`chord_bound`] of the corners: the same sums.)
         let b = core::array::from_fn(|i| corner[i] + chord[i]);
         within(&b).then_some(b)
@@ -335,6 +336,11 @@ impl<'a, T: Real> Corners<'a, T> {
 /// smooth motion's cells are far from their limits. (Products and sums of numbers `≥ 0`, each
 /// rounding once, relative `ε`: fewer roundings than the corners', within the same
 /// allowances.)
+///
+/// With `coarse`, only whether every quantity settles matters ([`Corners::settle`]): `None`
+/// as soon as one ratio plus its chord error exceeds the accepted fraction (then so does the
+/// largest over the points, the ratio [`Corners::settle`] would test: a rounded sum does not
+/// fall where a term grows). Without `coarse`, always `Some`.
 fn pair_ratios<T: Real>(
     (j0, j1): (&PathJet<T>, &PathJet<T>),
     (range, law_allow): (&PartRange<T>, &[T; 3]),
@@ -343,7 +349,7 @@ fn pair_ratios<T: Real>(
     coarse: Option<&Coarse<T>>,
     velocity: impl Fn(&[T; 3], &[T; 3], [T; 2]) -> T,
     acceleration: impl Fn((&[T; 3], &[T; 3]), (&[T; 3], &[T; 3])) -> T,
-) -> [T; 4] {
+) -> Option<[T; 4]> {
     let grow = T::ONE + T::EPSILON * T::from_f64(POINT_ROUNDING);
     let (av, as_) = (law_allow[1], law_allow[2]);
     let au = T::TWO * range.sup_v * av;
@@ -360,10 +366,13 @@ fn pair_ratios<T: Real>(
         if let Some(c) = coarse {
             let r = of(boxed);
             if r + c.chord[q] <= c.accept {
-                return r;
+                return Some(r);
             }
+            let r = of(fine());
+            // (A NaN goes on, as it would without the test.)
+            return (!(r + c.chord[q] > c.accept)).then_some(r);
         }
-        of(fine())
+        Some(of(fine()))
     };
     let vel = |q: usize, b0: &[T; 3], b1: &[T; 3], nb: [T; 2]| {
         let boxed = big(nb) * range.sup_v;
@@ -379,10 +388,10 @@ fn pair_ratios<T: Real>(
     if inv.l[0] > T::ZERO || inv.l[1] > T::ZERO {
         let nw = norms(&j0.w, &j1.w);
         if inv.l[0] > T::ZERO {
-            out[0] = vel(0, &j0.w, &j1.w, nw);
+            out[0] = vel(0, &j0.w, &j1.w, nw)?;
         }
         if inv.l[1] > T::ZERO {
-            out[1] = acc(1, &j0.dw, &j1.dw, &j0.w, &j1.w, nw);
+            out[1] = acc(1, &j0.dw, &j1.dw, &j0.w, &j1.w, nw)?;
         }
     }
     if limits.has_points() && (inv.l[2] > T::ZERO || inv.l[3] > T::ZERO) {
@@ -394,14 +403,14 @@ fn pair_ratios<T: Real>(
             let (b1, a1) = j1.point(x);
             let nb = norms(&b0, &b1);
             if inv.l[2] > T::ZERO {
-                out[2] = out[2].max(vel(2, &b0, &b1, nb));
+                out[2] = out[2].max(vel(2, &b0, &b1, nb)?);
             }
             if inv.l[3] > T::ZERO {
-                out[3] = out[3].max(acc(3, &a0, &a1, &b0, &b1, nb));
+                out[3] = out[3].max(acc(3, &a0, &a1, &b0, &b1, nb)?);
             }
         }
     }
-    out
+    Some(out)
 }
 
 /// `max_i |P_i|` of a velocity `b0 ṡ + (b1 - b0) λ ṡ`.
@@ -455,6 +464,8 @@ pub(super) fn hull_bound<T: Real>(
         |b0, b1, _| hull_velocity(pl, b0, b1),
         |a, b| hull_acceleration(pl, a, b),
     )
+    // (Without the box: always `Some`.)
+    .unwrap_or([T::from_f64(f64::INFINITY); 4])
 }
 
 /// The bounds of the four ratios on a part with law `pl`: its [`hull_bound`] `hull` plus the
@@ -527,7 +538,8 @@ mod tests {
             let range = part_range(&o, &d1, &d2, &allow);
             assert!(range.increasing);
             let law_range = (&range, &allow);
-            let corner = vertex_bound((&j0, &j1), law_range, (&o, &d1), &inv, &limits, None);
+            let corner = vertex_bound((&j0, &j1), law_range, (&o, &d1), &inv, &limits, None)
+                .expect("without the box: always");
             let pl = part_law(part_velocity(&o, &d1), &d1, &d2);
             let hull = hull_bound((&j0, &j1), &pl, &range, &inv, &limits, &allow);
             let mut most = [0.0f64; 4];
