@@ -53,3 +53,29 @@ fn threads_give_the_same_law_bit_for_bit() {
         assert_eq!(m.retime(&limits).unwrap().knots(), one.knots());
     }
 }
+
+/// An error found in the rounds is the same on several threads as on one (here: ends at the
+/// motion's own speed, which the limits do not allow), and the threads stop.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "heavy in debug builds: runs in the optimised pass of scripts/test.sh (cargo test --release)"
+)]
+fn threads_give_the_same_error() {
+    let poses = long_motion(200);
+    let limits = RetimeLimits {
+        speed: Some(1e-3),
+        start: study_core::Boundary::OwnSpeed,
+        end: study_core::Boundary::OwnSpeed,
+        ..RetimeLimits::default()
+    };
+    for options in [MotionOptions::default(), MotionOptions::algorithm1()] {
+        let m = MotionSpline::new(&poses, None, &options).unwrap();
+        assert!(time_knot_count(&m, &limits) >= 2 * MIN_CELLS_PER_THREAD);
+        let one = retime(m.clone(), &limits).unwrap_err();
+        for threads in [2, 3] {
+            let many = retime_on_threads(m.clone(), &limits, threads).unwrap_err();
+            assert_eq!(format!("{one}"), format!("{many}"), "{threads} threads");
+        }
+    }
+}
