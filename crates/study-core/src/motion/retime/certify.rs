@@ -174,7 +174,7 @@ impl<T: Real> PieceCache<T> {
         self.end = None;
     }
 
-    /// The cache of the carrier `carrier` (in place: it is a few kilobytes).
+    /// The cache of the carrier `carrier` (in place: about 1.4 KB in f64).
     pub(super) fn fill(&mut self, carrier: &Carrier<T>, limits: &RetimeLimits<'_, T>) {
         self.ready = true;
         let (b, span) = (&carrier.b, carrier.span);
