@@ -128,11 +128,12 @@
 //! on a 2.6 GHz machine, 10.75 M instructions against the construction's 2.2 M; 3.9 to 4.2
 //! times on two cores, which vary most) and about 22 times for Algorithm 1 at its 8 cells a
 //! piece (about 17.8 ms, 178.5 M instructions; 15 to 17 times on two cores); BENCHMARKS.md,
-//! "Session 12". Of the cubic's 10.75 M instructions the profile, its jets and the law take 4.8 M (about twice the
-//! construction), the certificates 6.0 M. The certificate of a cell uses about 14.5 KB of stack
-//! in f64 (a fixed stack of 18 parts, their ends kept once; read from the release build's frame
-//! sizes: 9.2 KB for the cell, and below it 2.3 KB (cubic) or 3.2 KB (quartic) for the carrier's
-//! numerators, or 3.4 KB for a tight bound and 1.75 KB for its quotients).
+//! "Session 12". Of the cubic's 10.75 M instructions the profile, its jets and the law take
+//! 4.8 M (about twice the construction), the certificates 6.0 M. The certificate of a cell uses
+//! about 14.5 KB of stack in f64 (a fixed stack of 18 parts, their ends kept once; read from
+//! the release build's frame sizes: 9.2 KB for the cell, and below it 2.3 KB (cubic) or 3.2 KB
+//! (quartic) for the carrier's numerators, or 3.4 KB for a tight bound and 1.75 KB for its
+//! quotients).
 //!
 //! # Constant speed
 //! [`reparametrize_into`] builds the same kind of law with exact node data instead of a
