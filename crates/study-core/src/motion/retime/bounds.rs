@@ -94,7 +94,7 @@ pub(super) fn restrict<T: Real, const M: usize>(c: &mut [[T; M]], u0: T, u1: T) 
     }
 }
 
-/// Where the numerators of eq. (7) lie in a row of [`PiecePolys::hod`]: `D` at `0`, `T` at
+/// Where the numerators of eq. (7) lie in a row of [`PiecePolys::coefficients`]: `D` at `0`, `T` at
 /// `TN..TN + 3`, `N` at `NN..NN + 3`, the nine entries of `Q` at `QN..QN + 9` (last: without
 /// `rotation` only the first [`LEAN`] components are computed).
 pub(super) const TN: usize = 1;
@@ -132,7 +132,7 @@ fn larger<T: Real>(top: T, v: T) -> T {
 }
 
 /// The numerators of eq. (7) on one piece (a row: `D`, `T`, `N`, `Q`: [`TN`]), and their
-/// derivatives in the piece's parameter: `hod[0]` holds the `n + 1` Bernstein coefficients
+/// derivatives in the piece's parameter: `coefficients` holds the `n + 1` Bernstein coefficients
 /// (`n` = [`Self::degree`]; the `k`-th derivative's, `n!/(n-k)! Δ^k`, are formed where read:
 /// [`next_order`]), `allow[k]` the absolute rounding allowances of one of the `k`-th
 /// derivative's (for `D` and the entries of `Q`, and for those of `T`), `sizes[k]` their
@@ -146,7 +146,7 @@ pub(super) struct PiecePolys<T> {
     /// (Order 0 only: the others are read only for body points other than the origin or on
     /// a part of the piece, and [`next_order`] forms them there; the common case, the whole
     /// carrier for the origin, needs only their `sizes`.)
-    pub(super) hod: [[[T; 16]; 9]; 1],
+    pub(super) coefficients: [[T; 16]; 9],
     pub(super) allow: [[T; 2]; 5],
     /// The largest norms of each order's coefficients (`D`, `Q`, `T`, `N`).
     pub(super) sizes: [[T; 4]; 5],
@@ -172,7 +172,7 @@ impl<T: Real> PiecePolys<T> {
         Self {
             degree: 8,
             rotation: true,
-            hod: [[[T::ZERO; 16]; 9]; 1],
+            coefficients: [[T::ZERO; 16]; 9],
             allow: [[T::ZERO; 2]; 5],
             sizes: [[T::ZERO; 4]; 5],
         }
@@ -208,7 +208,7 @@ fn fill_piece_polys_as<T: Real, const P: usize, const ROTATION: bool>(
     out.degree = n;
     out.rotation = rotation;
     let width = if rotation { 16 } else { LEAN };
-    let c = &mut out.hod[0];
+    let c = &mut out.coefficients;
     // D, T and N are written below, Q's entries summed (without rotation its columns are never
     // read); the rows past the degree are zero (the Taylor bounds raise the degree over them).
     for row in c[n + 1..].iter_mut() {
@@ -337,7 +337,7 @@ fn fill_piece_polys_as<T: Real, const P: usize, const ROTATION: bool>(
     // The sizes of each order: the coefficients by column (two lanes for the rows), where
     // their differences vectorise. (Each order with `k` a constant: fixed lengths.)
     let mut cols = [[T::ZERO; 10]; 16];
-    for (r, row) in out.hod[0][..=n].iter().enumerate() {
+    for (r, row) in out.coefficients[..=n].iter().enumerate() {
         for (col, v) in cols[..width].iter_mut().zip(row) {
             col[r] = *v;
         }
@@ -422,7 +422,7 @@ fn piece_sizes<T: Real, const P: usize>(ys: &[[T; P]; 8]) -> (T, T) {
 
 /// The coefficients of order `k` of `polys` on `[s0, s1]` (`restricted`: restricted, else the
 /// piece's own) into `buf`, for `k = 0, 1, ..., 4` in turn: `diff` holds order `k - 1`'s
-/// differences of `hod[0]`, unscaled, and is updated to order `k` (set for `k = 0`). The same
+/// differences of `coefficients`, unscaled, and is updated to order `k` (set for `k = 0`). The same
 /// operations as [`fill_order`]'s: the coefficients that [`PiecePolys::sizes`] are of.
 fn next_order<'a, T: Real>(
     polys: &PiecePolys<T>,
@@ -433,7 +433,7 @@ fn next_order<'a, T: Real>(
 ) -> &'a [[T; 16]] {
     let n = polys.degree - k;
     if k == 0 {
-        *diff = polys.hod[0];
+        *diff = polys.coefficients;
     } else {
         for i in 0..=n {
             for m in 0..16 {
@@ -499,7 +499,10 @@ pub(super) fn leibniz_path_bounds<T: Real>(
         }
         (&own, d_low)
     } else {
-        (&polys.sizes, smallest_d(&polys.hod[0][..=polys.degree]))
+        (
+            &polys.sizes,
+            smallest_d(&polys.coefficients[..=polys.degree]),
+        )
     };
     // Each order's bounds in t (`scale = span^-k`) with their allowances: of D, Q, N, and of a
     // body point's numerator Y (below: in `|x|` and alone).

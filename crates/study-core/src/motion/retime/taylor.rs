@@ -256,7 +256,7 @@ pub(super) fn taylor_path_bounds<T: Real>(
         points,
         origin,
     };
-    let c = &polys.hod[0];
+    let c = &polys.coefficients;
     if polys.rotation {
         bounds_of::<T, 16>(polys, *c, &part)
     } else {
