@@ -12,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 duration="${1:-60}"
-targets=(${FUZZ_TARGETS:-pose_validation study_mapping spline certificate})
+targets=(${FUZZ_TARGETS:-pose_validation study_mapping spline certificate retime})
 
 if ! rustup run nightly rustc --version >/dev/null 2>&1; then
     rustup toolchain install nightly --profile minimal

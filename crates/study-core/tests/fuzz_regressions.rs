@@ -6,7 +6,9 @@
 
 use crate::fuzz_common;
 
-use fuzz_common::{Findings, check_pose_validation, check_spline, check_study_mapping};
+use fuzz_common::{
+    Findings, check_pose_validation, check_retime, check_spline, check_study_mapping,
+};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
@@ -50,12 +52,22 @@ fn spline_corpus() {
     replay("spline", check_spline);
 }
 
+#[test]
+fn retime_corpus() {
+    replay("retime", check_retime);
+}
+
 /// The checks themselves run on a few fixed inputs without findings (empty input, all
 /// zeros, all ones), so a broken decoder shows here and not only under the fuzzer.
 #[test]
 fn checks_accept_plain_inputs() {
     for data in [&[][..], &[0u8; 64][..], &[0xffu8; 300][..], &[7u8; 500][..]] {
-        for check in [check_pose_validation, check_study_mapping, check_spline] {
+        for check in [
+            check_pose_validation,
+            check_study_mapping,
+            check_spline,
+            check_retime,
+        ] {
             let f = check(data);
             assert!(f.is_empty(), "{f:#?}");
         }
@@ -220,5 +232,92 @@ fn subnormal_parameter_spacing_gives_no_nan_twist() {
                 "t = {t:e}: {x:?}"
             );
         }
+    }
+}
+
+/// Fuzz target `retime`, file `audit-of-a-fast-turning-qb-cell-under-coarse-bounds`: a
+/// retiming accepted a cell of Algorithm 1's fast-turning piece by the piece's tight bounds,
+/// but `Retimed::certified_ratios`, the audit of the same cell, started from the piece's
+/// coarse bounds only, whose parts did not settle within the budget: it reported the
+/// acceleration at 223,796 times its limit (the samples and the retiming's own certificate:
+/// within it). The audit now takes a quartic carrier's tight bounds from the start.
+#[test]
+fn the_audit_of_an_accepted_cell_is_within_the_limits() {
+    let mats: Vec<[[f64; 4]; 4]> = [
+        [
+            [
+                0.9366563090401661,
+                -0.21395871770700145,
+                0.2773024086668354,
+                0.0,
+            ],
+            [
+                0.2773024086668354,
+                0.9366563090401661,
+                -0.21395871770700145,
+                0.0,
+            ],
+            [
+                -0.21395871770700145,
+                0.2773024086668354,
+                0.9366563090401661,
+                0.0,
+            ],
+            [0.0, 0.0, 0.0, 1.0],
+        ],
+        [
+            [
+                0.9869781963236767,
+                -0.13938401435171396,
+                0.08028783547252394,
+                -483.3984375,
+            ],
+            [
+                0.08028783547252394,
+                0.8593925304002172,
+                0.5049736054166084,
+                -45.8984375,
+            ],
+            [
+                -0.13938401435171396,
+                -0.49195180174028513,
+                0.8593925304002172,
+                -536.376953125,
+            ],
+            [0.0, 0.0, 0.0, 1.0],
+        ],
+        [
+            [
+                0.9815019016449914,
+                -0.1707184564367768,
+                0.08665578860705127,
+                -1054.6875,
+            ],
+            [
+                0.08665578860705127,
+                0.7997439622382497,
+                0.5940541803273124,
+                -179.6875,
+            ],
+            [
+                -0.1707184564367768,
+                -0.5755560819723039,
+                0.7997439622382497,
+                -1160.64453125,
+            ],
+            [0.0, 0.0, 0.0, 1.0],
+        ],
+    ]
+    .to_vec();
+    let motion = MotionSpline::from_matrices(&mats, None, &MotionOptions::algorithm1()).unwrap();
+    let limits = study_core::RetimeLimits {
+        acceleration: Some(1.979515625),
+        cells_per_piece: 248,
+        ..study_core::RetimeLimits::default()
+    };
+    let r = study_core::retime(motion.as_motion(), &limits).unwrap();
+    for cell in 0..r.knots().len() - 1 {
+        let c = r.certified_ratios(&limits, cell).unwrap();
+        assert!(c.iter().all(|v| *v <= 1.0), "cell {cell}: {c:?}");
     }
 }

@@ -1314,3 +1314,193 @@ fn interpolates<M: MotionCurve<f64>>(
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// Retiming
+// ---------------------------------------------------------------------------------------
+
+/// A limit: none, a well-scaled one, or anything (hostile values frequent).
+fn some_limit(b: &mut Bytes<'_>) -> Option<f64> {
+    match b.u8() % 8 {
+        0 | 1 => None,
+        2 => Some(b.f64()),
+        3 => Some(10f64.powi(i32::from(b.i8() % 12))),
+        _ => Some(b.nice().abs() * 4.0 + 1e-3),
+    }
+}
+
+/// Retiming (`retime`, feature `std` also `retime_on_threads`) of a motion through a few
+/// poses of either construction under any limits, body points and ends: never a panic; where
+/// it gives a law, the law passes through the poses in order in a finite positive time, rests
+/// where asked, and on well-scaled input its certified bounds are at most the limits and
+/// above the quantities sampled on every cell (the claims of `motion/retime`).
+pub fn check_retime(data: &[u8]) -> Findings {
+    use study_core::{Boundary, RetimeLimits, retime};
+    let mut b = Bytes::new(data);
+    let mut out = Findings::new();
+    let n = 2 + usize::from(b.u8() % 5);
+    let mats = pose_sequence(&mut b, n);
+    let options = if b.bool() {
+        MotionOptions::default()
+    } else {
+        MotionOptions::algorithm1()
+    };
+    let Ok(m) = MotionSpline::from_matrices(&mats, None, &options) else {
+        return out;
+    };
+    let points: Vec<[f64; 3]> = (0..usize::from(b.u8() % 4))
+        .map(|_| match b.u8() % 8 {
+            0 => [b.f64(), b.nice(), b.nice()],
+            _ => [b.nice(), b.nice(), b.nice()],
+        })
+        .collect();
+    let boundary = |v: u8| {
+        if v % 4 == 0 {
+            Boundary::OwnSpeed
+        } else {
+            Boundary::Rest
+        }
+    };
+    let limits = RetimeLimits {
+        angular_speed: some_limit(&mut b),
+        angular_acceleration: some_limit(&mut b),
+        speed: some_limit(&mut b),
+        acceleration: some_limit(&mut b),
+        points: &points,
+        start: boundary(b.u8()),
+        end: boundary(b.u8()),
+        cells_per_piece: match b.u8() % 8 {
+            0 => usize::from(b.u8()),
+            1 => usize::from(b.u8() % 4),
+            2 => 5000,
+            _ => 0,
+        },
+    };
+    let threads = b.u8() % 4 == 0;
+    let Ok(r) = retime(m.as_motion(), &limits) else {
+        return out;
+    };
+    if threads {
+        match study_core::retime_on_threads(m.as_motion(), &limits, 2) {
+            Ok(t) if t.knots() == r.knots() => {}
+            Ok(_) => out.push("retime_on_threads gives another law than retime".into()),
+            Err(e) => out.push(format!(
+                "retime_on_threads fails ({e}) where retime does not"
+            )),
+        }
+    }
+    let duration = r.duration();
+    if !(duration.is_finite() && duration > 0.0) {
+        out.push(format!("duration {duration}"));
+        return out;
+    }
+    // The poses in order: the knots' times increase.
+    let mut last = f64::NEG_INFINITY;
+    for t0 in m.segments().iter().flat_map(|s| s.knots()) {
+        match r.time_of(t0) {
+            Ok(tau) if tau >= last && tau <= duration => last = tau,
+            other => out.push(format!("time of t = {t0}: {other:?} after {last}")),
+        }
+    }
+    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    for (tau, boundary) in [(0.0, limits.start), (duration, limits.end)] {
+        if boundary == Boundary::Rest {
+            match r.twist(tau) {
+                Ok(t) if t.angular.iter().chain(&t.linear).all(|v| *v == 0.0) => {}
+                other => out.push(format!("at rest at τ = {tau}: {other:?}")),
+            }
+        }
+    }
+    // The bounds' claims, where the input is well-scaled (elsewhere the rounding of the
+    // sampling itself may exceed 1e-9 relative).
+    let given = [
+        limits.angular_speed,
+        limits.angular_acceleration,
+        limits.speed,
+        limits.acceleration,
+    ];
+    let scaled = given.iter().flatten().all(|l| (1e-4..=1e4).contains(l))
+        && points.iter().flatten().all(|v| v.abs() <= 8.0)
+        && mats.iter().all(|p| (0..3).all(|i| p[i][3].abs() <= 1e4));
+    if !scaled {
+        return out;
+    }
+    let lim = given.map(|l| l.unwrap_or(f64::INFINITY));
+    let xs: &[[f64; 3]] = if points.is_empty() {
+        &[[0.0; 3]]
+    } else {
+        &points
+    };
+    let knots = r.knots();
+    let mut certs = Vec::with_capacity(knots.len() - 1);
+    for cell in 0..knots.len() - 1 {
+        match r.certified_ratios(&limits, cell) {
+            Ok(c) => {
+                if c.iter().any(|c| !(*c <= 1.0 + 1e-9)) {
+                    out.push(format!("cell {cell}: certified ratios {c:?} above 1"));
+                }
+                certs.push(c);
+            }
+            Err(e) => {
+                out.push(format!("certified_ratios of cell {cell}: {e}"));
+                return out;
+            }
+        }
+    }
+    let ratios = |tau: f64, out: &mut Findings| -> [f64; 4] {
+        let mut q = [0.0f64; 4];
+        for x in xs {
+            let Ok(k) = r.kinematics(tau, *x) else {
+                out.push(format!("kinematics at τ = {tau} fails"));
+                continue;
+            };
+            let v = [
+                k.angular_velocity,
+                k.angular_acceleration,
+                k.velocity,
+                k.acceleration,
+            ];
+            for j in 0..4 {
+                q[j] = q[j].max(norm(v[j]) / lim[j]);
+            }
+        }
+        q
+    };
+    let above = |q: f64, c: f64| q > c * (1.0 + 1e-9) + 1e-12;
+    for (cell, cert) in certs.iter().enumerate() {
+        let (a, z) = (knots[cell].time(), knots[cell + 1].time());
+        // Inside the cell (at a knot the path's second derivative may jump, a C¹ joint, and
+        // the evaluation there takes one side: the knots are checked below).
+        for i in 1..16 {
+            let tau = a + (z - a) * f64::from(i) / 16.0;
+            let q = ratios(tau, &mut out);
+            for j in 0..4 {
+                if above(q[j], cert[j]) {
+                    out.push(format!(
+                        "cell {cell}, τ = {tau}, quantity {j}: sampled ratio {} above the \
+                         certified {}",
+                        q[j], cert[j]
+                    ));
+                }
+            }
+        }
+    }
+    for (k, knot) in knots.iter().enumerate() {
+        let q = ratios(knot.time(), &mut out);
+        let sides = [k.checked_sub(1), (k < certs.len()).then_some(k)];
+        for j in 0..4 {
+            let c = sides
+                .iter()
+                .flatten()
+                .map(|c| certs[*c][j])
+                .fold(0.0, f64::max);
+            if above(q[j], c) {
+                out.push(format!(
+                    "knot {k}, quantity {j}: sampled ratio {} above the certified {c} of its cells",
+                    q[j]
+                ));
+            }
+        }
+    }
+    out
+}

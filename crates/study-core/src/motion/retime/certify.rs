@@ -312,6 +312,12 @@ pub(super) fn certify_cell<T: Real>(
                 return Ok(c);
             }
         }
+    } else if !cell.carrier.cubic {
+        // (An audit, [`Retimed::certified_ratios`]: a quartic carrier's tight bounds from the
+        // start, which a retiming takes where the coarse ones do not settle the cell; under
+        // the coarse ones alone the parts of a fast-turning piece may not settle within the
+        // budget, and the bound reported would be theirs.)
+        parent = piece.tight(cell.carrier, limits);
     }
     let polys = &piece.polys;
     // (Options: only the discriminants are written, not the parts.)
