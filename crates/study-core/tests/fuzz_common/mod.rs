@@ -1355,7 +1355,7 @@ pub fn check_retime(data: &[u8]) -> Findings {
         })
         .collect();
     let boundary = |v: u8| {
-        if v % 4 == 0 {
+        if v.is_multiple_of(4) {
             Boundary::OwnSpeed
         } else {
             Boundary::Rest
@@ -1376,7 +1376,7 @@ pub fn check_retime(data: &[u8]) -> Findings {
             _ => 0,
         },
     };
-    let threads = b.u8() % 4 == 0;
+    let threads = b.u8().is_multiple_of(4);
     let Ok(r) = retime(m.as_motion(), &limits) else {
         return out;
     };
