@@ -658,6 +658,58 @@ fn bad_limits_are_errors() {
     );
 }
 
+/// Limits on a body point that stands still (on the axis of a motion about a fixed axis, or
+/// the moving frame's origin at the centre of a motion about a fixed point) bind nothing: its
+/// computed velocity is rounding, which the profile must not take for a speed (it did: a
+/// path speed of 10^7 and 48 rounds of repairs, 22 s for five poses, found by the fuzz
+/// target `retime`, then a misleading error). With a limit that binds the motion retimes.
+#[test]
+fn limits_on_a_point_that_stands_still_bind_nothing() {
+    let unbounded = |r: Result<_, Error>| matches!(r, Err(Error::RetimeInfeasible { reason, .. }) if reason.contains("unbounded"));
+    // About the fixed axis (1, 1, 1) through the origin; the point (2, 2, 2) is on it.
+    let about_axis: Vec<Displacement<f64>> = [0.0, 0.3, 0.7, 1.2, 1.5]
+        .iter()
+        .map(|a| Displacement::from_axis_angle([1.0, 1.0, 1.0], *a, [0.0; 3]).unwrap())
+        .collect();
+    let on_axis = [[2.0, 2.0, 2.0]];
+    // About the fixed point c, the moving frame's origin, about changing axes.
+    let c = [0.3, -0.2, 0.5];
+    let about_point: Vec<Displacement<f64>> = (0..6)
+        .map(|i| {
+            let s = f64::from(i);
+            Displacement::from_axis_angle([0.2, 0.3 + 0.1 * s, 1.0], 0.4 * s, c).unwrap()
+        })
+        .collect();
+    for options in [MotionOptions::default(), MotionOptions::algorithm1()] {
+        let axis = MotionSpline::new(&about_axis, None, &options).unwrap();
+        let point = MotionSpline::new(&about_point, None, &options)
+            .unwrap_or_else(|e| panic!("{options:?}: {e}"));
+        let tool = RetimeLimits {
+            speed: Some(0.5),
+            acceleration: Some(2.0),
+            points: &on_axis,
+            ..RetimeLimits::default()
+        };
+        assert!(unbounded(axis.retime(&tool).map(|_| ())), "{options:?}");
+        let origin = RetimeLimits {
+            speed: Some(0.5),
+            acceleration: Some(2.0),
+            ..RetimeLimits::default()
+        };
+        assert!(unbounded(point.retime(&origin).map(|_| ())), "{options:?}");
+        // With an angular limit the motion about the point retimes, within every limit.
+        let turning = RetimeLimits {
+            angular_speed: Some(1.0),
+            ..origin
+        };
+        let r = point.retime(&turning).unwrap();
+        let worst = dense_ratios(&r, &turning, 256);
+        assert!(worst.iter().all(|w| *w <= 1.0 + 1e-9), "{worst:?}");
+        // The turn of 2 rad at 1 rad/s at most, from rest to rest.
+        assert!(r.duration() > 2.0, "{}", r.duration());
+    }
+}
+
 #[test]
 fn caller_storage_gives_the_same_law() {
     let poses = tumbling::<f64>();

@@ -98,17 +98,27 @@ impl<T: Real> Canonicalizer<T> {
 }
 
 /// The length scale of a set of poses: the largest distance of a position from their mean
-/// (0 if all positions coincide).
+/// (0 if all positions coincide, also where only the rounding of their mean sets them apart).
 #[must_use]
 pub fn length_scale<T: Real>(poses: &[Displacement<T>]) -> T {
     largest_distance(poses, &mean_translation(poses))
 }
 
-/// The largest distance of a position from `centre`.
+/// The largest distance of a position from `centre`, 0 where it is within rounding (`2^10 ε`)
+/// of the largest position's length: positions that coincide away from the origin are apart
+/// from their computed mean by its rounding, and a length scale of that size would weigh
+/// the rounding of the motion's translation as a speed (a rotation in place about a point
+/// other than the origin failed the swing gate as undecided, at a speed ratio of 10^14).
 fn largest_distance<T: Real>(poses: &[Displacement<T>], centre: &[T; 3]) -> T {
-    poses
-        .iter()
-        .fold(T::ZERO, |m, p| m.max(dist(&p.translation(), centre)))
+    let (far, reach) = poses.iter().fold((T::ZERO, T::ZERO), |(m, r), p| {
+        let t = p.translation();
+        (m.max(dist(&t, centre)), r.max(dist(&t, &[T::ZERO; 3])))
+    });
+    if far <= T::from_f64(1024.0) * T::EPSILON * reach {
+        T::ZERO
+    } else {
+        far
+    }
 }
 
 fn mean_translation<T: Real>(poses: &[Displacement<T>]) -> [T; 3] {

@@ -1377,7 +1377,8 @@ pub fn check_retime(data: &[u8]) -> Findings {
         },
     };
     let threads = b.u8().is_multiple_of(4);
-    let Ok(r) = retime(m.as_motion(), &limits) else {
+    let rr = retime(m.as_motion(), &limits);
+    let Ok(r) = rr else {
         return out;
     };
     if threads {

@@ -53,6 +53,9 @@ pub(super) struct PathJet<T> {
     /// which a body point other than the origin needs.
     pub(super) p: [T; 4],
     pub(super) iv: T,
+    /// `|P|²`, the squared distance of the moving frame's origin from the fixed one: the size
+    /// of the terms the velocities of body points are formed from ([`PathJet::profile_point`]).
+    pub(super) reach: T,
     /// The parameter of its curve it was computed at (a node's cache of its jets and the
     /// certificate of a cell compare it: [`super::grid::NodeJets`]).
     pub(super) at: T,
@@ -81,7 +84,34 @@ impl<T: Real> PathJet<T> {
             [0, 1, 2].map(|i| (a[i] + b[i]) + self.ddp[i]),
         )
     }
+
+    /// `X'`, `X''` of the body point `x` as the profile takes them ([`PathJet::point`]), each
+    /// zero where it is below `STILL` (`2^-40`) of the size of what it is formed from, `|X|`
+    /// times the rates of turn (`|X| ≤ |x| + |P|`): a point that stands still (on the axis of a
+    /// motion about a fixed axis, or the centre of a motion about a fixed point) has a velocity
+    /// of rounding errors only, and the profile must not take `V / |X'|` for a bound of the
+    /// path's speed. (A point that does not move bounds nothing; the certificate still bounds
+    /// its true quantities.)
+    #[inline]
+    pub(super) fn profile_point(&self, x: &[T; 3]) -> ([T; 3], [T; 3]) {
+        let (mut d1, mut d2) = self.point(x);
+        let still = T::from_f64(STILL * STILL);
+        // (Squares: `(|x| + |P|)² ≤ 2 (|x|² + |P|²)`, `(|ω'| + |ω|²)² ≤ 2 (|ω'|² + |ω|⁴)`.)
+        let size = T::TWO * (dot(x, x) + self.reach) * still;
+        let ww = dot(&self.w, &self.w);
+        if dot(&d1, &d1) <= size * ww {
+            d1 = [T::ZERO; 3];
+        }
+        if dot(&d2, &d2) <= size * T::TWO * (dot(&self.dw, &self.dw) + ww * ww) {
+            d2 = [T::ZERO; 3];
+        }
+        (d1, d2)
+    }
 }
+
+/// Below this fraction of the size of its terms a body point's velocity or acceleration is
+/// rounding ([`PathJet::profile_point`]).
+const STILL: f64 = 1.0 / (1u64 << 40) as f64;
 
 /// `c`, `dc/ds · is`, `d²c/ds² · is · is` of the curve of degree `m = P - 1` (a quartic or a
 /// cubic) with Bézier points `b` over `s ∈ [0, 1]` (de Casteljau): with `is = 1 / span`, the
@@ -201,6 +231,7 @@ pub(super) fn path_jet_into<T: Real>(c: &[[T; 8]; 3], at: T, out: &mut Option<Pa
         ddp: p.map(|j| j.e),
         p: [c[0][0], c[0][1], c[0][2], c[0][3]],
         iv,
+        reach: p[0].v * p[0].v + p[1].v * p[1].v + p[2].v * p[2].v,
         at,
     };
     // (Without short cuts: the tests are independent, not a chain.)

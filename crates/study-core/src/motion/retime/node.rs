@@ -81,11 +81,14 @@ impl<'a, 'p, T: Real> Node<'a, 'p, T> {
             }
             if self.use_points {
                 // The moving frame's origin (the default point) moves with p.
-                if self.points.is_empty() && !f(&j.ddp, &j.dp, true) {
-                    return false;
+                if self.points.is_empty() {
+                    let (d1, d2) = j.profile_point(&[T::ZERO; 3]);
+                    if !f(&d2, &d1, true) {
+                        return false;
+                    }
                 }
                 for x in self.points {
-                    let (d1, d2) = j.point(x);
+                    let (d1, d2) = j.profile_point(x);
                     if !f(&d2, &d1, true) {
                         return false;
                     }
