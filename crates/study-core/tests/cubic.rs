@@ -600,3 +600,23 @@ macro_rules! cubic_laws {
 
 cubic_laws!(f64_laws, f64, 1e-10, 1e-9);
 cubic_laws!(f32_laws, f32, 2e-3, 2e-2);
+
+/// A rotation in place about a point other than the origin (the moving frame's origin stays
+/// at `c`): the positions coincide, and their length scale is 0 (the unit 1), not the
+/// rounding of their mean (about `1e-17` for this `c`), which weighed the rounding of the
+/// translation as a speed and failed the swing gate as undecided (speed ratio 10^14).
+#[test]
+fn a_rotation_in_place_away_from_the_origin_passes_the_swing_gate() {
+    for c in [[0.3, -0.2, 0.5], [0.3, 0.2, 0.5], [3.0, -2.0, 5.0]] {
+        let poses: Vec<Displacement<f64>> = (0..6)
+            .map(|i| pose([0.2, 0.3, 1.0], 0.4 * f64::from(i), c))
+            .collect();
+        assert_eq!(study_core::construct::image::length_scale(&poses), 0.0);
+        for options in [MotionOptions::default(), MotionOptions::algorithm1()] {
+            let m = MotionSpline::new(&poses, None, &options)
+                .unwrap_or_else(|e| panic!("{c:?} {options:?}: {e}"));
+            let q = m.quality(16).unwrap();
+            assert!(q.speed_ratio_upper < 2.0, "{c:?}: {q:?}");
+        }
+    }
+}
