@@ -1377,6 +1377,9 @@ pub fn check_retime(data: &[u8]) -> Findings {
         },
     };
     let threads = b.u8().is_multiple_of(4);
+    if std::env::var_os("FUZZ_DUMP").is_some() {
+        eprintln!("matrices: {mats:?}\noptions: {options:?}\nlimits: {limits:?}");
+    }
     let rr = retime(m.as_motion(), &limits);
     let Ok(r) = rr else {
         return out;
