@@ -229,7 +229,17 @@ struct Part<T> {
     th: [T; 2],
     depth: usize,
     parent: Option<PathBounds<T>>,
+    /// The parent's gap (its largest bound over the accepted fraction less the largest
+    /// value at its ends), and the halvings in a row that did not halve it: a gap that
+    /// halving does not shrink is not the chord's error but rounding allowances (a limit far
+    /// below what the certificate can resolve), and the part is given up after
+    /// [`MAX_STALLS`] of them instead of being halved to the budget.
+    gap: T,
+    stalls: u8,
 }
+
+/// Halvings in a row that do not halve a part's gap before it is given up ([`Part::gap`]).
+const MAX_STALLS: u8 = 3;
 
 /// Certify the cell: halve its parts until every bound is within `accept` of its limit (or,
 /// with `stop_at_point`, until the ends of a part exceed it), the depth or the budget ends.
@@ -331,6 +341,8 @@ pub(super) fn certify_cell<T: Real>(
         th: [T::ZERO, T::ONE],
         depth: 0,
         parent,
+        gap: inf,
+        stalls: 0,
     });
     let mut top = 1;
     let mut used = 0;
@@ -377,7 +389,8 @@ pub(super) fn certify_cell<T: Real>(
         let mut bound = part.parent.as_ref().map(bound_with);
         let mut own = None;
         // (At a leaf they still tighten the bound reported.)
-        let can_split = part.depth < MAX_DEPTH && used + top < CELL_BUDGET;
+        let can_split =
+            part.depth < MAX_DEPTH && used + top < CELL_BUDGET && part.stalls < MAX_STALLS;
         // Halving a part quarters its chord's error: where a quarter of the error under the
         // parent's bounds would fit, the halves are tried with them before the part's own.
         let halves_fit = can_split
@@ -411,6 +424,15 @@ pub(super) fn certify_cell<T: Real>(
             let mid = (part.th[0] + part.th[1]) * T::HALF;
             let pm = at(cell, limits, inv, mid, None)?;
             let parent = own.or(part.parent);
+            // (Over the quantities that do not fit; NaN is no gap: the part goes on.)
+            let gap = (0..4)
+                .filter(|i| !(b[*i] <= accept))
+                .fold(T::ZERO, |g, i| g.max(b[i] - at_ends[i]));
+            let stalls = if gap > part.gap * T::HALF {
+                part.stalls + 1
+            } else {
+                0
+            };
             // The right half on top of the left end's slot, the left half above it.
             ends[top + 2] = ends[top + 1].take();
             ends[top + 1] = Some(pm);
@@ -418,11 +440,15 @@ pub(super) fn certify_cell<T: Real>(
                 th: [mid, part.th[1]],
                 depth: part.depth + 1,
                 parent,
+                gap,
+                stalls,
             });
             stack[top + 1] = Some(Part {
                 th: [part.th[0], mid],
                 depth: part.depth + 1,
                 parent,
+                gap,
+                stalls,
             });
             top += 2;
             continue;
