@@ -621,12 +621,23 @@ fn bad_limits_are_errors() {
             "{bad}"
         );
     }
-    let nan_point = [[f64::NAN, 0.0, 0.0]];
+    for bad in [f64::NAN, f64::MAX, -1e300, 1e145] {
+        let far_point = [[0.5, bad, 0.0]];
+        let l = RetimeLimits {
+            points: &far_point,
+            ..robot_limits()
+        };
+        assert!(
+            matches!(m.retime(&l), Err(Error::InvalidLimits { .. })),
+            "{bad}"
+        );
+    }
+    let far_enough = [[0.5, 1e6, 0.0]];
     let l = RetimeLimits {
-        points: &nan_point,
+        points: &far_enough,
         ..robot_limits()
     };
-    assert!(matches!(m.retime(&l), Err(Error::InvalidLimits { .. })));
+    assert!(m.retime(&l).is_ok());
     // 0 cells a piece: automatic; more than 4096: refused.
     let l = RetimeLimits {
         cells_per_piece: 4097,

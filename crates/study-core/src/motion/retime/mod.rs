@@ -216,7 +216,8 @@ pub struct RetimeLimits<'a, T> {
     pub speed: Option<T>,
     /// The largest acceleration of each body point in `points`.
     pub acceleration: Option<T>,
-    /// The body points limited (empty: the moving frame's origin).
+    /// The body points limited (empty: the moving frame's origin): finite, and within about
+    /// 5e143 (f64; f32: 2e9) of the moving frame's origin in each coordinate.
     pub points: &'a [[T; 3]],
     /// The start: at rest (default) or at the motion's own speed.
     pub start: Boundary,
@@ -268,9 +269,12 @@ impl<T: Real> RetimeLimits<'_, T> {
                 reason: "every limit must be positive and finite",
             });
         }
-        if self.points.iter().flatten().any(|v| !v.is_finite()) {
+        // (Their squares and products with rates must not overflow: a point at f64::MAX
+        // made every certificate run to its budget, a minute for five poses.)
+        let far = (T::ONE / T::MIN_POSITIVE).sqrt() * T::from_f64(1.0 / (1u64 << 32) as f64);
+        if self.points.iter().flatten().any(|v| !(v.abs() <= far)) {
             return Err(Error::InvalidLimits {
-                reason: "the limited body points must be finite",
+                reason: "the limited body points must be finite and within 2^-32 / sqrt(MIN_POSITIVE) of the moving frame's origin in each coordinate (about 5e143 in f64, 2e9 in f32)",
             });
         }
         if self.cells_per_piece > MAX_CELLS_PER_PIECE {
