@@ -71,7 +71,10 @@
 //! past a 2 % excess, at their neighbours) is lowered to bring the excess below the profile's
 //! own fraction, and the profile is computed again (cells whose law did not change are not
 //! certified again); a cell whose certificate does not settle within its budget (2,048 parts,
-//! 16 halvings) is lowered as well, by at least 3 %. The profile is computed with `1 - 2^-8`
+//! 16 halvings, or three halvings in a row that do not halve a part's gap above its ends'
+//! values: rounding allowances, not the chord's error) is lowered as well, by at least 3 %.
+//! A limited body point whose velocity and acceleration at a node are below `2^-40` of the
+//! size of their terms (a point that stands still) bounds nothing in the profile. The profile is computed with `1 - 2^-8`
 //! of the limits to begin with (`1 - 2^-6` at the coarsest automatic resolution: the cubic
 //! construction's 1 cell a piece, whose cells are twice as long as at 2, and Algorithm 1's 8,
 //! whose parametric speed varies fast near its GC¹ joints), so the certified law keeps a
