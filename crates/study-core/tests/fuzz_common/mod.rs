@@ -1470,10 +1470,11 @@ pub fn check_retime(data: &[u8]) -> Findings {
         }
         q
     };
-    // (By more than 1e-9 of the limit, issue 14's tolerance: a quantity of rounding size,
-    // 1e-12 of its limit on a motion that hardly turns, is evaluated differently by the
-    // certificate and by `kinematics`.)
-    let above = |q: f64, c: f64| q > c * (1.0 + 1e-9) + 1e-9;
+    // A sample above the certified bound by more than 1e-7 of the limit, or above the limit
+    // by more than 1e-9 of it (issue 14's tolerance). (A quantity of rounding size, 1e-9 of
+    // its limit where a point near a fixed centre hardly moves, is evaluated differently by
+    // the certificate and by `kinematics`: the rounding of `P''` of a distant origin.)
+    let above = |q: f64, c: f64| q > c * (1.0 + 1e-9) + 1e-7 || q > 1.0 + 1e-9;
     for (cell, cert) in certs.iter().enumerate() {
         let (a, z) = (knots[cell].time(), knots[cell + 1].time());
         // Inside the cell (at a knot the path's second derivative may jump, a C¹ joint, and
