@@ -76,3 +76,10 @@ fn retime_into_and_evaluation_do_not_allocate() {
     });
     assert_eq!(info.count_total, 0, "{info:?}");
 }
+
+/// The caller's storage of the nodes' jets: 328 bytes a node in f64 (two one-sided path jets
+/// of 19 values each and their tags), as the documentation of `retime_into_cached` states.
+#[test]
+fn a_node_s_jets_take_328_bytes() {
+    assert_eq!(core::mem::size_of::<study_core::NodeJets<f64>>(), 328);
+}

@@ -122,7 +122,7 @@ impl<T: Real, M: MotionCurve<T> + ?Sized> Grid<'_, T, M> {
         out: &mut NodeJets<T>,
     ) -> Result<()> {
         let (q, j) = (k / self.g, k % self.g);
-        // (In place: a node's jets are 312 bytes in f64, written where they are kept.)
+        // (In place: a node's jets are 328 bytes in f64, written where they are kept.)
         out.filled = false;
         out.shared = false;
         out.jets = [None, None];

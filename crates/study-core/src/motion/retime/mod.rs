@@ -74,8 +74,9 @@
 //! 16 halvings, or three halvings in a row that do not halve a part's gap above its ends'
 //! values: rounding allowances, not the chord's error) is lowered as well, by at least 3 %.
 //! A limited body point whose velocity and acceleration at a node are below `2^-40` of the
-//! size of their terms (a point that stands still) bounds nothing in the profile. The profile is computed with `1 - 2^-8`
-//! of the limits to begin with (`1 - 2^-6` at the coarsest automatic resolution: the cubic
+//! size of their terms (a point that stands still) bounds nothing in the profile. The profile
+//! is computed with `1 - 2^-8` of the limits to begin with (`1 - 2^-6` at the coarsest
+//! automatic resolution: the cubic
 //! construction's 1 cell a piece, whose cells are twice as long as at 2, and Algorithm 1's 8,
 //! whose parametric speed varies fast near its GC¹ joints), so the certified law keeps a
 //! margin.
@@ -104,7 +105,7 @@
 //! cells next to the joints slow the whole motion), at 8 within 3 % (the test's long motion:
 //! +2.83 %). The path's second-order jets at the grid's nodes are the same in every pass and
 //! every round: [`retime_into_cached`] (and [`retime`]) computes them once a node into caller
-//! storage ([`NodeJets`], 312 bytes a node in f64) and the certificate of a cell takes those of
+//! storage ([`NodeJets`], 328 bytes a node in f64) and the certificate of a cell takes those of
 //! its ends; [`retime_into`] (no such storage) computes them at every pass, to the same law.
 //! After the first round a pass of the profile computes again only the steps whose inputs a
 //! repair changed.
@@ -150,6 +151,7 @@ use crate::geometry::quartic::BINOM4;
 use crate::{Displacement, Error, MotionCurve, Real, Result, Twist};
 use core::marker::PhantomData;
 
+mod binomial;
 mod bounds;
 mod certify;
 mod grid;
